@@ -15,7 +15,7 @@ from .erp_region import Region
 from .housing_response import HousingResponse, housing_response
 from .nvh import ErpSpectrum, erp, erp_db, erp_spectrum, surface_erp
 from .nvh_time import ErpHistory, erp_history
-from .static import BearingLoad, GearState, MeshLoad, StaticResult, static
+from .static import BearingLoad, GearState, MeshLoad, MountLoad, StaticResult, static
 
 __all__ = ["ErpField", "ErpHistory", "ErpSpectrum", "HousingResponse", "Region", "erp",
            "erp_db", "erp_history", "erp_spectrum", "housing_response", "surface_erp",
@@ -23,4 +23,4 @@ __all__ = ["ErpField", "ErpHistory", "ErpSpectrum", "HousingResponse", "Region",
            "DampingSpec", "DampingStudy", "ForcedResponse", "Peak", "article_cases",
            "damping_study", "forced_response",
            "BearingLoad", "CampbellResult", "Crossing", "GearState", "Linearization", "MeshLoad",
-           "ModalResult", "StaticResult", "campbell", "linearize", "modal", "static"]
+           "ModalResult", "MountLoad", "StaticResult", "campbell", "linearize", "modal", "static"]

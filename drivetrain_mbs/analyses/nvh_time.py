@@ -167,4 +167,5 @@ def _run_housing(run):
         raise ModelError("the run names no housing model: pass housing=...", "housing")
     housing = ReducedHousing.load(resolve(reference))
     modes = run.info.get("housing_modes", housing.n_modes)
-    return housing if modes == housing.n_modes else housing.truncated(modes)
+    housing = housing if modes == housing.n_modes else housing.truncated(modes)
+    return housing.floating_housing() if run.info.get("housing_mounts") else housing

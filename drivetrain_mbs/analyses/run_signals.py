@@ -6,7 +6,7 @@ import numpy as np
 
 
 def named_signals(model, raw) -> tuple[dict, dict]:
-    """Gear, mesh, bearing, probe and housing-point signals with their units.
+    """Gear, mesh, bearing, probe, housing-point and mount signals with their units.
 
     Parameters
     ----------
@@ -34,6 +34,10 @@ def named_signals(model, raw) -> tuple[dict, dict]:
         for k, axis in enumerate("xyz"):
             put(f"probe:{shaft}@{position * 1e3:g}.u.{axis}", u[:, k], "m")
     _housing_points(model, raw, put)
+    for foot, loads in raw.mount_loads.items():   # a housing on mounts: load on each mount
+        f = model.frame.to_housing(loads[:, :3])
+        for k, axis in enumerate("xyz"):
+            put(f"mount:{foot}.force.{axis}", f[:, k], "N")
     return signals, units
 
 

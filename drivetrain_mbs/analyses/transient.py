@@ -156,6 +156,7 @@ def _response(model, raw, op, ramp: float, step: float, duration: float) -> Time
     angle = op.input_speed * t + 0.5 * ramp * t * t
     info = {"model": box.name, "housing": model.options.housing or box.housing,
             "housing_model": box.housing_model, "step": step,
+            "housing_mounts": bool(raw.mount_loads),
             "duration": duration, "input_torque": op.input_torque,
             "input_speed_start": op.input_speed, "ramp": ramp,
             "seconds_per_step": raw.seconds_per_step,
@@ -163,7 +164,8 @@ def _response(model, raw, op, ramp: float, step: float, duration: float) -> Time
             "engine_orders": list(op.excitation.orders) if op.excitation else [],
             "discarded": 0.0}
     if raw.housing_velocity is not None:
-        info["housing_modes"] = int(model.registry.housing.housing.n_modes)
+        used = model.registry.housing.housing   # on mounts: the free housing (6 frame coordinates)
+        info["housing_modes"] = int(used.n_modes - (6 if "floating_frame" in used.metadata else 0))
     first_mesh = next(iter(raw.mesh_forces), None)
     if first_mesh is not None and ramp == 0.0:
         info["steady_from"] = steady_state_time(t, raw.mesh_forces[first_mesh])

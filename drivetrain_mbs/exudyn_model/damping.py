@@ -119,12 +119,6 @@ def set_housing_damping(model, phase: str, spec) -> None:
     off = phase == "transient" and spec is not None and not spec.housing
     if off == entry.damping_off:  # set only on a change: the item keeps its matrices
         return
-    import exudyn as exu
     d = np.zeros_like(entry.housing.mass) if off else entry.housing.damping_matrix()
-    if entry.skip == 0:  # the constant-matrix element, on the node coordinates
-        t_inv = np.linalg.inv(entry.transform)
-        model.mbs.SetObjectParameter(entry.element, "dampingMatrix",
-                                     exu.MatrixContainer(t_inv.T @ d @ t_inv))
-    else:
-        model.mbs.SetObjectParameter(entry.element, "dampingMatrixReduced", exu.MatrixContainer(d))
+    entry.set_damping(model.mbs, d)
     entry.damping_off = off

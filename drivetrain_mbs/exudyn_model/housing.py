@@ -179,9 +179,29 @@ class HousingEntry:
         """
         return np.linalg.solve(self.transform, np.asarray(q_nodes)[self.skip:])
 
+    def set_damping(self, mbs, damping: np.ndarray) -> None:
+        """Set the housing's damping matrix on its Exudyn item.
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+            The system.
+        damping : numpy.ndarray, shape (m, m)
+            Damping on the housing coordinates (N s/m by coordinate).
+        """
+        import exudyn as exu
+        if self.skip == 0:  # the constant-matrix element, on the node coordinates
+            t_inv = np.linalg.inv(self.transform)
+            mbs.SetObjectParameter(self.element, "dampingMatrix",
+                                   exu.MatrixContainer(t_inv.T @ damping @ t_inv))
+        else:
+            mbs.SetObjectParameter(self.element, "dampingMatrixReduced",
+                                   exu.MatrixContainer(damping))
+
 
 def add_flexible_housing(mbs, ground, box, housing, frame, options) -> HousingEntry:
-    """Add the reduced housing, grounded at its feet, and one bearing marker per bore.
+    """Add the reduced housing, grounded at its feet or on the gearbox's mounts, and one
+    bearing marker per bore (mounted: see `housing_mounts`).
 
     Parameters
     ----------
@@ -204,6 +224,10 @@ def add_flexible_housing(mbs, ground, box, housing, frame, options) -> HousingEn
         Items, markers and the coordinate transform.
     """
     seats = _seats(box, housing)
+    if box.housing_mounts is not None:  # feet on elastic mounts: a floating housing
+        from .housing_mounts import add_mounted_housing
+        return add_mounted_housing(mbs, ground, housing, box.housing_mounts, frame, seats,
+                                   options)
     if options.housing_element == "matrix":
         return _add_matrix_housing(mbs, housing, frame, seats)
     from .housing_ffrf import add_ffrf_housing
@@ -254,35 +278,102 @@ def add_static_housing(mbs, box, housing, frame) -> HousingEntry:
                                massless=True)
 
 
-def _add_matrix_housing(mbs, housing, frame, seats, massless: bool = False) -> HousingEntry:
-    import exudyn as exu
+def bore_nodes(mbs, housing, frame, seats) -> tuple[list, list, dict, dict]:
+    """One rigid node per bore at its bearing's centre (model frame) and the bearing markers.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The system.
+    housing : ReducedHousing
+        The housing.
+    frame : ModelFrame
+        Model frame.
+    seats : dict
+        Bore name -> (bearing name or None, bearing centre in the housing frame (m)).
+
+    Returns
+    -------
+    (list, list, dict, dict)
+        Per bore the 6x6 `offset_transform` (node coordinates = T bore-centre motion),
+        the nodes, bearing name -> marker, and bearing name -> node.
+    """
     import exudyn.itemInterface as ii
-    m, n_modes = housing.n_coordinates, housing.n_modes
-    t = np.eye(m)
-    nodes, markers, bearing_nodes = [], {}, {}
-    for k, (bore_name, bore) in enumerate(housing.bores.items()):
+    transforms, nodes, markers, bearing_nodes = [], [], {}, {}
+    for bore_name, bore in housing.bores.items():
         bearing, point = seats[bore_name]
-        t[6 * k:6 * k + 6, 6 * k:6 * k + 6] = offset_transform(frame.rotation, point - bore.position)
+        transforms.append(offset_transform(frame.rotation, point - bore.position))
         node = mbs.AddNode(ii.NodeRigidBodyRxyz(
             referenceCoordinates=[float(c) for c in frame.to_model(point)] + [0.0, 0.0, 0.0]))
         nodes.append(node)
         if bearing is not None:
             markers[bearing] = mbs.AddMarker(ii.MarkerNodeRigid(nodeNumber=node))
             bearing_nodes[bearing] = node
-    if n_modes:
-        nodes.append(mbs.AddNode(ii.NodeGenericODE2(
-            numberOfODE2Coordinates=n_modes, referenceCoordinates=[0.0] * n_modes,
-            initialCoordinates=[0.0] * n_modes, initialCoordinates_t=[0.0] * n_modes)))
-    t_inv = np.linalg.inv(t)
+    return transforms, nodes, markers, bearing_nodes
+
+
+def modal_node(mbs, count: int) -> int:
+    """A generic node for ``count`` modal coordinates, at rest.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The system.
+    count : int
+        Number of coordinates (-).
+
+    Returns
+    -------
+    int
+        The node.
+    """
+    import exudyn.itemInterface as ii
+    return mbs.AddNode(ii.NodeGenericODE2(
+        numberOfODE2Coordinates=count, referenceCoordinates=[0.0] * count,
+        initialCoordinates=[0.0] * count, initialCoordinates_t=[0.0] * count))
+
+
+def matrix_element(mbs, nodes, transform: np.ndarray, mass, stiffness, damping) -> int:
+    """Constant-matrix element of (M, K, D) on housing coordinates z, nodes x = T z.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The system.
+    nodes : list of int
+        The element's nodes, whose coordinates are x.
+    transform : numpy.ndarray
+        T (-, m).
+    mass, stiffness, damping : numpy.ndarray
+        Matrices on z (kg, N/m, N s/m by coordinate).
+
+    Returns
+    -------
+    int
+        The `ObjectGenericODE2` carrying T^-T (M, K, D) T^-1.
+    """
+    import exudyn as exu
+    import exudyn.itemInterface as ii
+    t_inv = np.linalg.inv(transform)
 
     def moved(a):
         return exu.MatrixContainer(t_inv.T @ a @ t_inv)
+    return mbs.AddObject(ii.ObjectGenericODE2(
+        nodeNumbers=nodes, massMatrix=moved(mass), stiffnessMatrix=moved(stiffness),
+        dampingMatrix=moved(damping)))
 
+
+def _add_matrix_housing(mbs, housing, frame, seats, massless: bool = False) -> HousingEntry:
+    m, n_modes = housing.n_coordinates, housing.n_modes
+    blocks, nodes, markers, bearing_nodes = bore_nodes(mbs, housing, frame, seats)
+    t = np.eye(m)
+    for k, block in enumerate(blocks):
+        t[6 * k:6 * k + 6, 6 * k:6 * k + 6] = block
+    if n_modes:
+        nodes.append(modal_node(mbs, n_modes))
     zero = np.zeros((m, m))
-    element = mbs.AddObject(ii.ObjectGenericODE2(
-        nodeNumbers=nodes, massMatrix=moved(zero if massless else housing.mass),
-        stiffnessMatrix=moved(housing.stiffness),
-        dampingMatrix=moved(zero if massless else housing.damping_matrix())))
+    element = matrix_element(mbs, nodes, t, zero if massless else housing.mass,
+                             housing.stiffness, zero if massless else housing.damping_matrix())
     return HousingEntry(housing, element, nodes, markers, t, m, massless=massless,
                         bearing_nodes=bearing_nodes)
 

@@ -43,6 +43,9 @@ class TransientSolution:
     housing_velocity : numpy.ndarray or None
         (n, m) velocities of the housing's own coordinates (bore-centre motions in
         the housing frame, modal) (m/s, rad/s, 1/s); None without a housing.
+    mount_loads : dict
+        Foot of a housing on mounts -> (n, 6) load the housing puts on the mount,
+        model coordinates (N, N m); empty otherwise.
     """
 
     time: np.ndarray
@@ -53,6 +56,7 @@ class TransientSolution:
     seconds_per_step: float
     housing_points: dict = field(default_factory=dict)
     housing_velocity: np.ndarray | None = None
+    mount_loads: dict = field(default_factory=dict)
 
 
 def integrate(model, duration: float, step: float, stations=(), spectral_radius: float = 0.9,
@@ -221,6 +225,9 @@ def _add_sensors(model, stations) -> dict:
     if model.registry.housing is not None:
         sensors["housing"] = [node(n, out.Coordinates_tt) for n in model.registry.housing.nodes]
         sensors["housing_t"] = [node(n, out.Coordinates_t) for n in model.registry.housing.nodes]
+        sensors["mounts"] = {f: (add(objectNumber=c, outputVariableType=out.ForceLocal),
+                                 add(objectNumber=c, outputVariableType=out.TorqueLocal))
+                             for f, c in getattr(model.registry.housing, "mounts", {}).items()}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
         model.mbs.Assemble()
@@ -256,9 +263,13 @@ def _collect(model, sensors: dict, per_step: float) -> TransientSolution:
         velocity = entry.housing_coordinates(
             np.hstack([data(s)[:, 1:] for s in sensors["housing_t"]]).T).T
         arrays += list(housing.values()) + [velocity]
+    mounts = {n: np.hstack([data(f)[:, 1:], data(m)[:, 1:]])
+              for n, (f, m) in sensors.get("mounts", {}).items()}
+    arrays += list(mounts.values())
     if not all(np.all(np.isfinite(v)) for v in arrays):
         raise SolverError("time integration produced non-finite values", cause="nan")
-    return TransientSolution(t, meshes, bearings, gears, stations, per_step, housing, velocity)
+    return TransientSolution(t, meshes, bearings, gears, stations, per_step, housing, velocity,
+                             mounts)
 
 
 def time_per_step(model, n_steps: int = 500, step: float = 2e-5) -> float:
