@@ -6,7 +6,8 @@ Layout (all values SI: m, kg, s, N, rad, Pa)::
     name = "ev_two_stage"
     input_shaft = "input"
     output_shaft = "output"
-    housing_model = "ev_two_stage"   (optional: catalog housing or housing file)
+    housing_model = "ev_two_stage"   (optional: catalog housing or housing file; a
+                                      relative path is relative to the model file)
     [housing_mounts]       optional: [.default] and [.feet.<foot>] mounts (stiffness,
                            rotational_stiffness, damping, rotational_damping)
     [operating]            input_speed, input_torque, [operating.excitation]
@@ -30,6 +31,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
 import re
 import tomllib
 from collections.abc import Mapping
@@ -85,16 +87,19 @@ def load_gearbox(path: str | Path) -> Gearbox:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ModelError(f"not valid TOML: {exc}", str(file)) from None
-    return gearbox_from_dict(doc)
+    return gearbox_from_dict(doc, folder=file.parent)
 
 
-def gearbox_from_dict(doc: Mapping[str, Any]) -> Gearbox:
+def gearbox_from_dict(doc: Mapping[str, Any], folder: str | Path | None = None) -> Gearbox:
     """Build a gearbox from the parsed contents of a model file.
 
     Parameters
     ----------
     doc : mapping
         Parsed TOML document.
+    folder : str or Path, optional
+        Folder a relative ``housing_model`` path is relative to (the model
+        file's); by default the working directory.
 
     Returns
     -------
@@ -115,6 +120,8 @@ def gearbox_from_dict(doc: Mapping[str, Any]) -> Gearbox:
                     f"disks.{name}", named=True) for name, t in _named_tables(doc, "disks")]
     kwargs = {key: doc[key] for key in ("name", "description", "input_shaft", "output_shaft",
                                         "housing", "housing_model") if key in doc}
+    if folder is not None and "housing_model" in kwargs:
+        kwargs["housing_model"] = _housing_file(kwargs["housing_model"], Path(folder))
     if "operating" in doc:
         kwargs["operating"] = _operating(doc["operating"])
     if "housing_mounts" in doc:
@@ -294,6 +301,25 @@ def _operating(value: Any) -> OperatingPoint:
     return _build(OperatingPoint, kwargs, "operating", named=True)
 
 
+def _housing_file(reference: Any, folder: Path) -> Any:
+    """A relative housing-file path made absolute against the model file's folder."""
+    from housing_models.catalog import NAMES
+    if not isinstance(reference, str) or reference in NAMES or Path(reference).is_absolute():
+        return reference
+    return str((folder / reference).resolve())
+
+
+def _relative_housing(reference: str, folder: Path) -> str:
+    """A housing-file path written relative to the model file's folder where it can be."""
+    from housing_models.catalog import NAMES
+    if reference in NAMES:
+        return reference
+    try:
+        return Path(os.path.relpath(Path(reference).resolve(), folder.resolve())).as_posix()
+    except ValueError:  # another drive (Windows)
+        return reference
+
+
 def _mounts(value: Any) -> HousingMounts:
     path = "housing_mounts"
     table = _fields_of(_as_table(value, path), path, HousingMounts, exclude=())
@@ -377,9 +403,14 @@ def save_gearbox(box: Gearbox, path: str | Path) -> None:
     box : Gearbox
         The model.
     path : str or Path
-        Target file.
+        Target file. A housing file (``housing_model`` a path, relative to the
+        working directory in the model object) is written relative to the
+        target's folder, so the pair can move together.
     """
-    Path(path).write_text(_HEADER + to_toml(gearbox_to_dict(box)), encoding="utf-8")
+    doc = gearbox_to_dict(box)
+    if "housing_model" in doc:
+        doc["housing_model"] = _relative_housing(doc["housing_model"], Path(path).parent)
+    Path(path).write_text(_HEADER + to_toml(doc), encoding="utf-8")
 
 
 _BARE_KEY = re.compile(r"^[A-Za-z0-9_-]+$")

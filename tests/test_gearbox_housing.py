@@ -62,9 +62,27 @@ def test_housing_file_reference_and_model_file_round_trip(tmp_path):
     path = tmp_path / "model.toml"
     box.save(path)
     text = path.read_text()
-    assert f'housing_model = "{file}"' in text and 'bore = "B2"' in text
+    assert 'housing_model = "my_housing.npz"' in text and 'bore = "B2"' in text
     assert text.count('bore = "') == 1          # only the bearing that names its bore
     assert dm.Gearbox.load(path) == box
     plain = tmp_path / "plain.toml"
     dataclasses.replace(dm.examples.ev_two_stage(), housing_model=None).save(plain)
     assert "housing_model" not in plain.read_text()
+
+
+def test_a_relative_housing_file_is_relative_to_the_model_file(tmp_path, monkeypatch):
+    """A model file and its housing file move together; the working directory does not matter."""
+    folder = tmp_path / "project"
+    (folder / "housings").mkdir(parents=True)
+    hm.catalog.load("ev_two_stage").save(folder / "housings" / "box")
+    monkeypatch.chdir(folder)
+    box = dataclasses.replace(dm.examples.ev_two_stage(), housing_model="housings/box.npz")
+    (folder / "models").mkdir()
+    box.save(folder / "models" / "ev.toml")
+    assert 'housing_model = "../housings/box.npz"' in (folder / "models" / "ev.toml").read_text()
+    moved = tmp_path / "moved"
+    folder.rename(moved)
+    monkeypatch.chdir(tmp_path)           # neither the old folder nor the model's
+    loaded = dm.Gearbox.load(moved / "models" / "ev.toml")
+    assert loaded.housing_model == str((moved / "housings" / "box.npz").resolve())
+    assert hm.catalog.housing_header(loaded.housing_model)["name"]
