@@ -120,6 +120,39 @@ def test_series_statics_add_the_bore_compliance(vehicle):
         assert u[:3] == pytest.approx(own + (c @ load5)[:3], rel=1e-6, abs=1e-12), name
 
 
+def test_series_law_native_form_is_exact_for_a_linear_bearing():
+    """Two linear springs in series are linear: the compact (connector) form is the law."""
+    k = dm.ConstantStiffness(radial=4e8, axial=5e7, tilting=1e5)
+    law = SeriesStiffness(k, np.diag([2e-9, 2e-9, 5e-9, 1e-6, 1e-6]))
+    native = law.compact(300.0)
+    rng = np.random.default_rng(3)
+    for u in rng.normal(size=(5, 5)) * [1e-5, 1e-5, 1e-5, 1e-4, 1e-4]:
+        assert native.forces(u) == pytest.approx(law.forces(u), rel=1e-9)
+        assert native.stiffness_matrix(u) == pytest.approx(law.stiffness_matrix(u), rel=1e-9)
+
+
+def test_series_law_native_form_of_a_rolling_bearing_is_its_tangent_at_the_point():
+    ball = dm.examples.ev_two_stage(rolling=True).bearings["B3"].stiffness
+    law = SeriesStiffness(ball, np.diag([2e-9, 2e-9, 5e-9, 1e-6, 1e-6]))
+    u0 = law.displacement_for_load(np.array([2000.0, -1500.0, 400.0, 0.0, 0.0]), 300.0)
+    native = law.compact(300.0, displacement=u0)
+    assert native.forces(u0) == pytest.approx(law.forces(u0, 300.0), rel=1e-9)
+    k = law.stiffness_matrix(u0, 300.0)
+    assert native.stiffness_matrix(u0) == pytest.approx(k, rel=1e-9, abs=1e-9 * np.abs(k).max())
+
+
+def test_per_bore_series_runs_in_time_integration(vehicle):
+    """The per-bore series law is evaluated natively in a run (it used to have no native
+    form, so the run failed): its mean bearing loads equal its statics."""
+    options = BuildOptions(housing="series", housing_series="per_bore", **TRANSIENT)
+    static = dm.static(vehicle, options=BuildOptions(housing="series", housing_series="per_bore"))
+    run = dm.simulate(vehicle, duration=0.05, step=5e-5, discard=0.02, progress=False,
+                      options=options)
+    for name, load in static.bearings.items():
+        mean = np.array([run.mean(f"{name}.force.{a}") for a in "xyz"])
+        assert np.linalg.norm(mean - load.force) < 5e-3 * np.linalg.norm(load.force), name
+
+
 def test_coupled_series_statics_equal_the_flexible_statics(vehicle):
     """The static housing (series, coupled) is the flexible housing's exact statics."""
     series, flexible = (dm.static(vehicle, options=BuildOptions(housing=h))

@@ -155,14 +155,35 @@ class SeriesStiffness(BearingStiffness):
         load = np.asarray(load, dtype=float)
         return self.law.displacement_for_load(load, speed) + self.compliance @ load
 
-    def compact(self, speed: float = 0.0, **kwargs):
-        """Not available: the series law is evaluated exactly (see `deformation`).
+    def compact(self, speed: float = 0.0, displacement=None, **kwargs):
+        """Native form for time integration: exact for a linear bearing law, else its tangent.
+
+        The series law solves d - C F(d) = u, which no closed-form connector
+        expression can. A linear (constant) bearing law in series with the
+        compliance is linear, K (I + C K)^-1, and the compact form is exact; a
+        nonlinear law is linearized at ``displacement`` (force and tangent
+        exact there; `compact_error` reports the error elsewhere).
 
         Parameters
         ----------
         speed : float, optional
             Speed (rad/s).
+        displacement : array_like, shape (5,), optional
+            Journal displacement to linearize at (m, rad); default zero.
         **kwargs : any
             Ignored.
+
+        Returns
+        -------
+        CompactStiffness
+            Linear law (matrix, offset, origin).
         """
-        raise ModelError("a series bearing/housing law has no compact form", "compact")
+        from .bearing import ConstantStiffness
+        from .compact_bearing import CompactStiffness
+        u0 = np.zeros(5) if displacement is None else np.asarray(displacement, dtype=float)
+        if type(self.law).stiffness_matrix is ConstantStiffness.stiffness_matrix:  # linear
+            u0 = np.zeros(5)
+        k = self.stiffness_matrix(u0, speed)
+        return CompactStiffness(matrix=tuple(tuple(float(v) for v in row) for row in k),
+                                offset=tuple(float(v) for v in self.forces(u0, speed)),
+                                origin=tuple(float(v) for v in u0), speed=float(speed))
