@@ -97,8 +97,12 @@ class _Balls:
     def __init__(self, a, kin):
         self.a, self.kin, self.z = a, kin, a.size
         z = a.size
-        self.lengths = np.repeat([kin["outer_length"], kin["inner_length"]], z)
-        self.constants = np.repeat([kin["outer_stiffness"], kin["inner_stiffness"]], z)
+        stacked = kin.get(("stacked", z))
+        if stacked is None:  # per speed and ball count: kept in the speed's kinematics
+            stacked = kin[("stacked", z)] = (
+                np.repeat([kin["outer_length"], kin["inner_length"]], z),
+                np.repeat([kin["outer_stiffness"], kin["inner_stiffness"]], z))
+        self.lengths, self.constants = stacked
         self.vec = np.empty(2 * z, complex)
 
     def state(self, x):
@@ -181,7 +185,7 @@ def _newton(balls, x, tangent, safe):
         step = (np.conj(p) * res - s * np.conj(res)) / det
         error = np.abs(res).max()
         if error <= tol:
-            return _condense(balls, p, s, x, step, tangent)
+            return _condense(balls, p, s, det, x, step, tangent)
         if not error < 1e12 * tol:
             return None
         if safe:
@@ -195,7 +199,7 @@ def _newton(balls, x, tangent, safe):
     return None
 
 
-def _condense(balls, p, s, centres, step, tangent):
+def _condense(balls, p, s, det, centres, step, tangent):
     """Element law from the ball equilibrium: k = H_i - H_i J^-1 H_i, f = -Q_i n_i.
 
     ``step`` is the last Newton step (not yet taken): the force gets its
@@ -204,7 +208,6 @@ def _condense(balls, p, s, centres, step, tangent):
     z = balls.z
     n_i, q_i = balls.normal[z:], balls.load[z:]
     h_c, h_d = balls.h_c[z:], balls.h_d[z:]
-    det = p.real ** 2 + p.imag ** 2 - np.abs(s) ** 2
     inv_c, inv_d = np.conj(p) / det, -s / det
     # dX/dA = J^-1 H_i; the tangent is H_i - H_i J^-1 H_i (maps v -> c v + d conj(v))
     m_c, m_d = inv_c * h_c + inv_d * np.conj(h_d), inv_c * h_d + inv_d * h_c

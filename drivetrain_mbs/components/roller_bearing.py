@@ -41,6 +41,7 @@ class _RollerModel:
         self.k_one = line_contact_constant(g.length, modulus) / slices
         self.k = self.k_one / 2.0 ** LINE_EXPONENT
         self.xi = (np.arange(slices) + 0.5) / slices * g.length - 0.5 * g.length
+        self.weights = roller_kernel.lamina_weights(self.xi)
         self.gap = gap
         psi = element_azimuths(g.count)
         sin, cos, s = math.sin(g.contact_angle), math.cos(g.contact_angle), float(orientation)
@@ -94,11 +95,11 @@ class _RollerModel:
             m_aa, m_ar, m_ra, m_rr = last[4]
             start = (last[3][0] + m_aa * d_w + m_ar * d_p, last[3][1] + m_ra * d_w + m_rr * d_p)
         try:
-            elements = roller_kernel.speed_elements(*args, start=start)
+            elements = roller_kernel.speed_elements(*args, start=start, weights=self.weights)
         except SolverError:
             if start is None:
                 raise
-            elements = roller_kernel.speed_elements(*args)
+            elements = roller_kernel.speed_elements(*args, weights=self.weights)
         self._last = (speed, w, phi, elements["state"], elements["follow"])
         return elements
 

@@ -65,7 +65,25 @@ def static_elements(w, phi, xi, gap, constant):
             "outer_load": load, "laminae": q}
 
 
-def speed_elements(w, phi, xi, gap, constant, centrifugal, start=None):
+def lamina_weights(xi):
+    """Columns (1, xi, xi^2) that sum lamina values into a roller's force, moment and
+    second moment with one matrix product.
+
+    Parameters
+    ----------
+    xi : numpy.ndarray, shape (n,)
+        Lamina positions (m).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 3)
+        The weights (-, m, m^2).
+    """
+    xi = np.asarray(xi, dtype=float)
+    return np.column_stack([np.ones_like(xi), xi, xi * xi])
+
+
+def speed_elements(w, phi, xi, gap, constant, centrifugal, start=None, weights=None):
     """Roller elements with centrifugal load: Newton on each roller's position and tilt.
 
     Parameters
@@ -82,6 +100,8 @@ def speed_elements(w, phi, xi, gap, constant, centrifugal, start=None):
         Normal component of the roller's centrifugal force (N).
     start : (numpy.ndarray, numpy.ndarray), optional
         Roller positions (m) and tilts (rad) to start from.
+    weights : numpy.ndarray, shape (n, 3), optional
+        `lamina_weights` of ``xi`` (computed when omitted).
 
     Returns
     -------
@@ -89,38 +109,44 @@ def speed_elements(w, phi, xi, gap, constant, centrifugal, start=None):
         As `static_elements`, plus ``outer_load``, the roller ``state`` and
         ``follow``, its first-order response to (w, phi).
     """
+    if weights is None:
+        weights = lamina_weights(xi)
     if start is None:
         s = np.maximum(w - gap, 0.0) / 2.0 + (centrifugal / (constant * xi.size)) ** (1.0 / _N)
         tilt = phi / 2.0
     else:
         s, tilt = start
     half = np.abs(xi).max()
+    w_gap, first = w - gap, weights[:, :2]
     for _ in range(_MAX_ITERATIONS):
-        inner = (w - s)[:, None] - gap - (phi - tilt)[:, None] * xi[None, :]
-        outer = s[:, None] - tilt[:, None] * xi[None, :]
+        inner = (w_gap - s)[:, None] - (phi - tilt)[:, None] * xi
+        outer = s[:, None] - tilt[:, None] * xi
         q_i, d_i = _laminae(inner, constant)
         q_o, d_o = _laminae(outer, constant)
-        res_s = q_o.sum(axis=1) - q_i.sum(axis=1) - centrifugal
-        res_t = ((q_i - q_o) * xi).sum(axis=1)
-        both = d_i + d_o
-        j_ss, j_st, j_tt = both.sum(axis=1), -(both * xi).sum(axis=1), (both * xi ** 2).sum(axis=1)
-        det = j_ss * j_tt - j_st ** 2
+        sums = (q_o - q_i) @ first            # sum (q_o - q_i), sum (q_o - q_i) xi
+        res_s, res_t = sums[:, 0] - centrifugal, -sums[:, 1]
+        jac = (d_i + d_o) @ weights           # j_ss, -j_st, j_tt
+        j_ss, j_st, j_tt = jac[:, 0], -jac[:, 1], jac[:, 2]
+        det = j_ss * j_tt - j_st * j_st
         with np.errstate(divide="ignore", invalid="ignore"):
             step = ((j_tt * res_s - j_st * res_t) / det, (j_ss * res_t - j_st * res_s) / det)
-        if not (np.all(np.isfinite(step[0])) and np.all(np.isfinite(step[1]))):
+            finite = np.isfinite(step[0].sum() + step[1].sum())
+        if not finite:
             break  # a roller lost both contacts (possible from a warm start)
+        inner_sums = q_i @ first
         # quadratic convergence: the last step is applied to the results to first order
-        if np.max(np.abs(res_s) + np.abs(res_t) / half) <= 1e-6 * (centrifugal + 1.0
-                                                                    + q_i.sum(1).max()):
-            return _condense(q_i, d_i, q_o, xi, (j_ss, j_st, j_tt), det, (s, tilt), step)
+        if (np.abs(res_s) + np.abs(res_t) * (1.0 / half)).max() <= 1e-6 * (
+                centrifugal + 1.0 + inner_sums[:, 0].max()):
+            return _condense(inner_sums, d_i @ weights, q_i, q_o, (j_ss, j_st, j_tt), det,
+                             (s, tilt), step)
         s, tilt = s - step[0], tilt - step[1]
     raise SolverError("the roller equilibrium with centrifugal load did not converge",
                       cause="roller_equilibrium")
 
 
-def _condense(q_i, d_i, q_o, xi, jac, det, state, step):
+def _condense(inner_sums, inner_jac, q_i, q_o, jac, det, state, step):
     """Element law from the roller equilibrium: k = H_i - H_i J^-1 H_i, f corrected by the step."""
-    h_ww, h_wp, h_pp = d_i.sum(axis=1), -(d_i * xi).sum(axis=1), (d_i * xi ** 2).sum(axis=1)
+    h_ww, h_wp, h_pp = inner_jac[:, 0], -inner_jac[:, 1], inner_jac[:, 2]
     j_ss, j_st, j_tt = jac
     inv = (j_tt / det, -j_st / det, j_ss / det)
     m_aa = inv[0] * h_ww + inv[1] * h_wp
@@ -128,12 +154,13 @@ def _condense(q_i, d_i, q_o, xi, jac, det, state, step):
     m_ra = inv[1] * h_ww + inv[2] * h_wp
     m_rr = inv[1] * h_wp + inv[2] * h_pp
     # f = -sum q_i v depends on the roller state through +H_i: correct by H_i (-step)
-    f_w = -q_i.sum(axis=1) - (h_ww * step[0] + h_wp * step[1])
-    f_p = (q_i * xi).sum(axis=1) - (h_wp * step[0] + h_pp * step[1])
+    load = inner_sums[:, 0]
+    f_w = -load - (h_ww * step[0] + h_wp * step[1])
+    f_p = inner_sums[:, 1] - (h_wp * step[0] + h_pp * step[1])
     return {"f_w": f_w, "f_p": f_p,
             "k_ww": h_ww - (h_ww * m_aa + h_wp * m_ra),
             "k_wp": h_wp - (h_ww * m_ar + h_wp * m_rr),
-            "k_pp": h_pp - (h_wp * m_ar + h_pp * m_rr), "load": q_i.sum(axis=1),
+            "k_pp": h_pp - (h_wp * m_ar + h_pp * m_rr), "load": load,
             "outer_load": q_o.sum(axis=1), "laminae": q_i,
             "state": (state[0] - step[0], state[1] - step[1]),
             "follow": (m_aa, m_ar, m_ra, m_rr)}
