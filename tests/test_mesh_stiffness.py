@@ -145,6 +145,25 @@ def test_spur_contact_zones_match_the_geometry(z1, z2):
     assert ks.max > 1.4 * ks.min  # double contact is much stiffer
 
 
+HIGH_CONTACT = [(40, 80, 17.5, 1.25), (60, 120, 14.5, 1.35)]
+
+
+@pytest.mark.parametrize("z1, z2, alpha, addendum", HIGH_CONTACT)
+def test_high_contact_ratio_spur_pairs_carry_three_pairs(z1, z2, alpha, addendum):
+    """Spur pairs with 2 < eps_alpha < 3 (long addenda, small pressure angle): three pairs
+    for phi < (eps - 2) T, two after; the mean number of pairs is eps_alpha (the
+    geometry of a transverse section, as for the two-pair case above)."""
+    pair = spur_pair(z1, z2, pressure_angle=alpha * deg, addendum_coefficient=addendum,
+                     dedendum_coefficient=addendum + 0.25, root_radius_coefficient=0.25)
+    eps = pair.transverse_contact_ratio
+    assert 2.0 < eps < 3.0
+    ks = dm.mesh_stiffness(pair, points=720, model=PE1)
+    expected = np.where(ks.angle / ks.period < eps - 2, 3, 2)
+    assert np.array_equal(ks.pairs_in_contact, expected)
+    assert ks.pairs_in_contact.mean() == pytest.approx(eps, abs=1.5 / 720)
+    assert ks.max > 1.2 * ks.min  # the third pair stiffens the mesh
+
+
 def test_ev_helical_pairs_average_eps_alpha_pairs(ev):
     """eps_alpha > 2: three pairs at the start of each period in a slice; the mean is eps_alpha."""
     for name, pair in ev.meshes.items():

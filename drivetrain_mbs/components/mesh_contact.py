@@ -125,8 +125,11 @@ def contact_cells(pair, slices: int, points: int) -> dict[str, np.ndarray]:
     width = pair.face_width
     axial = -0.5 * width + (np.arange(slices) + 0.5) * (width / slices)
     stagger = ga.helix_sign * math.tan(pair.base_helix_angle) * axial
+    # tooth pairs k = 0, 1, ... entered one base pitch apart; the stagger of the
+    # slices moves them by up to eps_beta / 2 pitches either way. Pairs that
+    # never touch the zone are dropped below.
     reach = pair.transverse_contact_ratio + pair.overlap_ratio / 2.0 + 2.0
-    ks = np.arange(-math.ceil(reach), math.ceil(pair.overlap_ratio / 2.0) + 2)
+    ks = np.arange(-math.ceil(pair.overlap_ratio / 2.0) - 2, math.ceil(reach) + 1)
     roll = (path["start"] + ga.base_diameter / 2.0 * angle[:, None, None]
             + pair.base_pitch * ks[None, :, None] + stagger[None, None, :])
     # the contact line crosses a slice over a roll interval of this length
