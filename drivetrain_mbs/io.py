@@ -14,9 +14,9 @@ Layout (all values SI: m, kg, s, N, rad, Pa)::
     [materials.<name>]     youngs_modulus, poissons_ratio, density
     [shafts.<name>]        origin, axis, material, [[shafts.<name>.segments]]
     [gears.<name>]         shaft, position, teeth, normal_module, ...
-    [meshes."<a>-<b>"]     gear_a, gear_b, center_distance, [.stiffness] type = "iso6336" |
-                           "potential_energy" | "table", [.modifications.gear_a/gear_b],
-                           [.damping]
+    [meshes."<a>-<b>"]     gear_a, gear_b, center_distance, backlash, [.stiffness]
+                           type = "iso6336" | "potential_energy" | "table",
+                           [.modifications.gear_a/gear_b], [.damping]
     [bearings.<name>]      shaft, position, [bore], [.stiffness] type = "constant" (or any law's
                            kind, nested curves as sub-tables), [.catalog], [.damping]
     [disks.<name>]         shaft, position, mass, polar_inertia, diametral_inertia

@@ -72,3 +72,18 @@ def test_mesh_model_errors_name_the_key_path(box):
     assert error(lambda m: m.update(stiffness={"type": "table", "angle": [0.0, period],
                                                "stiffness": [1e8, 2e8]})).path == \
         "meshes.G1-G2.stiffness.angle"
+
+
+def test_backlash_round_trips_and_is_checked(tmp_path, box):
+    changed = _with_mesh(box, "G1-G2", backlash=60e-6)
+    changed.save(tmp_path / "m.toml")
+    assert "backlash = 6e-05" in (tmp_path / "m.toml").read_text()
+    again = dm.Gearbox.load(tmp_path / "m.toml")
+    assert again == changed and again.meshes["G1-G2"].backlash == 60e-6
+    assert again.meshes["G3-G4"].backlash is None
+    doc = gearbox_to_dict(box)
+    for bad, why in ((-1e-5, "must be > 0"), (0.06, "mm")):
+        doc["meshes"]["G1-G2"]["backlash"] = bad
+        with pytest.raises(dm.ModelError, match="meshes.G1-G2.backlash") as info:
+            gearbox_from_dict(doc)
+        assert info.value.path == "meshes.G1-G2.backlash", why

@@ -8,6 +8,7 @@ amplitude F = k E (m_e w^2 - i c w)/(k - m_e w^2 + i c w) - i c w E ... evaluate
 below (e.g. Ozguven & Houser, J. Sound Vib. 121 (1988) 383-411, Sec. 2).
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -93,6 +94,30 @@ def test_resonant_excitation_separates_the_flanks_and_hits_the_back_flank():
     assert np.mean(force > 0) > 0.05 and np.mean(force == 0.0) > 0.05 and np.mean(force < 0) > 0.005
     half = force[len(force) // 2:]
     assert np.mean(half) == pytest.approx(model.state.meshes["G1-G2"].normal_force, rel=0.05)
+
+
+def test_a_pairs_backlash_lets_the_flanks_separate():
+    """GearPair.backlash reaches the mesh law: at the mesh resonance under a light load the
+    potential-energy excitation separates the flanks (F = 0 inside the play, never a
+    pulling tooth), while without backlash the linear law pulls (F < 0); the mean tooth
+    force carries the load either way."""
+    base = single_stage()
+    pair = dataclasses.replace(base.meshes["G1-G2"], stiffness=dm.PotentialEnergyStiffness())
+    forces = {}
+    for backlash in (None, 50e-6):
+        box = dataclasses.replace(base, meshes=[dataclasses.replace(pair, backlash=backlash)])
+        probe = dm.OperatingPoint(1000 * rpm, 5.0)
+        modes = dm.modal(box, probe, gyroscopic=False)
+        mesh_mode = max(range(len(modes.frequencies)), key=lambda i: modes.mesh_energy[i]["G1-G2"])
+        speed = 2 * math.pi * modes.frequencies[mesh_mode] / pair.gear_a.teeth
+        model = build(box, dm.OperatingPoint(speed, 5.0), BuildOptions(mesh_model="nonlinear"))
+        assert model.registry.meshes["G1-G2"].law.backlash == (backlash or 0.0)
+        force = model.integrate(0.02, 5e-6).mesh_forces["G1-G2"]
+        static = model.state.meshes["G1-G2"].normal_force
+        assert np.mean(force[len(force) // 2:]) == pytest.approx(static, rel=0.05)
+        forces[backlash] = force
+    assert np.mean(forces[None] < 0) > 0.05
+    assert forces[50e-6].min() >= 0.0 and np.mean(forces[50e-6] == 0.0) > 0.05
 
 
 def test_symbolic_and_python_mesh_functions_agree():

@@ -54,6 +54,13 @@ class GearPair:
         Flank microgeometry of both gears (crowning, tip relief); None for none.
     damping : MeshDamping or None, optional
         Mesh damping model; None for none.
+    backlash : float or None, optional
+        Normal backlash j_bn (m): the play between the back flanks along the
+        line of action. With it, time integration lets the teeth separate (no
+        force inside the play) and hit the back flanks (vibro-impact); None
+        (default) keeps the drive flanks in contact, a linear mesh. Linear
+        analyses (modes, forced response) linearize about drive-flank contact
+        either way.
 
     Examples
     --------
@@ -69,6 +76,7 @@ class GearPair:
     stiffness: MeshStiffnessModel | None = None
     modifications: PairModifications | None = None
     damping: MeshDamping | None = None
+    backlash: float | None = None
 
     def __post_init__(self) -> None:
         a = check_instance(self.gear_a, "meshes.gear_a", Gear, "a Gear")
@@ -82,6 +90,10 @@ class GearPair:
             _check_center_distance(self, value, base)
         _check_contact(self, base)
         check_mesh_options(self, base)
+        if self.backlash is not None:
+            object.__setattr__(self, "backlash", check_real(
+                self.backlash, f"{base}.backlash", unit="m", minimum=0.0, strict_minimum=True,
+                plausible=(1e-7, 2e-3)))
 
     @property
     def name(self) -> str:

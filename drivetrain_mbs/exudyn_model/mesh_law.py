@@ -195,7 +195,8 @@ def mesh_law_for(pair, mesh_state, harmonics: int = 8, points: int = 180,
     the static deflection carries), or the constant ISO 6336 / table values.
     The damping follows `GearPair.damping` (`mesh_damping`): constant or
     proportional to the mean stiffness -> constant c, proportional to the
-    time-varying stiffness -> c_0 k(phi) / k_0.
+    time-varying stiffness -> c_0 k(phi) / k_0. The backlash is the pair's
+    `GearPair.backlash` (none: the drive flanks stay in contact).
 
     Parameters
     ----------
@@ -242,4 +243,5 @@ def mesh_law_for(pair, mesh_state, harmonics: int = 8, points: int = 180,
         proportional = pair.damping.model == "time_varying"
     return MeshLaw(stiffness=k0, mesh_frequency=2 * math.pi * mesh_state.mesh_frequency,
                    stiffness_harmonics=tuple(coefficients[1:]), ste_harmonics=excitation,
-                   damping=damping, proportional_damping=proportional)
+                   damping=damping, proportional_damping=proportional,
+                   backlash=pair.backlash or 0.0)
