@@ -9,6 +9,7 @@ import numpy as np
 from scipy.linalg import eigh
 from scipy.optimize import linear_sum_assignment
 
+from .._threads import single_blas
 from .._validation import check_int, check_sequence
 from ..errors import ModelError
 from .linearization import Linearization, linearize
@@ -84,6 +85,7 @@ class CampbellResult:
         return plot_campbell(self, ax)
 
 
+@single_blas
 def campbell(box, speeds, torque: float | None = None, options=None, n_modes: int = 20,
              harmonics=(1, 2), basis_size: int | None = None) -> CampbellResult:
     """Campbell diagram with gyroscopic effects and speed-dependent bearings.

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._threads import single_blas
 from .._validation import check_sequence
 from ..components.bearing import BearingDamping
 from ..errors import ModelError
@@ -205,6 +206,7 @@ class DampingStudy:
         return plot_study_cases(self, i, names, axes)
 
 
+@single_blas
 def damping_study(box, torques=None, speeds=None, cases: dict | None = None, harmonics: int = 2,
                   options=None, n_modes: int | None = None, progress=None) -> DampingStudy:
     """Maximum dynamic factors of every damping case over torques and speeds.

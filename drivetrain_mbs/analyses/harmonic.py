@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._threads import single_blas
 from .._validation import check_int, check_sequence
 from ..errors import ModelError
 from ..namemap import NameMap
@@ -171,6 +172,7 @@ class ForcedResponse:
         return plot_bearing_p2p(self, ax)
 
 
+@single_blas
 def forced_response(box, torque: float | None = None, speeds=None, harmonics: int = 2,
                     damping: DampingSpec | None = None, options=None, points=(),
                     unbalance=None, n_modes: int | None = None, method: str = "modal",

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import eig, eigh
 
+from .._threads import single_blas
 from ..errors import ModelError, SolverError
 from .linearization import Linearization, linearize
 from .mode_energy import classify
@@ -131,6 +132,7 @@ class ModalResult:
         return plot_mode(self, index, axes)
 
 
+@single_blas
 def modal(box, operating=None, options=None, max_frequency: float = 10_000.0,
           gyroscopic: bool = True) -> ModalResult:
     """Eigenfrequencies and labelled mode shapes at an operating point.

@@ -16,10 +16,10 @@ import multiprocessing
 import os
 import socket
 import sys
-import threading
 import time
 import traceback
 
+from .._threads import ThreadLimit  # noqa: F401  (re-exported: studies import it from here)
 from .._version import __version__
 from ..errors import ModelError
 
@@ -74,49 +74,6 @@ def execute_case(task: str) -> tuple[str, str, bytes | str]:
     except Exception as exc:  # noqa: BLE001  (every error of a case is recorded)
         record = failure_record(spec, exc, traceback.format_exc(), time.perf_counter() - t0)
         return case["key"], "failed", json.dumps(record)
-
-
-class ThreadLimit:
-    """BLAS thread limit while any case (or study run) of this process runs.
-
-    The limit is process-wide, so cases running in threads of one process
-    share it: the first to start sets it, the last to finish restores the
-    library default (entering and leaving per thread would undo each other).
-    Measured with the bundled OpenBLAS: a limit set inside a thread does not
-    reach that thread's BLAS calls (a 400x400 product 5x slower), one set in
-    the main thread does; so `Study.run` sets it around the whole run, and
-    worker processes (whose cases run in their main thread, or under Dask's
-    ``OPENBLAS_NUM_THREADS=1``) set it per case.
-
-    Parameters
-    ----------
-    threads : int
-        BLAS threads; 0 leaves the limit alone (-).
-    """
-
-    _lock = threading.Lock()
-    _active = 0
-    _limiter = None
-
-    def __init__(self, threads: int) -> None:
-        self.threads = threads
-
-    def __enter__(self):
-        if self.threads:
-            with ThreadLimit._lock:
-                if ThreadLimit._active == 0:
-                    from threadpoolctl import threadpool_limits
-                    ThreadLimit._limiter = threadpool_limits(limits=self.threads)
-                ThreadLimit._active += 1
-        return self
-
-    def __exit__(self, *exc) -> None:
-        if self.threads:
-            with ThreadLimit._lock:
-                ThreadLimit._active -= 1
-                if ThreadLimit._active == 0:
-                    ThreadLimit._limiter.restore_original_limits()
-                    ThreadLimit._limiter = None
 
 
 def _meta(spec: dict, started: float, seconds: float, cpu: float) -> dict:
