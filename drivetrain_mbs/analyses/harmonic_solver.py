@@ -209,17 +209,40 @@ class ModalSolver:
         powers = np.array([s.speed_power for s in sources])
         w = np.outer(np.abs(speeds), factors)                       # n_speeds x n_sources
         scale = w ** powers[None, :]
-        n = len(self.omega2)
-        if lin.speed_dependent:
-            k_r = np.array([phi.T @ lin.stiffness_at_speed(s) @ phi for s in speeds])
-        else:
-            k_r = np.broadcast_to(np.diag(self.omega2), (len(speeds), n, n))
+        k_r, n = self.stiffness(speeds), len(self.omega2)
         z = (k_r[:, None] - (w ** 2)[:, :, None, None] * np.eye(n)
              + 1j * w[:, :, None, None] * (d_r[None, None] + speeds[:, None, None, None]
                                            * self.gyroscopic[None, None]))
         rhs = (loads_r.T[None] * scale[:, :, None])[..., None]      # speeds x sources x n x 1
         x = np.linalg.solve(z, rhs)[..., 0]
         return x @ out_r.T + scale[:, :, None] * out_res.T[None]
+
+    def stiffness(self, speeds: np.ndarray) -> np.ndarray:
+        """Reduced stiffness at every speed (speed-dependent bearings), cached per speed grid.
+
+        The bearing laws are evaluated at each speed once per linearization, not
+        once per damping case: the damping cases of a study share it.
+
+        Parameters
+        ----------
+        speeds : numpy.ndarray
+            Input speeds (rad/s).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_speeds, n, n)
+            phi^T K(speed) phi (N/m, ...).
+        """
+        n = len(self.omega2)
+        if not self.lin.speed_dependent:
+            return np.broadcast_to(np.diag(self.omega2), (len(speeds), n, n))
+        cache = self.__dict__.setdefault("_stiffness", {})
+        key = np.asarray(speeds, dtype=float).tobytes()
+        if key not in cache:
+            phi = self.basis
+            cache.clear()  # one speed grid at a time
+            cache[key] = np.array([phi.T @ self.lin.stiffness_at_speed(s) @ phi for s in speeds])
+        return cache[key]
 
     @property
     def gyroscopic(self) -> np.ndarray:

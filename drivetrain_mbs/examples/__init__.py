@@ -2,6 +2,8 @@
 
 - `ev_two_stage`: the damping article's two-stage electric-vehicle axle
   (its Tables 1-3), 320 N m at 2,742 rpm input.
+- `ev_two_stage_rolling`: the same with the load- and speed-dependent
+  rolling-element laws of its Table 3 bearings.
 - `vehicle_3axis`: the housing-coupling paper's two-stage, three-axis vehicle
   gearbox in 4th gear, 888 N m at 2,000 rpm.
 
@@ -15,10 +17,26 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
+from ..gearbox import Gearbox
 from .ev_axle import ev_two_stage
 from .vehicle_gearbox import vehicle_3axis
 
-BUILDERS = {"ev_two_stage": ev_two_stage, "vehicle_3axis": vehicle_3axis}
+
+
+def ev_two_stage_rolling() -> Gearbox:
+    """The EV gearbox with rolling-element laws for B1-B8 (`ev_two_stage` with ``rolling=True``).
+
+    Returns
+    -------
+    Gearbox
+        The model: Table 3's bearings as deep-groove, cylindrical and
+        tapered-roller laws, load- and speed-dependent.
+    """
+    return ev_two_stage(rolling=True)
+
+
+BUILDERS = {"ev_two_stage": ev_two_stage, "ev_two_stage_rolling": ev_two_stage_rolling,
+            "vehicle_3axis": vehicle_3axis}
 """Example name -> function building it."""
 
 
@@ -63,4 +81,5 @@ def write_model_files(folder: Path | None = None) -> list[Path]:
     return out
 
 
-__all__ = ["BUILDERS", "ev_two_stage", "model_file", "vehicle_3axis", "write_model_files"]
+__all__ = ["BUILDERS", "ev_two_stage", "ev_two_stage_rolling", "model_file", "vehicle_3axis",
+           "write_model_files"]
