@@ -50,6 +50,59 @@ def test_tangential_rigid_motion_radiates_nothing():
                                                            np.full(facing.sum(), 1e-3)))
 
 
+def test_rigid_translation_of_the_free_housing_radiates_only_from_faces_normal_to_it():
+    """The same check through the housing's own kinematics. The free EV catalog housing
+    (`ReducedHousing.floating_housing`, 12 modes): the null-space vector of its stiffness
+    whose frame motion is a unit translation along x moves every bore by that translation
+    and has the kinetic energy of the whole mass moving at unit speed (w^T M w = m, the
+    FE mass stored at the reduction). Taken as a harmonic housing response of amplitude X
+    at f through `erp_spectrum` (normal velocity i omega N q, N the patch normal rows): the
+    patches whose normals are perpendicular to x (|n_x| < 1e-9, faces normal to y or z)
+    radiate nothing, below 1e-12 of the x-facing patches (measured 2e-18: the patch rows
+    are kept in single precision), and each x-facing patch (|n_x| = 1) radiates
+    1/2 rho c A (omega X)^2, eq. 3 with the velocity amplitude (rel 1e-6, measured 6e-8).
+    Moving at a constant velocity V through `erp_history` (the instantaneous plane-wave
+    power): rho c A V^2 per x-facing patch, zero on the others."""
+    import scipy.linalg as la
+
+    import housing_models as hm
+    free = hm.catalog.load("ev_two_stage").truncated(12).floating_housing()
+    frame = slice(free.coordinate_names().index("frame.ux"),
+                  free.coordinate_names().index("frame.rz") + 1)
+    rigid = la.null_space(free.stiffness)
+    assert rigid.shape[1] == 6
+    w = rigid @ np.linalg.solve(rigid[frame], [1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    for name in free.bores:
+        assert w[free.bore_slice(name)] == pytest.approx([1, 0, 0, 0, 0, 0], abs=1e-9), name
+    assert w @ free.mass @ w == pytest.approx(free.metadata["total_mass"], rel=1e-9)
+
+    X, f = 2e-6, 800.0
+    response = types.SimpleNamespace(
+        housing_response=(X * w).astype(complex)[None, None, :], housing=free,
+        speeds=np.array([3000 * rpm]), sources=[types.SimpleNamespace(name="h1")],
+        excitation_frequencies=lambda: np.array([[f]]))
+    every = dm.Region(exterior_only=False)
+    spectrum = dm.erp_spectrum(response, region=every)
+    normals, areas = free.patches.normals[spectrum.patches], free.patches.areas[spectrum.patches]
+    side = np.abs(normals[:, 0]) < 1e-9
+    facing = np.abs(np.abs(normals[:, 0]) - 1.0) < 1e-9
+    assert side.sum() > 100 and facing.sum() > 50
+    assert np.all(np.abs(normals[side][:, 1:]).max(axis=1) > 1 - 1e-9)  # along y or z
+    per_patch = spectrum.per_patch[0, 0]
+    v = 2 * math.pi * f * X
+    assert per_patch[facing] == pytest.approx(0.5 * 1.204 * 343.0 * areas[facing] * v * v,
+                                              rel=1e-6)
+    assert per_patch[side].sum() < 1e-12 * per_patch[facing].sum()
+
+    V = 1e-3
+    run = types.SimpleNamespace(time=np.linspace(0.0, 1e-3, 4), info={},
+                                housing_velocity=np.tile(V * w, (4, 1)))
+    history = dm.erp_history(run, housing=free, region=every)
+    instant = history.field_at(5e-4).values[history.patches]
+    assert instant[facing] == pytest.approx(1.204 * 343.0 * areas[facing] * V * V, rel=1e-6)
+    assert instant[side].sum() < 1e-12 * instant[facing].sum()
+
+
 def test_decibels_by_hand():
     assert dm.erp_db(1e-3) == pytest.approx(90.0)
     assert dm.erp_db(2e-12) == pytest.approx(10 * math.log10(2))   # 3.0103 dB
