@@ -257,6 +257,40 @@ def test_regions_and_modes(ev_sweep):
         dm.erp_spectrum(damped, modes=10_000)
 
 
+def test_time_domain_regions_and_modes():
+    """`erp_history` options on a short run of the EV with its flexible housing (0.01 s).
+    ERP(t) is a sum over patches (eq. 3 of `nvh`, instantaneous): a region's ERP(t) equals,
+    at every instant, the sum of the ERP its patches have in the whole housing's history
+    (1e-10), so it is at most the whole housing's (the region near the output bearings
+    peaks under half of it; measured 6 %); ``modes=k`` is the ERP of the same run with the
+    velocities of the modes above k set to zero (1e-10): all modes give the full result,
+    0 or 5 modes a different one (mean ERP below 0.8 of the full; measured 0.31, 0.50)."""
+    import dataclasses
+    box = dm.examples.ev_two_stage()
+    run = dm.simulate(box, duration=0.01, step=5e-5, housing="flexible", progress=False)
+    full = dm.erp_history(run)
+    near = dm.Region.near_bearings(box, ["B7", "B8"], radius=0.08)
+    part = dm.erp_history(run, region=near)
+    assert 0 < len(part.patches) < len(full.patches)
+    inside = np.searchsorted(full.patches, part.patches)
+    assert np.array_equal(full.patches[inside], part.patches)
+    areas = full.housing.patches.areas[part.patches]
+    summed = full.factor * full.normal_velocity[:, inside] ** 2 @ areas
+    assert part.total == pytest.approx(summed, rel=1e-10)
+    assert np.all(part.total <= full.total * (1 + 1e-12))
+    assert part.total.max() < 0.5 * full.total.max()
+    housing = full.housing
+    assert dm.erp_history(run, modes=housing.n_modes).total == pytest.approx(full.total, rel=1e-10)
+    n_bore = 6 * len(housing.bores)
+    for k in (0, 5):
+        velocity = run.housing_velocity.copy()
+        velocity[:, n_bore + k:] = 0.0
+        fewer = dm.erp_history(run, modes=k)
+        zeroed = dm.erp_history(dataclasses.replace(run, housing_velocity=velocity))
+        assert fewer.total == pytest.approx(zeroed.total, rel=1e-10), k
+        assert fewer.mean < 0.8 * full.mean, k
+
+
 def test_errors_without_a_housing():
     rigid = dm.forced_response(dm.examples.ev_two_stage(), speeds=[3000 * rpm])
     with pytest.raises(dm.ModelError, match="flexible housing"):
