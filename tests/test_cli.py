@@ -122,3 +122,35 @@ def test_run_erp_writes_curves_and_contours(tmp_path, capsys):
     for name in ("erp_vs_speed.png", "erp_contour.png", "erp_contour_damped.vtu",
                  "erp_contour_undamped.vtu"):
         assert (out / name).stat().st_size > 10_000
+
+
+def test_run_erp_time_domain_writes_the_history_and_the_contours_at_t_max(tmp_path, capsys):
+    """``run erp --time``: a damped and an undamped 0.01 s run at the contour speed (first
+    half discarded); each reports a mean ERP at most its maximum, reached at a T_max in
+    the kept half, and writes a contour of the housing surface (VTU, one ERP density per
+    drawing-surface triangle, non-negative, some radiating)."""
+    import re
+
+    import meshio
+    import numpy as np
+
+    import housing_models as hm
+    out = tmp_path / "erp"
+    assert main(["run", "erp", "--range", "2000", "4000", "3", "--at", "3000", "--time",
+                 "--duration", "0.01", "--step", "1e-4", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert text.count("0.01 s time-domain run at 3000 rpm") == 2
+    found = re.findall(r"mean ERP (\S+) W, max (\S+) W at T_max = (\S+) s", text)
+    assert len(found) == 2
+    for mean, peak, t_max in found:
+        assert 0.0 < float(mean) <= float(peak)
+        assert 0.005 <= float(t_max) <= 0.01
+    for name in ("erp_time.png", "erp_contour_tmax.png"):
+        data = (out / name).read_bytes()
+        assert data[:4] == b"\x89PNG" and len(data) > 10_000
+    triangles = len(hm.catalog.load("ev_two_stage").surface.triangles)
+    for case in ("damped", "undamped"):
+        mesh = meshio.read(out / f"erp_contour_tmax_{case}.vtu")
+        density = mesh.cell_data["erp_density_W_m2"][0]
+        assert len(density) == len(mesh.cells[0].data) == triangles
+        assert np.nanmin(density) >= 0.0 and np.nanmax(density) > 0.0
