@@ -1,9 +1,12 @@
 """Housing couplings of the Exudyn model: series bore compliance, flexible reduced housing.
 
-``series``: every bearing law is replaced by the law in series with the static
-compliance of its bore (`SeriesStiffness`), moved from the bore centre to the
-bearing centre and into the model frame. Each bearing sees its own bore only:
-no housing inertia, no coupling between bores.
+``series``: the housing's static stiffness without inertia. With
+``housing_series="coupled"`` (default) the Craig-Bampton stiffness without its
+modes on massless bore nodes (`add_static_housing`; coupling between bores
+included, constant bearing laws); with ``housing_series="per_bore"`` every
+bearing law is replaced by the law in series with the static compliance of its
+bore (`SeriesStiffness`), moved from the bore centre to the bearing centre and
+into the model frame, so each bearing sees its own bore only.
 
 ``flexible``: the `ReducedHousing` (Craig-Bampton, feet fixed) joins the model.
 Its coordinates are six per bore (the bore centre's motion) and the modal
@@ -20,7 +23,11 @@ coordinates, with M q'' + D q' + K q = sum R_b^T f_b. Two Exudyn items:
   solve is singular), so the FFRF terms stay on with zero inertia-coupling
   matrices, which is exact for a frame at rest. Bearings act on a
   `MarkerSuperElementRigid` over virtual bore points (`BuildOptions.
-  housing_points`). Same equations as ``"matrix"``, about 40 times its cost.
+  housing_points`). Same equations as ``"matrix"``, about 23 times its cost per
+  step with 6-point markers (benchmarks/housing_transient.py).
+
+A gearbox with `housing_mounts` puts the feet on elastic mounts instead
+(`housing_mounts.add_mounted_housing`, a floating frame).
 """
 
 from __future__ import annotations

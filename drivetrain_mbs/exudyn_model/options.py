@@ -62,9 +62,10 @@ class BuildOptions:
         and a modal node, the Craig-Bampton equations exactly; ``"ffrf"``
         Exudyn's `ObjectFFRFreducedOrder` with its frame held, bearings on
         `MarkerSuperElementRigid` markers over virtual bore points (same
-        equations, about 40 times the cost per step; for comparison). On mounts
-        the FFRF body's frame is free, with its full inertia terms, and the
-        matrix element adds the frame's rigid motion (docs/housing_coupling.md).
+        equations, about 23 times the cost per step with 6-point markers; for
+        comparison). On mounts the FFRF body's frame is free, with its full
+        inertia terms, and the matrix element adds the frame's rigid motion
+        (docs/housing_coupling.md).
     housing_points : int, optional
         Virtual points per bore marker of the ``"ffrf"`` element (-): 6 on the
         bore axes, or more on a ring (the many-node marker of a naive build).
@@ -90,8 +91,10 @@ class BuildOptions:
         reference, slow), or the tangent at the static state (see
         `drivetrain_mbs.exudyn_model.bearing_transient`).
     mesh_laws : mapping of str to MeshLaw, optional
-        Mesh laws by mesh name replacing the default ones (the pair's mean
-        stiffness, no transmission error, no damping, no backlash).
+        Mesh laws by mesh name replacing the default ones (`mesh_law_for`: the
+        pair's stiffness model at the static torque with its mesh harmonics, the
+        transmission-error excitation of a potential-energy pair, the pair's
+        mesh damping if it has one; no backlash).
     mesh_function : {"symbolic", "python"}, optional
         Evaluation of the nonlinear mesh law: Exudyn's symbolic user function
         (native, default) or a Python callback (for comparison; slower).
