@@ -1,4 +1,8 @@
-"""Gearbox -> Exudyn MainSystem: the only code that creates Exudyn items.
+"""Gearbox -> Exudyn MainSystem: the model's items are created here.
+
+Only the exudyn_model package creates Exudyn items: this module, the housing
+modules it calls (`housing`, `housing_ffrf`, `housing_mounts`), the sensors of
+a time integration (`transient`) and the benchmark helpers of `cost`.
 
 The model is a vibration model about the nominal operating state: nodes carry
 small displacements and rotations, the torsion coordinate being the deviation
