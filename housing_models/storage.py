@@ -1,11 +1,11 @@
 """Housing files: one ``.npz`` with numeric arrays and a JSON header, no pickle.
 
-The member ``header.json`` (stored as bytes) holds ``format``,
-``schema_version``, names, positions, the damping model, the metadata and a
-SHA-256 checksum over every array (name, dtype, shape, bytes) and the rest of
-the header. Reading uses ``numpy.load(..., allow_pickle=False)``; a file of
-a newer schema, a modified or truncated file, or a file of another kind
-raises `ModelError`.
+The member ``header_json`` (``header_json.npy`` in the archive, the UTF-8 JSON
+text as a ``uint8`` array) holds ``format``, ``schema_version``, names,
+positions, the damping model, the metadata and a SHA-256 checksum over every
+array (name, dtype, shape, bytes) and the rest of the header. Reading uses
+``numpy.load(..., allow_pickle=False)``; a file of a newer schema, a modified,
+truncated or byte-damaged file, or a file of another kind raises `ModelError`.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from __future__ import annotations
 import hashlib
 import json
 import zipfile
+import zlib
 from pathlib import Path
 from typing import Any
 
@@ -124,18 +125,40 @@ def read_header(path: str | Path) -> dict[str, Any]:
     dict
         The header; schema and format are checked.
     """
-    file = Path(path)
+    return _read(Path(path), with_arrays=False)[0]
+
+
+_DAMAGE = (OSError, EOFError, zipfile.BadZipFile, zlib.error, ValueError)
+"""What numpy, zipfile and zlib raise for a truncated or byte-damaged archive (a flipped
+byte in a member gives ``BadZipFile`` "Bad CRC-32" or ``zlib.error``)."""
+
+
+def _read(file: Path, with_arrays: bool) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+    """The checked header and (if asked) every array of a housing file; `ModelError`
+    naming the file when it cannot be read."""
     try:
-        with np.load(file, allow_pickle=False) as data:
+        data = np.load(file, allow_pickle=False)
+        if not isinstance(data, np.lib.npyio.NpzFile):      # a plain .npy array
+            raise ModelError("not a housing file (one array, not an .npz archive)", str(file))
+        with data:
             if _HEADER not in data.files:
                 raise ModelError("not a housing file (no header)", str(file))
             header = json.loads(bytes(data[_HEADER]).decode("utf-8"))
-    except (OSError, zipfile.BadZipFile, ValueError, UnicodeDecodeError) as exc:
-        if isinstance(exc, ModelError):
-            raise
-        raise ModelError(f"cannot read the housing file: {exc}", str(file)) from None
+            arrays = {k: data[k] for k in data.files if k != _HEADER} if with_arrays else {}
+    except ModelError:
+        raise
+    except (FileNotFoundError, IsADirectoryError, PermissionError) as exc:
+        raise ModelError(f"cannot read the housing file: {exc.strerror}", str(file)) from None
+    except _DAMAGE as exc:
+        raise ModelError(f"cannot read the housing file: it is damaged or not a housing "
+                         f".npz archive ({_kind(exc)}: {exc})", str(file)) from None
     _check_header(header, str(file))
-    return header
+    return header, arrays
+
+
+def _kind(exc: Exception) -> str:
+    kind = type(exc)
+    return kind.__name__ if kind.__module__ == "builtins" else f"{kind.__module__}.{kind.__name__}"
 
 
 def _check_header(header: Any, where: str) -> None:
@@ -165,9 +188,7 @@ def load_housing(path: str | Path):
     """
     from .reduced import ReducedHousing, SurfaceShapes
     file = Path(path)
-    header = read_header(file)
-    with np.load(file, allow_pickle=False) as data:
-        arrays = {k: data[k] for k in data.files if k != _HEADER}
+    header, arrays = _read(file, with_arrays=True)
     stored = header.pop("checksum", None)
     if stored != _checksum(arrays, header):
         raise ModelError("the contents do not match the file's checksum: the file was "

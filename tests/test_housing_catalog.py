@@ -134,6 +134,34 @@ def test_tampered_newer_and_foreign_files_are_refused(tmp_path):
     assert read_header(src)["schema_version"] == SCHEMA_VERSION
 
 
+def _flip_byte(file, member, where):
+    """Flip one byte of a member's stored (compressed) data, ``where`` in [0, 1)."""
+    raw = bytearray(file.read_bytes())
+    with zipfile.ZipFile(file) as z:
+        info = z.getinfo(member)
+    name_len, extra_len = np.frombuffer(raw[info.header_offset + 26:info.header_offset + 30],
+                                        "<u2")
+    start = info.header_offset + 30 + int(name_len) + int(extra_len)
+    raw[start + int(where * info.compress_size)] ^= 0xFF
+    file.write_bytes(bytes(raw))
+
+
+@pytest.mark.parametrize("member", ["stiffness.npy", "patch_rows.npy", "header_json.npy"])
+@pytest.mark.parametrize("where", [0.001, 0.5])    # zlib.error / zipfile's "Bad CRC-32"
+def test_a_byte_damaged_file_is_a_model_error_naming_the_file(tmp_path, member, where):
+    file = hm.catalog.load("ev_two_stage").truncated(4).save(tmp_path / "small")
+    hm.ReducedHousing.load(file)
+    _flip_byte(file, member, where)
+    with pytest.raises(ModelError, match="cannot read the housing file: it is damaged") as err:
+        hm.ReducedHousing.load(file)
+    assert err.value.path == str(file)
+    if member == "header_json.npy":
+        with pytest.raises(ModelError, match="damaged"):
+            read_header(file)
+    else:                                   # the header alone is still readable
+        assert read_header(file)["name"] == hm.catalog.load("ev_two_stage").name
+
+
 def test_mode_plot_and_vtu_export(tmp_path):
     housing = hm.catalog.load("ev_two_stage")
     fig = housing.plot_mode(0)
