@@ -69,7 +69,8 @@ class Gearbox:
     input_shaft : str or None, optional
         Shaft driven by the input torque; may be omitted for a single shaft.
     output_shaft : str or None, optional
-        Shaft delivering the output; may be omitted for a single shaft.
+        Shaft delivering the output; may be omitted for a single shaft. With several
+        shafts it must differ from ``input_shaft``.
     housing : {"rigid", "series", "flexible"}, optional
         Default housing coupling of the bearings (see `BuildOptions.housing`);
         ``"series"`` and ``"flexible"`` need a ``housing_model``.

@@ -103,6 +103,10 @@ def _check_references(box) -> None:
             raise ModelError("must be given for a gearbox with several shafts", key)
         if value not in box.shafts:
             raise ModelError(f"unknown shaft {value!r} (known: {', '.join(box.shafts)})", key)
+    if len(box.shafts) > 1 and box.output_shaft == box.input_shaft:
+        raise ModelError(f"is the input shaft {box.input_shaft!r} as well: with several shafts "
+                         "the output must be another shaft (the torque path would be empty, "
+                         "ratio 1 and no mesh loaded)", "output_shaft")
 
 
 def _extent(comp) -> float:
