@@ -211,3 +211,52 @@ def test_blank_mass_properties_of_an_annulus():
 def test_mesh_frequency_and_ratio(khk_spur):
     assert khk_spur.ratio == 2.0
     assert khk_spur.mesh_frequency(-2 * math.pi * 50) == pytest.approx(12 * 50)
+
+
+MISMATCHES = {  # change to gear B of a right-hand 15 deg helical pair -> expected message
+    "same hand": (dict(hand="right"), "both gears are right-handed: an external helical pair "
+                                      "needs opposite hands"),
+    "normal module": (dict(normal_module=2.5 * mm), r"normal modules differ: 2 mm \(A\) and "
+                                                    r"2\.5 mm \(B\)"),
+    "pressure angle": (dict(pressure_angle=17.5 * deg), "normal pressure angles differ: 20 deg "
+                                                        "and 17.5 deg"),
+    "helix angle": (dict(helix_angle=10 * deg), "helix angles differ: 15 deg and 10 deg"),
+    "spur and helical": (dict(helix_angle=0.0), "helix angles differ: 15 deg and 0 deg"),
+}
+
+
+@pytest.mark.parametrize("case", list(MISMATCHES))
+def test_mismatched_gears_are_a_model_error_at_gear_b(case):
+    common = dict(normal_module=2 * mm, pressure_angle=20 * deg, face_width=20 * mm,
+                  helix_angle=15 * deg)
+    a = Gear("A", 20, hand="right", **common)
+    GearPair(a, Gear("B", 40, hand="left", **common))
+    change, message = MISMATCHES[case]
+    with pytest.raises(ModelError, match=message) as info:
+        GearPair(a, Gear("B", 40, **{**common, "hand": "left", **change}))
+    assert info.value.path == "meshes.A-B.gear_b"
+
+
+def test_a_gear_cannot_mesh_with_itself_and_spur_hands_are_ignored():
+    g = Gear("A", 20, 2 * mm, 20 * deg, 20 * mm)
+    with pytest.raises(ModelError, match="cannot mesh with itself") as info:
+        GearPair(g, g)
+    assert info.value.path == "meshes.A-A.gear_b"
+    GearPair(g, Gear("B", 40, 2 * mm, 20 * deg, 20 * mm, hand=g.hand))   # spur: no hand
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("hand", "left", "both gears are left-handed"),
+    ("normal_module", 2.6 * mm, "normal modules differ"),
+    ("pressure_angle", 21 * deg, "normal pressure angles differ"),
+    ("helix_angle", 29 * deg, "helix angles differ"),
+])
+def test_mismatched_gears_in_a_model_file_name_the_mesh_field(key, value, message):
+    import drivetrain_mbs as dm
+    from drivetrain_mbs.io import gearbox_from_dict, gearbox_to_dict
+    doc = gearbox_to_dict(dm.examples.ev_two_stage())
+    assert doc["gears"]["G1"]["hand"] == "left"
+    doc["gears"]["G2"][key] = value
+    with pytest.raises(ModelError, match=message) as info:
+        gearbox_from_dict(doc)
+    assert info.value.path == "meshes.G1-G2.gear_b"
