@@ -7,6 +7,7 @@ from numpy, Python or deeper: only `ModelError`, whose path names the field
 """
 
 import copy
+import dataclasses
 import math
 import re
 
@@ -20,7 +21,8 @@ from drivetrain_mbs import (Bearing, BearingCatalog, ConstantStiffness, Disk, Ge
 from drivetrain_mbs.io import gearbox_from_dict, gearbox_to_dict
 from drivetrain_mbs.units import deg, mm
 
-DOC = gearbox_to_dict(dm.examples.ev_two_stage())
+BOX = dm.examples.ev_two_stage()
+DOC = gearbox_to_dict(BOX)
 
 
 def _leaves(node, prefix=()):
@@ -100,6 +102,33 @@ def test_any_leaf_replaced_by_any_value(leaf, value):
         assert err is not None and err.path.startswith(dotted(keys)), (dotted(keys), err)
 
 
+def _required_keys(keys) -> set[str] | None:
+    """Keys a component table of DOC must hold (fields of its class without a default, and
+    ``type`` of a typed table); None for collections of named tables."""
+    if keys == ("operating",):
+        cls = type(BOX.operating)
+    elif keys[0] == "materials" and len(keys) == 2:
+        cls = Material
+    elif len(keys) >= 2 and keys[0] in ("shafts", "gears", "meshes", "bearings", "disks"):
+        obj = getattr(BOX, keys[0])[keys[1]]
+        for k in keys[2:]:
+            obj = obj[k] if isinstance(k, int) else getattr(obj, k)
+        cls = type(obj)
+    else:
+        return None
+    required = {f.name for f in dataclasses.fields(cls) if f.init and f.name != "name"
+                and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING}
+    return required | ({"type"} & set(_get(DOC, keys)))
+
+
+def test_required_keys_are_known_for_the_component_tables():
+    assert _required_keys(("gears", "G1")) == {"teeth", "normal_module", "pressure_angle",
+                                               "face_width"}
+    assert _required_keys(("bearings", "B1", "stiffness")) >= {"type", "radial"}
+    assert _required_keys(("shafts", "input", "segments", 0)) == {"length", "outer_diameter"}
+    assert _required_keys(("gears",)) is None
+
+
 @given(st.sampled_from([p for p in TABLES if p]), st.data())
 def test_any_key_deleted_or_added(table_keys, data):
     doc = copy.deepcopy(DOC)
@@ -107,12 +136,19 @@ def test_any_key_deleted_or_added(table_keys, data):
     if isinstance(table, dict) and table and data.draw(st.booleans()):
         key = data.draw(st.sampled_from(sorted(table)))
         del table[key]
-        _load(doc)
+        err = _load(doc)
+        required = _required_keys(table_keys)
+        if required is not None and key in required:
+            where = dotted(table_keys + (key,))
+            assert err is not None, f"deleting the required key {where} was accepted"
+            assert err.path in (where, dotted(table_keys)), (where, str(err))
     elif isinstance(table, dict):
         table["zz_unknown"] = 1.0
         err = _load(doc)
-        assert err is not None and err.path.endswith("zz_unknown") or err.path.startswith(
-            dotted(table_keys)), err
+        where = dotted(table_keys + ("zz_unknown",))
+        assert err is not None, f"the unknown key {where} was accepted"
+        assert err.path.endswith("zz_unknown") or err.path.startswith(dotted(table_keys)), (
+            where, str(err))
 
 
 GEARS = ["G1", "G2", "G3", "G4"]
