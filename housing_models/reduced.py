@@ -182,8 +182,15 @@ class ReducedHousing:
 
     @property
     def n_modes(self) -> int:
-        """Number of fixed-interface modal coordinates."""
-        return self.n_coordinates - 6 * len(self.bores)
+        """Number of fixed-interface modal coordinates (a free housing's six frame
+        coordinates, `floating_housing`, are not modes)."""
+        return self.n_coordinates - 6 * len(self.bores) - (6 if self.is_free else 0)
+
+    @property
+    def is_free(self) -> bool:
+        """Whether this is the free housing of `floating_housing` (frame coordinates after
+        the bores)."""
+        return "floating_frame" in self.metadata
 
     def coordinate_names(self) -> list[str]:
         """Labels of the reduced coordinates: ``"B1.ux"`` ... ``"B1.rz"``, ``"mode_1"``, ...
@@ -195,7 +202,7 @@ class ReducedHousing:
         """
         dofs = ("ux", "uy", "uz", "rx", "ry", "rz")
         names = [f"{b}.{d}" for b in self.bores for d in dofs]
-        if "floating_frame" in self.metadata:   # a free housing (`floating_housing`)
+        if self.is_free:   # a free housing (`floating_housing`)
             names += [f"frame.{d}" for d in dofs]
         return names + [f"mode_{i + 1}" for i in range(self.n_coordinates - len(names))]
 
@@ -238,6 +245,9 @@ class ReducedHousing:
         from dataclasses import replace
 
         from drivetrain_mbs._validation import check_int
+        if self.is_free:
+            raise ModelError("truncate the grounded housing, then take its floating_housing()",
+                             "n_modes")
         k = 6 * len(self.bores) + check_int(n_modes, "n_modes", minimum=0, maximum=self.n_modes)
         ifs = [replace(i, rows=i.rows[:, :k]) for i in self.interfaces.values()]
         pts = [replace(p, rows=p.rows[:, :k]) for p in self.measuring_points.values()]

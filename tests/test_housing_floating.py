@@ -268,3 +268,22 @@ def test_free_housing_rows_give_the_absolute_motion_and_damping_spares_rigid_mot
     omega = np.sqrt(w2[6:])
     assert np.abs(d[:6]).max() < 1e-6 * np.abs(d).max()
     assert np.diag(d)[6:] / (2 * omega) == pytest.approx(0.02, rel=1e-6)
+
+
+def test_the_free_housing_counts_its_frame_apart_from_its_modes():
+    """A free housing (`floating_housing`) has six frame coordinates after the bores: they
+    are not modes, so n_modes is the grounded housing's, and the ERP's ``modes=0`` keeps
+    the rigid motion (frame) while dropping every elastic mode."""
+    from drivetrain_mbs.analyses.nvh import _mode_mask
+    grounded = hm.catalog.load("ev_two_stage").truncated(12)
+    free = grounded.floating_housing()
+    assert free.is_free and not grounded.is_free
+    assert free.n_modes == grounded.n_modes == 12
+    assert free.coordinate_names()[6 * len(free.bores):][:7] == [
+        "frame.ux", "frame.uy", "frame.uz", "frame.rx", "frame.ry", "frame.rz", "mode_1"]
+    keep = np.diag(_mode_mask(free, 0))
+    assert keep.sum() == 6 * len(free.bores) + 6 and keep[-12:].sum() == 0
+    with pytest.raises(dm.ModelError, match="modes"):
+        _mode_mask(free, 13)
+    with pytest.raises(dm.ModelError, match="grounded housing"):
+        free.truncated(4)

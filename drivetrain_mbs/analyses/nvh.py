@@ -317,10 +317,11 @@ def _housing_amplitudes(response):
 
 
 def _mode_mask(housing, modes: int | None) -> np.ndarray:
-    """Diagonal selector keeping the bore coordinates and the first ``modes`` modes."""
+    """Diagonal selector keeping the bore (and a free housing's frame) coordinates and the
+    first ``modes`` modes."""
     keep = np.ones(housing.n_coordinates)
     if modes is not None:
-        n_bore = 6 * len(housing.bores)
+        n_bore = 6 * len(housing.bores) + (6 if housing.is_free else 0)
         if not 0 <= modes <= housing.n_modes:
             raise ModelError(f"must be between 0 and the housing's {housing.n_modes} modes",
                              "modes")

@@ -165,7 +165,7 @@ def _response(model, raw, op, ramp: float, step: float, duration: float) -> Time
             "discarded": 0.0}
     if raw.housing_velocity is not None:
         used = model.registry.housing.housing   # on mounts: the free housing (6 frame coordinates)
-        info["housing_modes"] = int(used.n_modes - (6 if "floating_frame" in used.metadata else 0))
+        info["housing_modes"] = int(used.n_modes)
     first_mesh = next(iter(raw.mesh_forces), None)
     if first_mesh is not None and ramp == 0.0:
         info["steady_from"] = steady_state_time(t, raw.mesh_forces[first_mesh])
