@@ -42,3 +42,43 @@ def test_native_compact_law_follows_the_exact_law(rolling):
 def test_bad_bearing_law_mode():
     with pytest.raises(dm.ModelError, match="options.bearing_laws"):
         BuildOptions(bearing_laws="hertz")
+
+
+def _choice(law, load, speed):
+    import types
+
+    from drivetrain_mbs.exudyn_model.bearing_transient import _better_native_law
+    model = types.SimpleNamespace()
+    _better_native_law(model, "B", law, speed, law.displacement_for_load(np.asarray(load), speed))
+    return model.bearing_law_choice["B"]
+
+
+def test_auto_takes_the_native_form_closer_to_the_law():
+    """``bearing_laws="auto"``: the compact power laws follow a radially loaded ball bearing
+    (Hertz, F ~ delta^1.5 along the load) better than its tangent; for a cylindrical roller
+    bearing under a combined load the channel fit is far off (measured 77 % stiffness error
+    at +-2 um, 0.8-1.25 x the load) and the tangent (6 %) is taken."""
+    ball = dm.DeepGrooveBallBearing(50e-3, 90e-3, 20e-3, 37.1e3, 23.2e3, ball_count=16,
+                                    ball_diameter=10e-3)
+    roller = dm.CylindricalRollerBearing(50e-3, 90e-3, 20e-3, 64e3, 69.5e3, roller_count=16,
+                                         roller_diameter=10e-3, roller_length=12e-3)
+    for law, load, expected in ((ball, [3000.0, 0, 0, 0, 0], "compact"),
+                                (roller, [3000.0, 1000.0, 0, 0, 0], "tangent")):
+        choice = _choice(law, load, 0.0)
+        other = "tangent" if expected == "compact" else "compact"
+        assert choice["law"] == expected and choice[expected] < choice[other], choice
+
+
+def test_default_runs_record_the_native_form_of_every_bearing(rolling):
+    """The EV axle's default run (auto): every rolling bearing's choice is recorded, the
+    smaller error wins, and the tangent the compact form cannot beat keeps the static
+    state (see the first test)."""
+    import warnings
+    model = build(rolling, options=BuildOptions(mesh_model="nonlinear"))
+    model.solve_static()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")          # the EV's bearings are all followed within 50 %
+        model.integrate(0.001, 2e-5)
+    assert set(model.bearing_law_choice) == set(rolling.bearings)
+    for name, choice in model.bearing_law_choice.items():
+        assert choice[choice["law"]] == min(choice["compact"], choice["tangent"]) < 0.5, name

@@ -3,7 +3,17 @@
 Rolling-bearing and data laws are not constant; in time integration their
 connectors can carry
 
-- ``"compact"`` (default): the law's compact closed form (`law.compact`, power
+- ``"auto"`` (default): per bearing the better of ``"compact"`` and
+  ``"tangent"``, judged by `BearingStiffness.compact_error` over load cases around
+  the static load (0.8-1.25 times it, +-2 um, +-0.1 mrad): the largest diagonal
+  stiffness error, a case the form cannot carry counting as failed. The power-law
+  channels follow ball bearings' radial load well, but a strongly coupled bearing
+  (tapered roller, angular contact at speed) can be worse off with them than with
+  its tangent (measured on the EV axle's B7: 74 % and no equilibrium at half the
+  load, against 7 % for the tangent). The choice and both errors are in
+  ``model.bearing_law_choice``; a warning names a bearing neither form follows
+  within 50 % (use ``"exact"`` there for large load swings);
+- ``"compact"``: the law's compact closed form (`law.compact`, power
   laws with gaps per direction, fitted at the static displacement so that it is
   exact there) as an Exudyn symbolic user function, evaluated natively every
   Newton iteration;
@@ -21,7 +31,7 @@ import numpy as np
 
 from .laws import BEARING_TO_MODEL, bearing_user_function
 
-BEARING_LAW_MODES = ("compact", "exact", "tangent")
+BEARING_LAW_MODES = ("auto", "compact", "exact", "tangent")
 """How non-constant bearing laws act in time integration."""
 
 
@@ -55,8 +65,52 @@ def transient_functions(model, name: str, part, law, displacement5: np.ndarray):
     key = (name, damping.tobytes())
     key = key + (mode,)
     if key not in cache:
-        cache[key] = _symbolic(model, part, _native_law(law, mode, speed, displacement5), damping)
+        native = (_native_law(law, mode, speed, displacement5) if mode != "auto" else
+                  _better_native_law(model, name, law, speed, displacement5))
+        cache[key] = _symbolic(model, part, native, damping)
     return cache[key]
+
+
+WARN_ERROR = 0.5
+"""Stiffness error of the better native form above which ``"auto"`` warns (fraction)."""
+
+
+def _better_native_law(model, name: str, law, speed: float, u5: np.ndarray):
+    """The compact or the tangent form, whichever follows the law better near the static load."""
+    import warnings
+    forms, errors = {}, {}
+    for mode in ("compact", "tangent"):
+        try:
+            forms[mode] = _native_law(law, mode, speed, u5)
+            errors[mode] = _form_error(law, forms[mode], speed)
+        except (ValueError, ArithmeticError, RuntimeError):   # ModelError, SolverError
+            errors[mode] = float("inf")
+    choice = min(("compact", "tangent"), key=lambda m: (errors[m], m != "tangent"))
+    model.__dict__.setdefault("bearing_law_choice", {})[name] = {"law": choice, **errors}
+    if errors[choice] > WARN_ERROR:
+        warnings.warn(f"bearing {name}: neither native form follows its law within "
+                      f"{WARN_ERROR:.0%} around the static load (compact "
+                      f"{errors['compact']:.0%}, tangent {errors['tangent']:.0%}); "
+                      "BuildOptions(bearing_laws='exact') evaluates the full law",
+                      stacklevel=4)
+    return forms[choice]
+
+
+NEAR_CASES = ("0.8 x", "1 x", "1.2 x", "operating +")
+"""Load cases of `compact_fit.reference_cases` that judge a native form: 0.8-1.25 times the
+static load and the vibration amplitudes about it (not the torque-range cases 0.5 and 1.5)."""
+
+
+def _form_error(law, native, speed: float) -> float:
+    """Largest diagonal-stiffness error of a native form over the `NEAR_CASES` about its
+    operating load; infinite if it cannot carry one of them."""
+    report = law.compact_error(speed, compact=native)
+    near = np.array([label.startswith(NEAR_CASES) for label in report.labels])
+    if not near.any():
+        return float("inf")
+    if not np.all(np.isfinite(report.displacement_error[near])):
+        return float("inf")
+    return float(np.max(report.stiffness_error[near]))
 
 
 def _native_law(law, mode: str, speed: float, u5: np.ndarray):
@@ -64,9 +118,11 @@ def _native_law(law, mode: str, speed: float, u5: np.ndarray):
     from ..components.compact_bearing import CompactStiffness
     if mode == "tangent":
         k = law.stiffness_matrix(u5, speed)
+        force = law.forces(u5, speed)
         return CompactStiffness(matrix=tuple(tuple(float(v) for v in row) for row in k),
-                                offset=tuple(float(v) for v in law.forces(u5, speed)),
-                                origin=tuple(float(v) for v in u5), speed=speed)
+                                offset=tuple(float(v) for v in force),
+                                origin=tuple(float(v) for v in u5), speed=speed,
+                                reference=tuple(float(-v) for v in force))
     if _takes_displacement(law):
         return law.compact(speed, displacement=u5)
     return law.compact(speed)

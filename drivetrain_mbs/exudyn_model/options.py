@@ -85,9 +85,10 @@ class BuildOptions:
         runs); ``"nonlinear"``: an auxiliary mesh coordinate with the `MeshLaw`
         (time-varying stiffness, transmission error, damping, backlash) evaluated
         natively in time integration (the statics use k_0).
-    bearing_laws : {"compact", "exact", "tangent"}, optional
-        Non-constant bearing laws in time integration: their compact closed form
-        evaluated natively (default), the full law in a Python user function (the
+    bearing_laws : {"auto", "compact", "exact", "tangent"}, optional
+        Non-constant bearing laws in time integration: per bearing the better of
+        the two native forms near the static load (default), their compact closed
+        form evaluated natively, the full law in a Python user function (the
         reference, slow), or the tangent at the static state (see
         `drivetrain_mbs.exudyn_model.bearing_transient`).
     mesh_laws : mapping of str to MeshLaw, optional
@@ -119,7 +120,7 @@ class BuildOptions:
     output_position: float | None = None
     mesh_model: str = "linear"
     mesh_laws: dict | None = None
-    bearing_laws: str = "compact"
+    bearing_laws: str = "auto"
     mesh_function: str = "symbolic"
     mesh_harmonics: int = 8
     dofs: str = "all"
@@ -140,7 +141,8 @@ class BuildOptions:
         check_choice(self.output_boundary, "options.output_boundary", BOUNDARIES)
         check_choice(self.mesh_model, "options.mesh_model", MESH_MODELS)
         check_choice(self.mesh_function, "options.mesh_function", MESH_FUNCTIONS)
-        check_choice(self.bearing_laws, "options.bearing_laws", ("compact", "exact", "tangent"))
+        check_choice(self.bearing_laws, "options.bearing_laws",
+                     ("auto", "compact", "exact", "tangent"))
         check_choice(self.dofs, "options.dofs", DOF_SETS)
         check_int(self.mesh_harmonics, "options.mesh_harmonics", minimum=0, maximum=50)
         if self.mesh_laws is not None:
