@@ -10,6 +10,13 @@ Sources (the damping article, "Damping Model"):
   a coefficient);
 - bearing viscous damping, six components (`BearingDamping`, presets D1-D4);
 - optionally a modal damping ratio on every mode.
+
+The default `DampingSpec()` is the article's typical values: shaft k_w = 1e-5 s,
+mesh 1,000 N s/m (the middle of its 1e2-1e4 N s/m range and its damped
+analysis), bearings 10 N s/m and 1 N m s/rad in every direction (its "Typical
+values" of the bearing damping model, which is Table 5's case D4). The article's
+damped response analysis (Figures 11-13) takes bearing case D3 instead: that is
+``article_cases()["combined"]``.
 """
 
 from __future__ import annotations
