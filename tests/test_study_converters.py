@@ -111,3 +111,25 @@ def test_analysis_arguments_decode_to_the_objects(ev):
         entry.decode({"options": {"mesh_laws": {}}})
     with pytest.raises(dm.ModelError, match=r"analysis.cases.mine.mesh: must be >= 0"):
         analysis_entry("damping_study").decode({"cases": {"mine": {"mesh": -3.0}}})
+
+
+def test_forced_response_with_the_flexible_housing_carries_its_erp():
+    """ERP against speed in a study: with options.housing = "flexible" the case arrays hold
+    `erp_spectrum` of the same forced response (per source, summed, dB), exactly."""
+    import dataclasses
+    box = dataclasses.replace(dm.examples.ev_two_stage(), housing_model="ev_two_stage")
+    speeds = [3000 * rpm, 5600 * rpm]
+    options = {"housing": "flexible", "housing_modes": 12}
+    study = Study("forced_response", box, arguments={"speeds": speeds, "options": options})
+    study.run()
+    ds = study.results()
+    direct = dm.forced_response(box, speeds=speeds,
+                                options=dm.BuildOptions(housing="flexible", housing_modes=12))
+    spectrum = dm.erp_spectrum(direct)
+    np.testing.assert_allclose(ds["erp"].values, spectrum.total, rtol=1e-10)
+    np.testing.assert_allclose(ds["erp_summed"].values, spectrum.summed, rtol=1e-10)
+    np.testing.assert_allclose(ds["erp_db"].values, spectrum.db(), rtol=1e-10)
+    assert ds["erp"].attrs.get("units", "W") == "W" and np.all(ds["erp_summed"].values > 0)
+    plain = Study("forced_response", dm.examples.ev_two_stage(), arguments={"speeds": speeds[:1]})
+    plain.run()
+    assert "erp" not in plain.results()

@@ -116,7 +116,9 @@ def forced_response_arrays(result) -> Arrays:
     -------
     Arrays
         Variables over ``mesh``, ``bearing``, ``speed``, ``source``, ``axis``
-        and (with response points) ``point`` x ``dof``.
+        and (with response points) ``point`` x ``dof``; with a flexible housing
+        (``options.housing = "flexible"``) also its ERP per speed and source
+        (`erp_spectrum` defaults: air, radiation loss factor 1), summed, and in dB.
     """
     meshes, bearings = list(result.mesh_force), list(result.bearing_force)
     ns, nq = len(result.speeds), len(result.sources)
@@ -146,7 +148,19 @@ def forced_response_arrays(result) -> Arrays:
         coords["dof"] = ("dof", _DOFS, "m or rad")
     table = ("dynamic_factor", "max_dynamic_factor", "static_force", "bearing_force_p2p",
              "max_bearing_force_p2p")
+    if getattr(result, "housing_response", None) is not None:
+        data.update(_erp_variables(result))
+        table = table + ("erp_summed", "erp_db")
     return Arrays(data, coords, table)
+
+
+def _erp_variables(result) -> dict:
+    """ERP of a forced response with the flexible housing: per source, summed, in dB."""
+    from ..analyses.nvh import erp_spectrum
+    spectrum = erp_spectrum(result)
+    return {"erp": (("speed", "source"), spectrum.total, "W"),
+            "erp_summed": (("speed",), spectrum.summed, "W"),
+            "erp_db": (("speed",), spectrum.db(), "dB re 1e-12 W")}
 
 
 def damping_study_arrays(result) -> Arrays:
