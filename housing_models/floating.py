@@ -278,5 +278,6 @@ def floating_housing(housing):
     meta = dict(housing.metadata, floating_frame=[nb, nb + 6], n_coordinates=m + 6,
                 coordinates="absolute bore motions, frame motion about the origin, modes")
     return replace(housing, mass=A.T @ M @ A, stiffness=A.T @ K @ A, interfaces=ifs,
-                   patches=patches, measuring_points=pts, surface=None, metadata=meta,
+                   patches=patches, measuring_points=pts, metadata=meta,
+                   surface=None if housing.surface is None else housing.surface.geometry_only(),
                    floating=None)

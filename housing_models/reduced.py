@@ -72,6 +72,17 @@ class SurfaceShapes:
         object.__setattr__(self, "shapes", _array(self.shapes, "surface.shapes",
                                                   (len(freq), len(pts), 3), dtype=np.float16))
 
+    def geometry_only(self) -> "SurfaceShapes":
+        """The same drawing surface without mode shapes (for a housing whose modes differ:
+        a truncated or a free one); ERP contours need only the geometry.
+
+        Returns
+        -------
+        SurfaceShapes
+            Points and triangles, no shapes.
+        """
+        return SurfaceShapes(self.points, self.triangles, self.frequencies[:0], self.shapes[:0])
+
 
 @dataclass(frozen=True, eq=False)
 class ReducedHousing:
@@ -229,8 +240,8 @@ class ReducedHousing:
         """The same housing with only the lowest ``n_modes`` fixed-interface modes.
 
         Craig-Bampton bases are nested, so this equals a reduction with fewer modes
-        (cheaper to integrate, less accurate). The stored surface shapes belong to
-        the full model and are dropped.
+        (cheaper to integrate, less accurate). The stored surface mode shapes belong
+        to the full model and are dropped; the drawing surface stays (ERP contours).
 
         Parameters
         ----------
@@ -256,7 +267,8 @@ class ReducedHousing:
                     truncated_from=self.n_modes)
         floating = None if self.floating is None else self.floating.truncated(k)
         return replace(self, mass=self.mass[:k, :k], stiffness=self.stiffness[:k, :k],
-                       interfaces=ifs, patches=patches, measuring_points=pts, surface=None,
+                       interfaces=ifs, patches=patches, measuring_points=pts,
+                       surface=None if self.surface is None else self.surface.geometry_only(),
                        metadata=meta, floating=floating)
 
     # ------------------------------------------------------------------ dynamics
