@@ -68,11 +68,22 @@ def test_halving_the_step_changes_the_dynamic_mesh_force_by_less_than_one_percen
     forces are dominated by the engine order; on the EV axle, excited at its mesh
     frequencies up to the 8th harmonic (8.4 kHz), from 1e-5 s (at 2e-5 s the mesh
     harmonics change by 1.3 %: second-order convergence, measured 2.2/0.57/0.14 % for
-    4e-5/2e-5/1e-5 s)."""
+    4e-5/2e-5/1e-5 s).
+
+    The vehicle's gear bending accelerations converge more slowly: the change of their
+    RMS from 2e-5 to 1e-5 s is bounded at 8 %. Measured on this rigid-housing run:
+    -5.7/-6.7/+2.3/-0.1 % for gears A/B/C/E, the same as over the housing study's 0.3 s
+    runs, where the flexible housing's gear E moves most (+7.2 %) and a further halving to
+    5e-6 s moves every gear by <= 1.9 % (benchmarks/housing_step_convergence.py;
+    docs/housing_coupling.md, "Step convergence")."""
     for (box, run), step in ((vehicle_run, 2e-5), (ev_run, 1e-5)):
         assert run.info["step"] == step
         fine = dm.simulate(box, duration=run.info["duration"], step=step / 2,
                            discard=run.info["discarded"], progress=False)
+        if box.name == "vehicle_3axis":
+            for gear in "ABCE":
+                name = f"{gear}.bending_acceleration"
+                assert fine.rms(name) == pytest.approx(run.rms(name), rel=0.08), name
         for mesh, f_m in run.info["mesh_frequencies"].items():
             name = f"{mesh}.force"
             assert fine.rms(name) == pytest.approx(run.rms(name), rel=0.01), (box.name, mesh)
