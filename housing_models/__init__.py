@@ -7,7 +7,8 @@ The housing side of drivetrain_mbs:
 - `assemble`: linear-elastic consistent mass and stiffness (Tet4, Tet10,
   Hex8, Hex20) as sparse matrices;
 - `Bore`, `Foot`: interfaces found by geometry;
-- `craig_bampton` for plain matrices, `reduce_housing` for a housing with
+- `craig_bampton` for plain matrices (`read_fe_matrix`: Abaqus / Ansys matrix
+  files through Exudyn's readers), `reduce_housing` for a housing with
   rigid-ring bores and fixed feet (native or through `exudyn.FEM`);
   `fem_interface` hands the same basis to Exudyn's FFRF tools;
 - `ReducedHousing`: the coupling-ready model (save/load, eigenfrequencies,
@@ -26,6 +27,7 @@ from .build import reduce_housing
 from .craig_bampton import CraigBamptonResult, craig_bampton
 from .fe import FEModel, assemble, rigid_body_modes
 from .interfaces import Bore, Foot, select_interfaces
+from .matrix_files import read_fe_matrix
 from .mesh import HousingMesh, check_elements, mesh_from_arrays, read_mesh
 from .parts import HousingDamping, InterfacePoint, MeasuringPoint, SurfacePatches
 from .reduced import ReducedHousing, SurfaceShapes
@@ -36,6 +38,7 @@ __all__ = [
     "Bore", "CraigBamptonResult", "FEModel", "Foot", "HousingDamping", "HousingMesh",
     "InterfacePoint", "MeasuringPoint", "ReducedHousing", "SurfacePatches", "SurfaceShapes",
     "assemble", "catalog", "check_elements", "craig_bampton", "fem_interface", "housing_basis",
-    "mesh_from_arrays", "read_mesh", "reduce_housing", "rigid_body_modes", "select_interfaces",
+    "mesh_from_arrays", "read_fe_matrix", "read_mesh", "reduce_housing", "rigid_body_modes",
+    "select_interfaces",
     "structured",
 ]

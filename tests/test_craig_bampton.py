@@ -90,3 +90,61 @@ def test_bad_input_is_a_model_error():
         craig_bampton(M, K + np.triu(np.ones((3, 3)), 1), [2], 1)
     with pytest.raises(ModelError, match="M: must be a square matrix of size 3"):
         craig_bampton(np.eye(2), K, [2], 1)
+
+
+def _write_coordinates(path, matrix, triangle):
+    """Abaqus FORMAT=COORDINATE style: 'row col value', 1-based; one triangle or both."""
+    rows, cols = np.nonzero(matrix)
+    keep = {"lower": rows >= cols, "full": np.ones_like(rows, dtype=bool)}[triangle]
+    lines = [f"{r + 1} {c + 1} {float(matrix[r, c])!r}" for r, c in zip(rows[keep], cols[keep])]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _write_mmf(path, matrix):
+    """Ansys Matrix Market (symmetric: the lower triangle), 1-based."""
+    rows, cols = np.nonzero(np.tril(matrix))
+    body = [f"{r + 1} {c + 1} {float(matrix[r, c])!r}" for r, c in zip(rows, cols)]
+    path.write_text("%%MatrixMarket matrix coordinate real symmetric\n% exported\n"
+                    f"{len(matrix)} {len(matrix)} {len(body)}\n" + "\n".join(body) + "\n")
+
+
+@pytest.mark.parametrize("form", ["abaqus lower", "abaqus full", "ansys_mmf"])
+def test_matrices_from_fe_code_files_reduce_like_the_arrays(tmp_path, form):
+    """Matrices exported by Abaqus (coordinate format, one triangle or both) or Ansys
+    (Matrix Market), read through Exudyn's readers by `read_fe_matrix`, are the original
+    symmetric matrices, and `craig_bampton` of them is the reduction of the arrays (the
+    textbook chain above, plus a 6-DOF chain with two boundary DOFs)."""
+    from housing_models import read_fe_matrix
+    k6 = 1e6 * (2 * np.eye(6) - np.eye(6, k=1) - np.eye(6, k=-1))
+    k6[-1, -1] = 1e6
+    m6 = np.diag([1.0, 2.0, 1.5, 1.0, 0.5, 2.5])
+    for mass, stiffness, boundary, modes in ((M, K, [2], 2), (m6, k6, [2, 5], 3)):
+        files = {}
+        for name, matrix in (("m", mass), ("k", stiffness)):
+            files[name] = tmp_path / f"{name}{len(matrix)}.txt"
+            if form == "ansys_mmf":
+                _write_mmf(files[name], matrix)
+            else:
+                _write_coordinates(files[name], matrix, form.split()[1])
+        fmt = "ansys_mmf" if form == "ansys_mmf" else "abaqus"
+        m_read, k_read = (read_fe_matrix(files[n], fmt, size=len(mass)) for n in ("m", "k"))
+        assert np.array_equal(m_read.toarray(), mass) and np.array_equal(k_read.toarray(), stiffness)
+        a, b = craig_bampton(m_read, k_read, boundary, modes), craig_bampton(mass, stiffness,
+                                                                            boundary, modes)
+        assert np.allclose(a.fixed_interface_frequencies, b.fixed_interface_frequencies, rtol=1e-12)
+        assert np.allclose(a.stiffness, b.stiffness, rtol=1e-12, atol=1e-9)
+        assert np.allclose(np.abs(a.transformation), np.abs(b.transformation), atol=1e-12)
+
+
+def test_bad_fe_matrix_files_are_model_errors(tmp_path):
+    from housing_models import read_fe_matrix
+    bad = tmp_path / "bad.txt"
+    bad.write_text("1 1 2.0\n1 2 -1.0\n2 1 -0.5\n2 2 1.0\n")
+    with pytest.raises(ModelError, match="not symmetric"):
+        read_fe_matrix(bad)
+    with pytest.raises(ModelError, match="unknown format"):
+        read_fe_matrix(bad, "nastran")
+    with pytest.raises(ModelError, match="no such matrix file"):
+        read_fe_matrix(tmp_path / "none.txt")
+    with pytest.raises(ModelError, match="exceeds the given size"):
+        read_fe_matrix(bad, size=1)
