@@ -17,7 +17,7 @@ import pytest
 import drivetrain_mbs as dm
 from drivetrain_mbs.exudyn_model import BuildOptions, build
 from drivetrain_mbs.exudyn_model.mesh_law import MeshLaw
-from drivetrain_mbs.units import rpm
+from drivetrain_mbs.units import deg, mm, rpm, um
 from test_gear_modal import stiff_pair
 from test_gearbox import single_stage
 
@@ -154,3 +154,88 @@ def test_linearization_refuses_the_nonlinear_mesh_model():
     model.solve_static()
     with pytest.raises(dm.ModelError, match="linear mesh model"):
         model.linearize()
+
+
+def _built_law(pair, torque, base=None):
+    """The mesh law of ``pair`` built into the single-stage gearbox at 1000 rpm and ``torque``."""
+    box = dataclasses.replace(base or single_stage(), meshes=[pair])
+    model = build(box, dm.OperatingPoint(1000 * rpm, torque), BuildOptions(mesh_model="nonlinear"))
+    assert abs(model.state.meshes[pair.name].torque_a) == pytest.approx(torque)
+    return model.registry.meshes[pair.name].law
+
+
+def test_a_stiffness_table_reaches_the_mesh_law_as_its_fourier_series():
+    """A `TableStiffness` built into a gearbox gives the law k_0 + Re sum_h k_h exp(i h phi)
+    with the table's Fourier coefficients up to the harmonics kept (BuildOptions.mesh_harmonics,
+    8), phi = z_A theta the mesh angle of the table's gear-A angle theta.
+
+    Reference: the table samples a known trigonometric polynomial (harmonics 1, 2, 5 and 9,
+    the 9th above those kept) on 720 nodes, a multiple of the law's 180 samples, so that the
+    periodic linear interpolation returns the polynomial exactly and its discrete Fourier
+    transform the chosen coefficients (no aliasing below the 90th harmonic); the 9th must be
+    dropped."""
+    pair = single_stage().meshes["G1-G2"]
+    z = pair.gear_a.teeth
+    k0 = 3e8
+    chosen = {1: 0.15 * k0, 2: 0.04j * k0, 5: (0.01 - 0.02j) * k0, 9: 0.03 * k0}
+    theta = np.arange(720) * (2 * math.pi / z) / 720
+
+    def series(angle, orders):
+        return k0 + sum(np.real(chosen[h] * np.exp(1j * h * z * angle)) for h in orders)
+
+    table = dm.TableStiffness(angle=tuple(theta), stiffness=tuple(series(theta, chosen)))
+    law = _built_law(dataclasses.replace(pair, stiffness=table), 100.0)
+    assert law.stiffness == pytest.approx(k0, rel=1e-12)
+    expected = [chosen.get(h, 0.0) for h in range(1, 9)]
+    assert len(law.stiffness_harmonics) == 8
+    assert np.abs(np.array(law.stiffness_harmonics) - expected).max() < 1e-12 * k0
+    assert law.ste_harmonics == ()  # a table carries no transmission error
+    kept = [h for h in chosen if h <= 8]
+    assert law.stiffness_at(z * theta) == pytest.approx(series(theta, kept), rel=1e-12)
+
+
+@pytest.mark.parametrize("helix, torque", [(0.0, 100.0), (0.0, 10.0), (20.0, 100.0)])
+def test_the_iso6336_model_reaches_the_mesh_law_as_a_constant(helix, torque):
+    """An `ISO6336Stiffness` pair gives a constant law without STE: k_0 = c_gamma_alpha b of
+    ISO 6336-1:2006 method B (`iso6336_stiffness(pair, torque).mesh_stiffness`) along the normal
+    line of action, i.e. / cos^2(beta_b) for a helical pair (ISO 6336-1 uses c_gamma_alpha with
+    the transverse reduced mass), at the line load of the static torque: above 100 N/mm (at
+    100 N m: 250 N/mm) the torque-free value, below it (10 N m) the standard's low-load
+    correction (w / 100 N/mm)^0.25."""
+    common = dict(normal_module=2 * mm, pressure_angle=20 * deg, face_width=20 * mm,
+                  helix_angle=helix * deg)
+    base = single_stage(g1=dm.Gear("G1", 20, shaft="in", position=50 * mm, hand="right", **common),
+                        g2=dm.Gear("G2", 40, shaft="out", position=50 * mm, bore_diameter=30 * mm,
+                                   hand="left", **common))
+    pair = dataclasses.replace(base.meshes["G1-G2"], stiffness=dm.ISO6336Stiffness())
+    law = _built_law(pair, torque, base)
+    iso = dm.iso6336_stiffness(pair, torque)
+    assert (iso.load_correction == 1.0) == (torque == 100.0)  # both branches of the standard
+    if torque == 100.0:
+        assert iso.mesh_stiffness == dm.iso6336_stiffness(pair).mesh_stiffness
+    expected = iso.mesh_stiffness / math.cos(pair.base_helix_angle) ** 2
+    assert law.stiffness == pytest.approx(expected, rel=1e-12)
+    assert np.abs(law.stiffness_harmonics).max() < 1e-12 * law.stiffness  # constant
+    assert law.ste_harmonics == ()
+
+
+def test_the_potential_energy_model_reaches_the_mesh_law_at_the_static_torque():
+    """A `PotentialEnergyStiffness` pair with profile crowning gives the law the loaded tangent
+    stiffness of its contact solution at the operating torque: k_0 the mean, and k_h the
+    harmonics, of `transmission_error(pair, T_A).stiffness`, and e_h those of its excitation
+    STE - F / k_t (the definitions of `transmission_error`). At 20 N m the crowned flanks
+    are not all in contact, so the loaded mean is measurably below the unloaded stiffness
+    (measured: 3.45e8 vs 4.27e8 N/m): the torque of the operating point reaches the law."""
+    crown = dm.ToothModification(profile_crowning=5 * um)
+    pair = dataclasses.replace(single_stage().meshes["G1-G2"],
+                               stiffness=dm.PotentialEnergyStiffness(),
+                               modifications=dm.PairModifications(gear_a=crown, gear_b=crown))
+    law = _built_law(pair, 20.0)
+    curve = dm.transmission_error(pair, 20.0, points=180)  # the law's samples over the period
+    assert law.stiffness == pytest.approx(float(np.mean(curve.stiffness)), rel=1e-12)
+    assert law.stiffness < 0.9 * dm.mesh_stiffness(pair, points=180).mean
+    k_h = np.fft.rfft(curve.stiffness)[1:9] * 2 / 180  # c_h = 2 Q_h / N (periodic.py)
+    assert np.abs(np.array(law.stiffness_harmonics) - k_h).max() < 1e-12 * law.stiffness
+    e_h = np.fft.rfft(curve.excitation)[1:9] * 2 / 180
+    assert np.abs(np.array(law.ste_harmonics) - e_h).max() < 1e-9 * np.abs(e_h).max()
+    assert np.abs(e_h).max() > 0.1 * um
