@@ -11,6 +11,7 @@ the involute at d_Ca through C_alpha_a at the tip. The damping article, Table 2
 (microgeometry of the EV pairs).
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -39,11 +40,52 @@ def ev():
 
 
 def test_rigid_unmodified_teeth_give_zero_ste(ev):
-    """No load (rigid-tooth limit) and no modifications: exactly zero at every angle."""
+    """No load and no modifications: exactly zero at every angle (the kinematic error of
+    involute flanks; the loaded rigid-teeth limit is the next test)."""
     for pair in (spur_pair(), ev.meshes["G1-G2"]):
         ste = dm.transmission_error(pair, 0.0, modifications=dm.PairModifications(), points=60)
         assert np.all(ste.value == 0.0) and ste.peak_to_peak == 0.0
         assert np.all(ste.loads == 0.0)
+
+
+def _with_modulus(pair, factor):
+    """The pair with both gears' Young's modulus times ``factor`` (same Poisson ratio)."""
+    gears = [dataclasses.replace(g, material=dataclasses.replace(
+        g.material, youngs_modulus=factor * g.material.youngs_modulus))
+        for g in (pair.gear_a, pair.gear_b)]
+    return dataclasses.replace(pair, gear_a=gears[0], gear_b=gears[1])
+
+
+def test_unmodified_loaded_ste_scales_as_one_over_e_and_vanishes_for_rigid_teeth(ev):
+    """Loaded rigid-teeth limit: without modifications the STE at a given load is
+    proportional to 1/E, so it tends to zero as the teeth become rigid.
+
+    Reference: at a fixed Poisson ratio every compliance of the potential-energy model is
+    proportional to 1/E: bending, axial compression and fillet foundation to 1/E' (Yang and
+    Lin 1987; Sainsot, Velex and Duverger 2004), shear to 1/G = 2 (1 + nu) / E, and the
+    Hertzian term is the load-independent 4 (1 - nu^2) / (pi E) per unit length of Yang and
+    Lin (this model has no logarithmic, load-dependent Hertzian approach, which would break
+    the scaling); the shear coupling of slices is built from the tooth stiffnesses. With zero
+    gaps the contact problem min 1/2 p'Cp, sum p = F, p >= 0 with C / f has the same load
+    sharing p and the approach C p / f: at f E the STE is exactly STE(E) / f, the loads
+    unchanged. Tolerance 1e-12 relative, rounding only (measured: <= 8e-16 pointwise and in
+    the mean, <= 3.5e-14 in the peak-to-peak of the helical pair, a small difference of values
+    near the mean). f = 7 is the largest plausible modulus (1.44e12 Pa); the 1/f trend is the
+    limit STE -> 0.
+    """
+    none = dm.PairModifications()
+    coupled = dataclasses.replace(ev.meshes["G1-G2"],
+                                  stiffness=dm.PotentialEnergyStiffness(coupling_length=2 * mm))
+    for pair, torque in ((spur_pair(), 100.0), (ev.meshes["G1-G2"], 320.0), (coupled, 320.0)):
+        base = dm.transmission_error(pair, torque, modifications=none, points=60)
+        assert base.peak_to_peak > 0.05 * um  # a real curve, not the trivial zero
+        for factor in (2.0, 7.0):
+            stiff = dm.transmission_error(_with_modulus(pair, factor), torque,
+                                          modifications=none, points=60)
+            assert stiff.value == pytest.approx(base.value / factor, rel=1e-12, abs=0.0)
+            assert stiff.peak_to_peak == pytest.approx(base.peak_to_peak / factor, rel=1e-12)
+            assert stiff.mean == pytest.approx(base.mean / factor, rel=1e-12)
+            assert np.abs(stiff.loads - base.loads).max() <= 1e-12 * base.force
 
 
 def test_no_load_ste_is_the_kinematic_error_of_the_modified_flanks(ev):
