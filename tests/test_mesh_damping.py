@@ -8,6 +8,7 @@ printed equation is dimensionally garbled; see drivetrain_mbs.components.mesh_da
 Its three models: constant, proportional to the mean and to the time-varying stiffness.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -15,6 +16,7 @@ import pytest
 
 import drivetrain_mbs as dm
 from drivetrain_mbs.components.mesh_damping import equivalent_mass, ratio_damping
+from drivetrain_mbs.exudyn_model.mesh_law import mesh_law_for
 
 
 @pytest.fixture(scope="module")
@@ -70,3 +72,29 @@ def test_pair_damping_slot_and_errors(pair):
     with pytest.raises(dm.ModelError) as info:
         dm.GearPair(pair.gear_a, pair.gear_b, damping="1000")
     assert info.value.path == "meshes.G1-G2.damping"
+
+
+@pytest.mark.parametrize("model", ["proportional", "time_varying"])
+def test_a_precomputed_loaded_stiffness_gives_the_same_damping(model):
+    """`mesh_damping(..., stiffness=transmission_error(pair, T))` equals the damping computed
+    from `mesh_stiffness(pair, T)`, exactly: both are the tangent stiffness of the same loaded
+    contact solution (`drivetrain_mbs.components.mesh_stiffness`, module docstring), and the
+    damping reads the curve's ``stiffness`` (a `TransmissionError`'s own ``mean`` is the STE's).
+    `mesh_law_for` passes its loaded curve so: the law's damping is the directly computed one.
+    The crowned EV pair at its operating torque, whose loaded stiffness differs from the
+    unloaded one, so that the torque matters."""
+    box = dm.examples.ev_two_stage()
+    state = box.operating_state().meshes["G1-G2"]
+    torque = abs(state.torque_a)
+    pair = dataclasses.replace(box.meshes["G1-G2"],
+                               damping=dm.MeshDamping(model, damping_ratio=0.07))
+    direct = dm.mesh_damping(pair, torque=torque, points=60)
+    reused = dm.mesh_damping(pair, torque=torque, points=60,
+                             stiffness=dm.transmission_error(pair, torque, points=60))
+    assert np.array_equal(reused.damping, direct.damping)
+    assert np.array_equal(reused.angle, direct.angle)
+    assert reused.mean_stiffness == direct.mean_stiffness
+    assert abs(dm.mesh_damping(pair, points=60).mean / direct.mean - 1.0) > 1e-3  # unloaded
+    law = mesh_law_for(pair, state, points=60)
+    assert law.damping == direct.mean
+    assert law.proportional_damping == (model == "time_varying")

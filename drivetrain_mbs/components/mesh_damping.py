@@ -188,11 +188,16 @@ def mesh_damping(pair, model=None, *, coefficient: float | None = None,
     inertia_b : float, optional
         Polar inertia of gear B (kg m^2); default its blank's.
     torque : float, optional
-        Torque on gear A for the mesh stiffness (N m), see `mesh_stiffness`.
+        Torque on gear A for the mesh stiffness (N m), see `mesh_stiffness`;
+        not used with ``stiffness``.
     points : int, optional
-        Samples over the mesh period (-).
-    stiffness : MeshStiffness, optional
-        A mesh stiffness curve to use instead of computing the pair's.
+        Samples over the mesh period (-) of the constant model and of the
+        computed stiffness; a given ``stiffness`` keeps its own samples.
+    stiffness : MeshStiffness or TransmissionError, optional
+        A curve whose ``stiffness`` (N/m) over ``angle`` (rad) is used instead
+        of computing ``mesh_stiffness(pair, torque, points)``, e.g. the loaded
+        tangent stiffness of a `transmission_error` already solved for the
+        same torque (which saves solving the loaded contact again).
 
     Returns
     -------

@@ -230,15 +230,18 @@ def mesh_law_for(pair, mesh_state, harmonics: int = 8, points: int = 180,
         curve = transmission_error(pair, torque, points=points)
         if ste is not None:
             ste.append(curve)
-        k = curve.stiffness
+        stiffness = curve  # its loaded tangent stiffness: `stiffness` over `angle`
         excitation = tuple(fourier_amplitudes(curve.excitation, harmonics)[1:])
     else:
-        k = mesh_stiffness(pair, torque if torque > 0.0 else None, points=points).stiffness
-    coefficients = fourier_amplitudes(k, harmonics)
+        stiffness = mesh_stiffness(pair, torque if torque > 0.0 else None, points=points)
+    coefficients = fourier_amplitudes(stiffness.stiffness, harmonics)
     k0 = float(coefficients[0].real)
     damping, proportional = 0.0, False
     if pair.damping is not None:
-        curve = mesh_damping(pair, torque=torque if torque > 0.0 else None, points=points)
+        # the stiffness just computed is the one mesh_damping would compute (the same pair,
+        # torque and points): passing it saves a second loaded contact solution
+        curve = mesh_damping(pair, torque=torque if torque > 0.0 else None, points=points,
+                             stiffness=stiffness)
         damping = curve.mean  # time_varying: c(phi) proportional to k(phi), mean c_0
         proportional = pair.damping.model == "time_varying"
     return MeshLaw(stiffness=k0, mesh_frequency=2 * math.pi * mesh_state.mesh_frequency,
