@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 _RPM = math.pi / 30.0
@@ -31,6 +32,9 @@ def add_transient_arguments(p) -> None:
     p.add_argument("--modes", type=int, default=None, help="housing modes kept (flexible)")
     p.add_argument("--series", choices=("coupled", "per_bore"), default="coupled",
                    help="series coupling: static housing with bore coupling, or each bore alone")
+    p.add_argument("--compare-series", choices=("coupled", "per_bore"), default=None,
+                   help="series coupling of the baseline (default --series): with --housing "
+                        "series --compare series, compares the two series couplings")
     p.add_argument("--save-runs", action="store_true",
                    help="also write the runs (npz + JSON, TimeResponse.load) under --out")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -56,17 +60,22 @@ def run_transient(args) -> int:
     from .cli_run import _prepare, _save
     box, op = _prepare(args)
     discard = args.discard if args.discard == "auto" else float(args.discard)
+    try:
+        plan = _plan(args, box.housing)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     runs = {}
-    for housing in ([args.compare] if args.compare else []) + [args.housing or box.housing]:
+    for label, housing, series in plan:
         options = dataclasses.replace(default_options(op), housing=housing,
                                       housing_modes=args.modes if housing == "flexible" else None,
-                                      housing_series=args.series)
-        print(f"{housing} housing: {args.duration:g} s in steps of {args.step:g} s", flush=True)
-        runs[housing] = simulate(box, op, duration=args.duration, step=args.step,
-                                 discard=discard, options=options,
-                                 progress=False if args.quiet else None,
-                                 ramp_to=None if args.ramp_to is None else args.ramp_to * _RPM)
-        print(f"  {runs[housing].info['seconds_per_step'] * 1e6:.0f} us per step")
+                                      housing_series=series)
+        print(f"{label} housing: {args.duration:g} s in steps of {args.step:g} s", flush=True)
+        runs[label] = simulate(box, op, duration=args.duration, step=args.step,
+                               discard=discard, options=options,
+                               progress=False if args.quiet else None,
+                               ramp_to=None if args.ramp_to is None else args.ramp_to * _RPM)
+        print(f"  {runs[label].info['seconds_per_step'] * 1e6:.0f} us per step")
     first = next(iter(runs.values()))
     names = [n for n in _headline_signals(runs[list(runs)[-1]]) if n in first.signals]
     if len(runs) == 1:
@@ -76,7 +85,36 @@ def run_transient(args) -> int:
         print(table.table())
     if args.out is not None:
         _write_outputs(args.out, runs, names, _save, args.save_runs)
+        if args.ramp_to is not None:
+            _write_waterfalls(args.out, runs, names, _save)
     return 0
+
+
+def _plan(args, model_housing: str) -> list[tuple[str, str, str]]:
+    """(label, coupling, series variant) of the runs: the baseline first, then --housing."""
+    target = (args.housing or model_housing, args.series)
+    runs = [target]
+    if args.compare:
+        runs.insert(0, (args.compare, args.compare_series or args.series))
+        if runs[0] == runs[1] or (runs[0][0] == runs[1][0] != "series"):
+            raise ValueError(f"--compare {args.compare} is the same run as --housing "
+                             f"{target[0]}: compare another coupling (or, for two series "
+                             "couplings, set --compare-series)")
+    both_series = len(runs) == 2 and runs[0][0] == runs[1][0] == "series"
+    return [(f"{h} ({s})" if both_series else h, h, s) for h, s in runs]
+
+
+def _write_waterfalls(out: Path, runs: dict, names, save) -> None:
+    """Run-ups: order waterfalls of the mesh forces (mesh orders drawn) per run."""
+    import re
+    for label, run in runs.items():
+        start = run.info["input_speed_start"]
+        for name in [n for n in names if n.endswith(".force") and "-" in n]:
+            mesh = name[:-len(".force")]
+            orders = [(f"{mesh} x{h}", h * run.info["mesh_frequencies"][mesh] / start)
+                      for h in (1, 2)]
+            tag = re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_")
+            save(run.waterfall(name).plot(orders=orders), out / f"waterfall_{tag}_{mesh}.png")
 
 
 def _headline_signals(run) -> list[str]:
@@ -93,9 +131,11 @@ def _headline_signals(run) -> list[str]:
 
 def _write_outputs(out: Path, runs: dict, names, save, save_runs: bool) -> None:
     from .analyses import compare
-    for housing, run in runs.items() if save_runs else ():
-        run.save(out / f"transient_{housing}")
-        print(f"wrote {out / f'transient_{housing}'}.npz/.json")
+    import re
+    for label, run in runs.items() if save_runs else ():
+        name = "transient_" + re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_")
+        run.save(out / name)
+        print(f"wrote {out / name}.npz/.json")
     first = next(iter(runs.values()))
     meshes = [n for n in names if n.endswith(".force") and "-" in n]
     if len(runs) == 1:

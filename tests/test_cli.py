@@ -154,3 +154,39 @@ def test_run_erp_time_domain_writes_the_history_and_the_contours_at_t_max(tmp_pa
         density = mesh.cell_data["erp_density_W_m2"][0]
         assert len(density) == len(mesh.cells[0].data) == triangles
         assert np.nanmin(density) >= 0.0 and np.nanmax(density) > 0.0
+
+
+def test_run_transient_compares_the_two_series_couplings_and_refuses_a_self_comparison(
+        tmp_path, capsys):
+    out = tmp_path / "s"
+    assert main(["run", "transient", "vehicle_3axis", "--housing", "series", "--series",
+                 "per_bore", "--compare", "series", "--compare-series", "coupled",
+                 "--duration", "0.01", "--discard", "0.005", "--quiet", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "series (coupled) housing" in text and "series (per_bore) housing" in text
+    assert "series (per_bore)" in (out / "comparison.md").read_text()
+    assert main(["run", "transient", "vehicle_3axis", "--housing", "flexible", "--compare",
+                 "flexible", "--duration", "0.01", "--quiet"]) == 2
+    assert "same run" in capsys.readouterr().err
+
+
+def test_run_transient_run_up_writes_order_waterfalls(tmp_path, capsys):
+    out = tmp_path / "r"
+    assert main(["run", "transient", "--housing", "rigid", "--speed", "2000", "--ramp-to", "3000",
+                 "--duration", "0.03", "--discard", "0", "--quiet", "--out", str(out)]) == 0
+    for mesh in ("G1-G2", "G3-G4"):
+        assert (out / f"waterfall_rigid_{mesh}.png").stat().st_size > 10_000
+
+
+def test_run_transient_with_the_flexible_housing(tmp_path, capsys):
+    """The flexible housing from the command line: compared with the rigid one on the
+    signals both have; its run keeps the housing's measuring points (the rigid one has none)."""
+    out = tmp_path / "f"
+    assert main(["run", "transient", "vehicle_3axis", "--housing", "flexible", "--compare",
+                 "rigid", "--modes", "10", "--duration", "0.01", "--discard", "0.005", "--quiet",
+                 "--save-runs", "--out", str(out)]) == 0
+    table = (out / "comparison.md").read_text()
+    assert "max flexible" in table and "A-B.force" in table and "housing:" not in table
+    run = dm.TimeResponse.load(out / "transient_flexible")
+    assert run.info["housing"] == "flexible" and run.info["housing_modes"] == 10
+    assert any(name.startswith("housing:") for name in run.signals)
