@@ -66,6 +66,71 @@ def test_ev_equilibrium_of_every_shaft():
         assert bearing_sum == pytest.approx(mesh_sum, abs=1e-6 * np.linalg.norm(mesh_sum))
 
 
+def _shaft_moments(model, solution, result, coordinate_moments=False) -> dict:
+    """Per shaft (moment sum about its origin, largest single moment), housing frame (N m)."""
+    from drivetrain_mbs.exudyn_model.bearing_state import tait_bryan_g
+    box, q = model.box, solution.coordinates
+    state = box.operating_state(model.operating)
+
+    def second_order(station, tau):  # (G(theta)^T - I) tau of a moment on a station
+        g = tait_bryan_g(model.station_coordinates(station, q)[3:])
+        tau = model.frame.to_model(tau)
+        return model.frame.to_housing(g.T @ tau - tau)
+
+    out = {}
+    for name, shaft in box.shafts.items():
+        origin, axis = np.array(shaft.point(0.0)), np.array(shaft.axis)
+        terms, extra = [], np.zeros(3)
+        for b, brg in box.bearings.items():
+            if brg.shaft == name:  # the bearing's reaction on the shaft, at its station
+                load = result.bearings[b]
+                terms += [-np.cross(np.array(shaft.point(brg.position)) - origin, load.force),
+                          -load.moment]
+                extra += second_order(model.registry.bearings[b].station, -load.moment)
+        for m, pair in box.meshes.items():
+            f = result.meshes[m].force * state.meshes[m].line_of_action  # on gear B
+            arm = state.meshes[m].pitch_point - origin
+            terms += [sign * np.cross(arm, f)
+                      for gear, sign in ((pair.gear_a, -1), (pair.gear_b, 1)) if gear.shaft == name]
+        drives = {box.input_shaft: ("input", box.operating.input_torque),
+                  box.output_shaft: ("output", -state.shaft_torque[box.output_shaft])}
+        if name in drives:
+            role, torque = drives[name]
+            terms.append(torque * axis)  # motor torque (held input) or load torque (output)
+            if model.drive_torques("static")[role]:  # applied as a load, not a held coordinate
+                extra += second_order(model.registry.drives[role].station, torque * axis)
+        total = np.sum(terms, axis=0) + (extra if coordinate_moments else 0.0)
+        out[name] = total, max(np.linalg.norm(t) for t in terms)
+    return out
+
+
+@pytest.mark.parametrize("rolling", [False, True])
+def test_ev_moment_equilibrium_of_every_shaft(rolling):
+    """Moments about each shaft's origin (Newton-Euler statics of the shaft as a free body):
+    bearing reactions -F_b at the bearing stations and -M_b, mesh forces -/+F n at the
+    pitch points (mid-face, where the mesh element acts), the motor torque T_in on the
+    input (held in torsion) and the load torque -T_out on the output sum to zero.
+
+    The helical meshes tilt the shafts, and Exudyn loads a node's Tait-Bryan rotation
+    coordinates with G(theta)^T tau, not tau, so the sum with undeformed arms leaves the
+    second-order terms (G^T - I) tau: T_out sin(theta_y) = 2,853 N m x 2.7e-5 rad =
+    0.076 N m at the output drive and, with the rolling laws, also the bearing moments (up
+    to 184 N m) times the windup (up to 2.4e-3 rad): 0.24 N m on the output shaft, 5.9e-5
+    of its largest moment (4,067 N m). Tolerance 1e-4 of the largest moment; with the
+    (G^T - I) tau terms added the sum vanishes to 1e-9 of it (measured 1e-12).
+    Forces: test_ev_equilibrium_of_every_shaft, test_hertzian_bearing_laws_reach_equilibrium.
+    """
+    from drivetrain_mbs.analyses.static import static_result
+    box = dm.examples.ev_two_stage(rolling=rolling)
+    model = dm.exudyn_model.build(box)
+    solution = model.solve_static()
+    result = static_result(model, solution)
+    for name, (total, scale) in _shaft_moments(model, solution, result).items():
+        assert np.linalg.norm(total) < 1e-4 * scale, name
+    for name, (total, scale) in _shaft_moments(model, solution, result, True).items():
+        assert np.linalg.norm(total) < 1e-9 * scale, name
+
+
 def test_ev_helical_axial_loads():
     """Axial bearing load of each shaft = the axial components of its mesh forces."""
     box = dm.examples.ev_two_stage()
