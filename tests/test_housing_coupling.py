@@ -224,8 +224,57 @@ def test_coupling_errors(vehicle):
         build(vehicle, options=BuildOptions(housing="flexible", housing_modes=500))
     with pytest.raises(dm.ModelError, match="housing_series='per_bore'"):
         dm.modal(vehicle, options=BuildOptions(housing="series"))
-    rolling = dm.examples.ev_two_stage(rolling=True)
-    with pytest.raises(dm.ModelError, match="bearings.B1.stiffness"):
-        build(rolling, options=BuildOptions(housing="flexible"))
+    rolling = dataclasses.replace(dm.examples.ev_two_stage(rolling=True),
+                                  housing_model="ev_two_stage")
+    with pytest.raises(dm.ModelError, match="bearings.B1.stiffness: the FFRF housing element"):
+        build(rolling, options=BuildOptions(housing="flexible", housing_element="ffrf"))
     with pytest.raises(dm.ModelError, match="options.housing_element"):
         BuildOptions(housing_element="shell")
+
+
+@pytest.fixture(scope="module")
+def rolling_housed():
+    return dataclasses.replace(dm.examples.ev_two_stage(rolling=True), housing_model="ev_two_stage")
+
+
+def test_rolling_bearings_on_the_flexible_housing_balance_it(rolling_housed):
+    """Load- and speed-dependent bearing laws between journal and bore node: the static
+    Newton iteration carries each law's reaction to both (their relative motion), so the
+    housing coordinates solve K_h q = sum R_b^T f_b with the laws' loads (as for constant
+    laws above), the coupled series housing has the same statics, and the loads differ from
+    the rigid housing's (the bores move). The laws' loads are in the model frame (not a
+    connector's rotated one); the Newton iteration loads rotations through G(theta)^T, as
+    Exudyn does, a second-order difference at the bores' rotations of up to 0.5 mrad
+    (measured 1.2e-4 of the largest coordinate)."""
+    model = build(rolling_housed, options=BuildOptions(housing="flexible"))
+    static = model.solve_static()
+    housing = model.registry.housing.housing
+    q = housing_coordinates(model, static.coordinates)
+    f = np.zeros(housing.n_coordinates)
+    for name, load in static.bearing_loads.items():
+        bearing = model.box.bearings[name]
+        bore = housing.bores[bearing.bore_name]
+        force, moment = model.frame.to_housing(load[:3]), model.frame.to_housing(load[3:])
+        r = np.subtract(model.box.shafts[bearing.shaft].point(bearing.position), bore.position)
+        f += bore.rows.T @ np.concatenate([force, moment + np.cross(r, force)])
+    expected = np.linalg.solve(housing.stiffness, f)
+    assert np.abs(q - expected).max() < 1e-3 * np.abs(expected).max()
+    series = dm.static(rolling_housed, options=BuildOptions(housing="series"))
+    rigid = dm.static(rolling_housed)
+    for name, load in dm.static(rolling_housed, options=BuildOptions(housing="flexible")
+                                ).bearings.items():
+        assert series.bearings[name].force == pytest.approx(load.force, rel=1e-6, abs=1e-3)
+    assert not np.allclose(rigid.bearings["B2"].force, series.bearings["B2"].force, rtol=0.01)
+
+
+def test_rolling_bearings_on_the_flexible_housing_run_about_their_statics(rolling_housed):
+    """A run with the native bearing forms on the flexible housing keeps the static loads on
+    average, and the linear analyses take the same model (modes below the rigid housing's)."""
+    run = dm.simulate(rolling_housed, duration=0.01, step=2e-5, discard=0.004, housing="flexible",
+                      progress=False)
+    static = dm.static(rolling_housed, options=BuildOptions(housing="flexible"))
+    for name, load in static.bearings.items():
+        mean = np.array([run.mean(f"{name}.force.{a}") for a in "xyz"])
+        assert np.linalg.norm(mean - load.force) < 0.01 * np.linalg.norm(load.force), name
+    flexible = dm.modal(rolling_housed, options=BuildOptions(housing="flexible"))
+    assert flexible.frequencies[0] < dm.modal(rolling_housed).frequencies[0]

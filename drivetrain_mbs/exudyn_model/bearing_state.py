@@ -155,10 +155,7 @@ def solve_nonlinear_static(model, held: list[int], loads: np.ndarray, tol: float
     k_lin = _linear_stiffness(model)
     n = model.n_coordinates
     free = np.setdiff1d(np.arange(n), held)
-    laws = [(name, model.box.bearings[name].stiffness, part.extra["speed"],
-             np.arange(6) + model.coordinate_index(part.station))
-            for name, part in model.registry.bearings.items()
-            if not is_native(model.box.bearings[name].stiffness)]
+    laws = _law_entries(model)
     reg = np.array([REGULARIZATION[0]] * 3 + [REGULARIZATION[1]] * 2)
 
     def residual_and_jacobian(q):
@@ -166,14 +163,18 @@ def solve_nonlinear_static(model, held: list[int], loads: np.ndarray, tol: float
         j = k_lin.copy()
         for i, torque in torques:
             r[i + 3:i + 6] -= tait_bryan_g(q[i + 3:i + 6]).T @ np.array([torque, 0.0, 0.0])
-        for _, law, speed, idx in laws:
-            u5 = q[idx][_IDX]
+        for _, law, speed, idx, bore in laws:
+            u5 = _relative(q, idx, bore)[_IDX]
             f6 = np.zeros(6)
             f6[_IDX] = law.forces(u5, speed)
-            f6[3:] = tait_bryan_g(q[idx[3:]]).T @ f6[3:]
-            r[idx] -= f6  # the regularization enters the Newton matrix only: exact solution
-            sub = idx[_IDX]
-            j[np.ix_(sub, sub)] += law.stiffness_matrix(u5, speed) + np.diag(reg)
+            k5 = law.stiffness_matrix(u5, speed)
+            # the reaction on the journal, its opposite on the bore node (flexible housing);
+            # the regularization enters the Newton matrix only: exact solution
+            for nodes, sign in ((idx, 1.0), (bore, -1.0)) if bore is not None else ((idx, 1.0),):
+                force = f6.copy()
+                force[3:] = tait_bryan_g(q[nodes[3:]]).T @ f6[3:]
+                r[nodes] -= sign * force
+            _add_block(j, k5, reg, idx, bore)
         return r[free], j[np.ix_(free, free)]
 
     nominal = np.array(loads, dtype=float)  # the torques on the torsion coordinates
@@ -189,6 +190,38 @@ def solve_nonlinear_static(model, held: list[int], loads: np.ndarray, tol: float
         q, r, j = _line_search(q, step, free, r, residual_and_jacobian)
     raise SolverError(f"static equilibrium with the bearing laws did not converge (residual "
                       f"{np.linalg.norm(r):.3g} N)", cause="static_newton")
+
+
+def _law_entries(model) -> list:
+    """(name, law, speed, journal coordinates, bore-node coordinates or None) of the
+    non-native bearings; the bore node is the seat on a flexible or series housing."""
+    out = []
+    for name, part in model.registry.bearings.items():
+        law = model.box.bearings[name].stiffness
+        if is_native(law):
+            continue
+        node = model._bore_node(name)
+        bore = None if node is None else np.arange(6) + int(model.mbs.GetNodeODE2Index(node))
+        out.append((name, law, part.extra["speed"],
+                    np.arange(6) + model.coordinate_index(part.station), bore))
+    return out
+
+
+def _relative(q: np.ndarray, idx: np.ndarray, bore) -> np.ndarray:
+    """Journal motion relative to its seat (6 model coordinates)."""
+    return q[idx] if bore is None else q[idx] - q[bore]
+
+
+def _add_block(j: np.ndarray, k5: np.ndarray, reg: np.ndarray, idx: np.ndarray, bore) -> None:
+    """Add a bearing's 5x5 law-frame block (+ regularization) on its coordinates: on the
+    journal alone, or [[K, -K], [-K, K]] between journal and bore node."""
+    sub = idx[_IDX]
+    j[np.ix_(sub, sub)] += k5 + np.diag(reg)
+    if bore is not None:
+        seat = bore[_IDX]
+        j[np.ix_(seat, seat)] += k5 + np.diag(reg)
+        j[np.ix_(sub, seat)] -= k5
+        j[np.ix_(seat, sub)] -= k5
 
 
 def tait_bryan_g(theta) -> np.ndarray:
@@ -213,9 +246,8 @@ def _first_guess(k_lin, loads, free, laws) -> np.ndarray:
     """Linear solution with a provisional stiffness in every non-native bearing."""
     k = k_lin.copy()
     diag = np.array([PROVISIONAL[0]] * 3 + [PROVISIONAL[1]] * 2)
-    for _, _, _, idx in laws:
-        sub = idx[_IDX]
-        k[np.ix_(sub, sub)] += np.diag(diag)
+    for _, _, _, idx, bore in laws:
+        _add_block(k, np.diag(diag), 0.0 * diag, idx, bore)
     q = np.zeros(len(loads))
     q[free] = np.linalg.solve(k[np.ix_(free, free)], loads[free])
     return q
@@ -223,11 +255,13 @@ def _first_guess(k_lin, loads, free, laws) -> np.ndarray:
 
 def _limited(step, free, laws) -> np.ndarray:
     """Scale a Newton step so no bearing moves more than `MAX_STEP` at once."""
-    full = np.zeros(max(free.max() + 1, max((idx.max() for *_, idx in laws), default=0) + 1))
+    top = max((max(idx.max(), -1 if bore is None else bore.max()) for *_, idx, bore in laws),
+              default=0)
+    full = np.zeros(max(free.max(), top) + 1)
     full[free] = step
     ratio = 1.0
-    for _, _, _, idx in laws:
-        du = full[idx]
+    for _, _, _, idx, bore in laws:
+        du = _relative(full, idx, bore)
         ratio = max(ratio, np.abs(du[:3]).max() / MAX_STEP[0], np.abs(du[4:]).max() / MAX_STEP[1])
     return step / ratio
 

@@ -3,7 +3,7 @@
 ``series``: the housing's static stiffness without inertia. With
 ``housing_series="coupled"`` (default) the Craig-Bampton stiffness without its
 modes on massless bore nodes (`add_static_housing`; coupling between bores
-included, constant bearing laws); with ``housing_series="per_bore"`` every
+included, any bearing law between journal and bore node); with ``housing_series="per_bore"`` every
 bearing law is replaced by the law in series with the static compliance of its
 bore (`SeriesStiffness`), moved from the bore centre to the bearing centre and
 into the model frame, so each bearing sees its own bore only.
@@ -230,7 +230,7 @@ def add_flexible_housing(mbs, ground, box, housing, frame, options) -> HousingEn
     HousingEntry
         Items, markers and the coordinate transform.
     """
-    seats = _seats(box, housing)
+    seats = _seats(box, housing, laws=options.housing_element == "matrix")
     if box.housing_mounts is not None:  # feet on elastic mounts: a floating housing
         from .housing_mounts import add_mounted_housing
         return add_mounted_housing(mbs, ground, housing, box.housing_mounts, frame, seats,
@@ -241,15 +241,18 @@ def add_flexible_housing(mbs, ground, box, housing, frame, options) -> HousingEn
     return add_ffrf_housing(mbs, ground, housing, frame, seats, options.housing_points)
 
 
-def _seats(box, housing, coupling: str = "flexible") -> dict:
-    """Bore name -> (bearing name or None, point in the housing frame) of each bore."""
+def _seats(box, housing, laws: bool = True) -> dict:
+    """Bore name -> (bearing name or None, point in the housing frame) of each bore.
+
+    ``laws=False`` (the FFRF body: its bearings act on super-element markers, not on
+    bore nodes) refuses non-constant bearing laws."""
     from .bearing_state import is_native
     seats = {name: (None, np.asarray(b.position, dtype=float)) for name, b in housing.bores.items()}
     for b in box.bearings.values():
-        if not is_native(b.stiffness):
-            raise ModelError(f"the {coupling} coupling takes constant bearing stiffness "
-                             "(ConstantStiffness); couple rolling-bearing laws per bore "
-                             "(housing='series', housing_series='per_bore')",
+        if not laws and not is_native(b.stiffness):
+            raise ModelError("the FFRF housing element takes constant bearing stiffness "
+                             "(ConstantStiffness); with load-dependent bearing laws use "
+                             "housing_element='matrix' (the default)",
                              f"bearings.{b.name}.stiffness")
         if seats[b.bore_name][0] is not None:
             raise ModelError(f"bore {b.bore_name!r} already carries bearing "
@@ -270,7 +273,7 @@ def add_static_housing(mbs, box, housing, frame) -> HousingEntry:
     mbs : exudyn.MainSystem
         The system.
     box : Gearbox
-        The gearbox (constant bearing laws).
+        The gearbox.
     housing : ReducedHousing
         The housing.
     frame : ModelFrame
@@ -281,7 +284,7 @@ def add_static_housing(mbs, box, housing, frame) -> HousingEntry:
     HousingEntry
         Items, bearing markers, transform; ``massless`` set.
     """
-    return _add_matrix_housing(mbs, housing.truncated(0), frame, _seats(box, housing, "coupled series"),
+    return _add_matrix_housing(mbs, housing.truncated(0), frame, _seats(box, housing),
                                massless=True)
 
 
