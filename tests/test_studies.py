@@ -51,6 +51,7 @@ def test_paths_set_nested_values_lists_and_wildcards(ev):
     with pytest.raises(dm.ModelError, match="meshes.G1-G2.center_distance: center distance"):
         dm.io.gearbox_from_dict(shifted)
     assert split_path('meshes.G1-G2.damping') == ["meshes", "G1-G2", "damping"]
+    assert apply_overrides(doc, {"housing.coupling": "series"})["housing"] == "series"
 
 
 @pytest.mark.parametrize("path, match", [

@@ -2,8 +2,8 @@
 
 A path addresses the model-file layout of `drivetrain_mbs.io` with dots
 between keys and ``[i]`` for list items, e.g. ``bearings.B3.damping``,
-``gears.G1.profile_shift``, ``operating.input_torque``, ``housing`` or
-``shafts.input.segments[2].outer_diameter``; ``*`` in place of a component
+``gears.G1.profile_shift``, ``operating.input_torque``, ``housing`` (also
+``housing.coupling``) or ``shafts.input.segments[2].outer_diameter``; ``*`` in place of a component
 name sets the field of every component of that section
 (``bearings.*.stiffness.radial``). Every table on the way must exist; the
 last key may be new (a field that the model file left at its default). The
@@ -33,6 +33,10 @@ ANALYSIS_PREFIX = "analysis."
 """Prefix of the paths that address analysis arguments instead of the model."""
 
 _STEP = re.compile(r"^(?P<key>[^.\[\]]+)(?P<index>(\[\d+\])*)$")
+
+ALIASES = {"housing.coupling": "housing"}
+"""Other names of model paths: the housing coupling is the model file's top-level
+``housing`` key."""
 
 
 def split_path(path: str) -> list[str | int]:
@@ -84,7 +88,8 @@ def set_path(doc: dict, path: str, value: Any) -> None:
     >>> doc["bearings"]["B2"]["position"]
     0.2
     """
-    _set(doc, split_path(path), value, path, "")
+    target = ALIASES.get(path, path)
+    _set(doc, split_path(target), value, path, "")
 
 
 def _set(node: Any, steps: list, value: Any, path: str, where: str) -> None:
