@@ -43,9 +43,15 @@ def is_native(law) -> bool:
     Returns
     -------
     bool
-        True for `ConstantStiffness` with its own stiffness matrix.
+        True for `ConstantStiffness` with its own stiffness matrix, and for such a
+        law in series with a bore compliance (`SeriesStiffness`, the per-bore
+        series coupling: two linear springs in series are one, K (I + C K)^-1, set
+        as the connector's full 6x6 matrix).
     """
     from ..components.bearing import ConstantStiffness
+    from ..components.series_stiffness import SeriesStiffness
+    if isinstance(law, SeriesStiffness):
+        law = law.law
     return isinstance(law, ConstantStiffness) and \
         type(law).stiffness_matrix is ConstantStiffness.stiffness_matrix
 
