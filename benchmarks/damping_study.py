@@ -73,7 +73,7 @@ def compare(box, studies: dict, torques, step: int) -> dict:
         lin = linearize(box, OperatingPoint(first.speeds[0], torque))
         sources = mesh_sources(lin, 2)
         max_f = max(s.factor for s in sources) * np.max(np.abs(first.speeds)) / (2 * math.pi)
-        default_modes.add(len(ModalSolver(lin, None, max_f).omega2))  # the study's rule
+        default_modes.add(len(ModalSolver(lin, None, max_f, enrichment=0).omega2))  # study rule
         for name in CASES:
             j = first.cases.index(name)
             start = time.perf_counter()

@@ -254,7 +254,7 @@ def damping_study(box, torques=None, speeds=None, cases: dict | None = None, har
         lin = linearize(box, OperatingPoint(speeds[0], torque), options)
         sources = mesh_sources(lin, harmonics)
         max_f = max(s.factor for s in sources) * np.max(np.abs(speeds)) / (2 * math.pi)
-        solver = ModalSolver(lin, n_modes, max_f)
+        solver = ModalSolver(lin, n_modes, max_f, speed=float(np.max(np.abs(speeds))))
         for j, spec in enumerate(cases.values()):
             response = response_of(lin, speeds, sources, spec, solver=solver, bearings=False)
             for m, mesh in enumerate(meshes):

@@ -265,7 +265,7 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
     d = damping.matrix(lin)
     if method == "modal":
         max_f = max(s.factor for s in sources) * np.max(np.abs(speeds)) / (2 * math.pi)
-        solver = solver or ModalSolver(lin, n_modes, max_f)
+        solver = solver or ModalSolver(lin, n_modes, max_f, speed=float(np.max(np.abs(speeds))))
         amp = solver.solve(d, damping.modal_ratio, speeds, sources, rows)
     elif method == "direct":
         if damping.modal_ratio:

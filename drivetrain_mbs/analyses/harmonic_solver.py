@@ -150,8 +150,22 @@ def unbalance_sources(lin, unbalance) -> list[Source]:
     return out
 
 
+ENRICHMENT = 20
+"""Ritz vectors added per speed coupling (gyroscopic, speed-dependent bearings) (-)."""
+
+
 class ModalSolver:
-    """Harmonic solutions of a linearization in a (corrected) modal basis.
+    """Harmonic solutions of a linearization in a (corrected) Ritz basis.
+
+    The basis is the lowest modes enriched by the static response of the omitted
+    modes to the couplings the modes do not diagonalize: the gyroscopic matrix and
+    the change of the bearing stiffness with speed (each R X Phi, R the omitted
+    modes' flexibility, compressed to `ENRICHMENT` vectors by SVD), then
+    re-diagonalized (Ritz vectors). Without it, undamped peaks near a resonance
+    that the gyroscopic terms move were off by up to 21 % with 60 modes on the EV
+    study (`benchmarks/damping_study.py`); a static correction of the omitted
+    modes (their flexibility outside the basis) keeps the quasi-static response
+    exact.
 
     Parameters
     ----------
@@ -162,9 +176,15 @@ class ModalSolver:
         frequency (at least 60, all if fewer).
     max_frequency : float, optional
         Highest excitation frequency of the study (Hz), for the default n_modes.
+    speed : float or None, optional
+        Largest input speed of the study (rad/s), where the bearing-stiffness
+        change is sampled (speed-dependent bearings); None skips that coupling.
+    enrichment : int, optional
+        Ritz vectors per coupling (-); 0 gives the plain modal basis.
     """
 
-    def __init__(self, lin, n_modes: int | None = None, max_frequency: float = 1e4) -> None:
+    def __init__(self, lin, n_modes: int | None = None, max_frequency: float = 1e4,
+                 speed: float | None = None, enrichment: int = ENRICHMENT) -> None:
         self.lin = lin
         w2, phi = eigh(lin.stiffness, lin.mass)
         w2 = np.clip(w2, 0.0, None)
@@ -172,11 +192,35 @@ class ModalSolver:
             limit = (2 * math.pi * 3 * max_frequency) ** 2
             n_modes = max(60, int(np.sum(w2 < limit)))
         n_modes = min(n_modes, len(w2))
-        self.omega2, self.basis = w2[:n_modes], phi[:, :n_modes]
-        rest_w2, rest = w2[n_modes:], phi[:, n_modes:]
-        flexible = rest_w2 > 1e-6 * max(w2.max(), 1.0)
+        flexible = w2 > 1e-6 * max(w2.max(), 1.0)
+        keep, rest, rest_flex = phi[:, :n_modes], phi[:, n_modes:], flexible[n_modes:]
         # static flexibility of the omitted modes: sum phi phi^T / w^2
-        self.residual = (rest[:, flexible] / rest_w2[flexible]) @ rest[:, flexible].T
+        omitted = (rest[:, rest_flex] / w2[n_modes:][rest_flex]) @ rest[:, rest_flex].T
+        extra = self._enrichment(keep, omitted, speed, enrichment)
+        if extra is None:
+            self.omega2, self.basis, self.residual = w2[:n_modes], keep, omitted
+            return
+        basis = np.hstack([keep, extra])
+        lam, c = eigh(basis.T @ lin.stiffness @ basis, basis.T @ lin.mass @ basis)
+        self.omega2, self.basis = np.clip(lam, 0.0, None), basis @ c
+        total = (phi[:, flexible] / w2[flexible]) @ phi[:, flexible].T
+        inside = self.omega2 > 1e-6 * max(w2.max(), 1.0)
+        self.residual = total - (self.basis[:, inside] / self.omega2[inside]) @ \
+            self.basis[:, inside].T
+
+    def _enrichment(self, keep: np.ndarray, omitted: np.ndarray, speed, count: int):
+        """SVD-compressed static responses of the omitted modes to the speed couplings."""
+        if count <= 0 or omitted.size == 0:
+            return None
+        lin, blocks = self.lin, []
+        g = self._gyroscopic_full()
+        if np.any(g):
+            blocks.append(omitted @ g @ keep)
+        if lin.speed_dependent and speed:
+            blocks.append(omitted @ (lin.stiffness_at_speed(speed) - lin.stiffness) @ keep)
+        vectors = [np.linalg.svd(b, full_matrices=False)[0][:, :count] for b in blocks
+                   if np.any(b)]
+        return np.hstack(vectors) if vectors else None
 
     def solve(self, damping: np.ndarray, modal_ratio: float, speeds: np.ndarray,
               sources: list[Source], outputs: np.ndarray) -> np.ndarray:
@@ -210,11 +254,13 @@ class ModalSolver:
         w = np.outer(np.abs(speeds), factors)                       # n_speeds x n_sources
         scale = w ** powers[None, :]
         k_r, n = self.stiffness(speeds), len(self.omega2)
-        z = (k_r[:, None] - (w ** 2)[:, :, None, None] * np.eye(n)
-             + 1j * w[:, :, None, None] * (d_r[None, None] + speeds[:, None, None, None]
-                                           * self.gyroscopic[None, None]))
         rhs = (loads_r.T[None] * scale[:, :, None])[..., None]      # speeds x sources x n x 1
-        x = np.linalg.solve(z, rhs)[..., 0]
+        x = np.empty(rhs.shape[:3], dtype=complex)
+        eye, gyro = np.eye(n), self.gyroscopic
+        for part in _chunks(len(speeds), n * n * w.shape[1]):   # bounded temporaries
+            ww, sp = w[part][:, :, None, None], speeds[part][:, None, None, None]
+            z = k_r[part][:, None] - ww ** 2 * eye + 1j * ww * (d_r + sp * gyro)
+            x[part] = np.linalg.solve(z, rhs[part])[..., 0]
         return x @ out_r.T + scale[:, :, None] * out_res.T[None]
 
     def stiffness(self, speeds: np.ndarray) -> np.ndarray:
@@ -248,10 +294,21 @@ class ModalSolver:
     def gyroscopic(self) -> np.ndarray:
         """Reduced gyroscopic matrix per unit input speed (cached) (N m s/rad per rad/s)."""
         if not hasattr(self, "_gyro"):
-            lin = self.lin
-            g = lin.model.gyroscopic(1.0)[np.ix_(lin.free, lin.free)]
-            self._gyro = self.basis.T @ g @ self.basis
+            self._gyro = self.basis.T @ self._gyroscopic_full() @ self.basis
         return self._gyro
+
+    def _gyroscopic_full(self) -> np.ndarray:
+        """Gyroscopic matrix per unit input speed on the free coordinates (cached)."""
+        if not hasattr(self, "_g_full"):
+            lin = self.lin
+            self._g_full = lin.model.gyroscopic(1.0)[np.ix_(lin.free, lin.free)]
+        return self._g_full
+
+
+def _chunks(count: int, entries: int, budget: int = 250_000):
+    """Slices of ``count`` items whose complex work arrays stay below ``budget`` entries."""
+    size = max(1, budget // max(entries, 1))
+    return [slice(i, min(i + size, count)) for i in range(0, count, size)]
 
 
 def direct_solve(lin, damping: np.ndarray, speeds: np.ndarray, sources: list[Source],
