@@ -38,7 +38,7 @@ import drivetrain_mbs as dm
 from drivetrain_mbs._threads import single_blas
 from drivetrain_mbs.analyses.damping_study import article_cases
 from drivetrain_mbs.analyses.harmonic import response_of
-from drivetrain_mbs.analyses.harmonic_solver import ModalSolver, mesh_sources
+from drivetrain_mbs.analyses.harmonic_solver import ENRICHMENT, ModalSolver, mesh_sources
 from drivetrain_mbs.analyses.linearization import linearize
 from drivetrain_mbs.components.excitation import OperatingPoint
 
@@ -171,7 +171,8 @@ def main(argv=None) -> None:
               f"{', '.join(CASES)} x {r['n_speeds']} speeds "
               f"({f'every {step}th' if step > 1 else 'all'}) x 2 harmonics:")
         for n, w in r["worst"].items():
-            print(f"   {n or r['default_modes']} modes{'' if n else ' (default rule)'}:")
+            print(f"   {n or r['default_modes']} modes{'' if n else ' (default rule)'} + "
+                  f"{ENRICHMENT} Ritz vectors per speed coupling:")
             print(f"    dynamic factor, largest relative difference {_fmt(w['rel'])}")
             print(f"    dynamic factor, largest absolute difference {_fmt(w['abs'])}")
             print(f"    maximum over speed per torque, mesh and case (Table 6's quantity): "
