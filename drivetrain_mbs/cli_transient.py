@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -104,17 +105,21 @@ def _plan(args, model_housing: str) -> list[tuple[str, str, str]]:
     return [(f"{h} ({s})" if both_series else h, h, s) for h, s in runs]
 
 
+def _tag(label: str) -> str:
+    """A run label as a file-name part: ``"series (per_bore)"`` -> ``"series_per_bore"``."""
+    return re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_")
+
+
 def _write_waterfalls(out: Path, runs: dict, names, save) -> None:
     """Run-ups: order waterfalls of the mesh forces (mesh orders drawn) per run."""
-    import re
     for label, run in runs.items():
         start = run.info["input_speed_start"]
         for name in [n for n in names if n.endswith(".force") and "-" in n]:
             mesh = name[:-len(".force")]
             orders = [(f"{mesh} x{h}", h * run.info["mesh_frequencies"][mesh] / start)
                       for h in (1, 2)]
-            tag = re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_")
-            save(run.waterfall(name).plot(orders=orders), out / f"waterfall_{tag}_{mesh}.png")
+            save(run.waterfall(name).plot(orders=orders),
+                 out / f"waterfall_{_tag(label)}_{mesh}.png")
 
 
 def _headline_signals(run) -> list[str]:
@@ -131,9 +136,8 @@ def _headline_signals(run) -> list[str]:
 
 def _write_outputs(out: Path, runs: dict, names, save, save_runs: bool) -> None:
     from .analyses import compare
-    import re
     for label, run in runs.items() if save_runs else ():
-        name = "transient_" + re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_")
+        name = f"transient_{_tag(label)}"
         run.save(out / name)
         print(f"wrote {out / name}.npz/.json")
     first = next(iter(runs.values()))

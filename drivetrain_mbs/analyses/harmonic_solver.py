@@ -203,7 +203,8 @@ class ModalSolver:
         basis = np.hstack([keep, extra])
         lam, c = eigh(basis.T @ lin.stiffness @ basis, basis.T @ lin.mass @ basis)
         self.omega2, self.basis = np.clip(lam, 0.0, None), basis @ c
-        total = (phi[:, flexible] / w2[flexible]) @ phi[:, flexible].T
+        kept_flex = flexible[:n_modes]
+        total = omitted + (keep[:, kept_flex] / w2[:n_modes][kept_flex]) @ keep[:, kept_flex].T
         inside = self.omega2 > 1e-6 * max(w2.max(), 1.0)
         self.residual = total - (self.basis[:, inside] / self.omega2[inside]) @ \
             self.basis[:, inside].T

@@ -290,10 +290,27 @@ class ConstantStiffness(BearingStiffness):
         load = np.asarray(load, dtype=float)
         k = np.diag(self.stiffness_matrix())
         free = k == 0.0
-        # rounding-level loads in a free direction (a connector's output) carry nothing
-        if np.any(np.abs(load[free]) > 1e-9 * max(np.abs(load).max(), 1.0)):
+        if np.any(load[free] != 0.0):
             raise ModelError("the bearing has no stiffness in a loaded direction", "load")
         return np.where(free, 0.0, load / np.where(free, 1.0, k))
+
+
+def is_constant(law) -> bool:
+    """Whether a law is a plain `ConstantStiffness` (linear, speed independent).
+
+    Parameters
+    ----------
+    law : BearingStiffness
+        The law.
+
+    Returns
+    -------
+    bool
+        True for `ConstantStiffness` with its own stiffness matrix (not a subclass
+        that overrides it).
+    """
+    return isinstance(law, ConstantStiffness) and \
+        type(law).stiffness_matrix is ConstantStiffness.stiffness_matrix
 
 
 @dataclass(frozen=True)

@@ -135,7 +135,11 @@ class SeriesStiffness(BearingStiffness):
         """
         k = self.law.stiffness_matrix(self.deformation(displacement, speed), speed)
         out = k @ np.linalg.inv(np.eye(5) + self.compliance @ k)
-        return 0.5 * (out + out.T)
+        out = 0.5 * (out + out.T)
+        free = ~np.any(k, axis=1)            # directions the bearing does not carry stay free
+        out[free, :] = 0.0
+        out[:, free] = 0.0
+        return out
 
     def displacement_for_load(self, load, speed: float = 0.0) -> np.ndarray:
         """Journal displacement carrying an external load: the bearing's plus the housing's.
@@ -178,10 +182,10 @@ class SeriesStiffness(BearingStiffness):
         CompactStiffness
             Linear law (matrix, offset, origin).
         """
-        from .bearing import ConstantStiffness
+        from .bearing import is_constant
         from .compact_bearing import CompactStiffness
         u0 = np.zeros(5) if displacement is None else np.asarray(displacement, dtype=float)
-        if type(self.law).stiffness_matrix is ConstantStiffness.stiffness_matrix:  # linear
+        if is_constant(self.law):  # linear: exact at any displacement
             u0 = np.zeros(5)
         k = self.stiffness_matrix(u0, speed)
         return CompactStiffness(matrix=tuple(tuple(float(v) for v in row) for row in k),

@@ -48,12 +48,9 @@ def is_native(law) -> bool:
         series coupling: two linear springs in series are one, K (I + C K)^-1, set
         as the connector's full 6x6 matrix).
     """
-    from ..components.bearing import ConstantStiffness
+    from ..components.bearing import is_constant
     from ..components.series_stiffness import SeriesStiffness
-    if isinstance(law, SeriesStiffness):
-        law = law.law
-    return isinstance(law, ConstantStiffness) and \
-        type(law).stiffness_matrix is ConstantStiffness.stiffness_matrix
+    return is_constant(law.law if isinstance(law, SeriesStiffness) else law)
 
 
 def bearing_displacement(model, name: str, q: np.ndarray) -> np.ndarray:
@@ -253,7 +250,7 @@ def _first_guess(k_lin, loads, free, laws) -> np.ndarray:
     k = k_lin.copy()
     diag = np.array([PROVISIONAL[0]] * 3 + [PROVISIONAL[1]] * 2)
     for _, _, _, idx, bore in laws:
-        _add_block(k, np.diag(diag), 0.0 * diag, idx, bore)
+        _add_block(k, np.diag(diag), np.zeros(5), idx, bore)
     q = np.zeros(len(loads))
     q[free] = np.linalg.solve(k[np.ix_(free, free)], loads[free])
     return q
