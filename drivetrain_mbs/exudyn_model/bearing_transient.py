@@ -62,8 +62,7 @@ def transient_functions(model, name: str, part, law, displacement5: np.ndarray):
         return bearing_user_function(law, speed)
     cache = model.__dict__.setdefault("_bearing_functions", {})
     damping = np.asarray(model.mbs.GetObjectParameter(part.item, "damping"), dtype=float)
-    key = (name, damping.tobytes())
-    key = key + (mode,)
+    key = (name, damping.tobytes(), mode)
     if key not in cache:
         native = (_native_law(law, mode, speed, displacement5) if mode != "auto" else
                   _better_native_law(model, name, law, speed, displacement5))
@@ -85,7 +84,8 @@ def _better_native_law(model, name: str, law, speed: float, u5: np.ndarray):
             errors[mode] = _form_error(law, forms[mode], speed)
         except (ValueError, ArithmeticError, RuntimeError):   # ModelError, SolverError
             errors[mode] = float("inf")
-    choice = min(("compact", "tangent"), key=lambda m: (errors[m], m != "tangent"))
+    # the tangent on a tie; a form that could not be built is never chosen
+    choice = min(forms, key=lambda m: (errors[m], m != "tangent"))
     model.__dict__.setdefault("bearing_law_choice", {})[name] = {"law": choice, **errors}
     if errors[choice] > WARN_ERROR:
         warnings.warn(f"bearing {name}: neither native form follows its law within "
