@@ -1,9 +1,9 @@
-"""Speed of the rolling-bearing laws, against a per-element loop, and the compact form's error.
+"""Speed of the rolling-bearing laws, against the numpy kernels, and the compact form's error.
 
 Run: ``python benchmarks/bearing_speed.py`` (about a minute). For 16-element
 deep-groove, angular-contact, cylindrical and tapered bearings it prints the
-time per call of ``forces`` and ``stiffness_matrix`` (the issue's budget is
-100 us):
+time per call of ``forces`` and ``stiffness_matrix`` with the compiled
+kernels (`ball_jit`, `roller_jit`; the issue's budget is 100 us):
 
 - at zero speed (closed-form element laws);
 - at speed, "cold": every call from the predictor (the cache of the last
@@ -12,19 +12,22 @@ time per call of ``forces`` and ``stiffness_matrix`` (the issue's budget is
   time integrator or a Newton solve calls the law: the element equilibrium
   starts from the previous call's solution.
 
-The baseline is the same element laws called element by element in a
-Python loop (the naive implementation), measured in the same run, checked
-to give the same forces. Then the compact form (`law.compact`) is timed and
-its error against the full law printed.
+Two baselines are measured in the same run and checked to give the same
+forces: the numpy kernels vectorised over the elements
+(``DRIVETRAIN_MBS_JIT=0``) and the same element laws called element by
+element in a Python loop (the naive implementation). Then the compact form
+(`law.compact`) is timed and its error against the full law printed.
 """
 
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
 
 import drivetrain_mbs as dm
+from drivetrain_mbs import _jit
 from drivetrain_mbs.components import ball_kernel, roller_kernel
 from drivetrain_mbs.units import deg, mm, rpm
 
@@ -99,26 +102,43 @@ def _forget(law):
     law._model._last = None
 
 
+def _numpy_kernel(fn):
+    """fn run with the numpy kernels (``DRIVETRAIN_MBS_JIT=0``)."""
+    def run(u):
+        os.environ[_jit.ENVIRONMENT] = "0"
+        try:
+            return fn(u)
+        finally:
+            del os.environ[_jit.ENVIRONMENT]
+    return run
+
+
 def benchmark_law(name: str, law) -> list[str]:
     """Timing rows of one law: zero speed, speed cold (random inputs), speed on a trajectory."""
     rows = []
     inputs = _inputs(law, 300)
     for label, speed in (("0 rpm", 0.0), (f"{SPEED / rpm:.0f} rpm", SPEED)):
         u_check = inputs[0]
+        _forget(law)
         assert np.allclose(_naive(law, u_check, speed)[0], law.forces(u_check, speed),
                            rtol=1e-8, atol=1e-6)
         forces = _per_call(lambda u: (_forget(law), law.forces(u, speed)), inputs)
         stiff = _per_call(lambda u: (_forget(law), law.stiffness_matrix(u, speed)), inputs)
+        vector = _per_call(_numpy_kernel(lambda u: (_forget(law), law.stiffness_matrix(u, speed))),
+                           inputs)
         naive = _per_call(lambda u: _naive(law, u, speed), inputs[:60], repeat=1)
         kind = "random" if speed == 0.0 else "cold"
         rows.append(f"{name:<22} {label:>9} {kind:>10} {forces * 1e6:9.1f} {stiff * 1e6:9.1f}"
-                    f" {naive * 1e6:10.1f} {naive / stiff:7.1f}")
+                    f" {vector * 1e6:9.1f} {naive * 1e6:10.1f} {vector / stiff:7.1f}")
         if speed:
             path = _trajectory(law, 400)
             forces = _per_call(lambda u: law.forces(u, speed), path)
             stiff = _per_call(lambda u: law.stiffness_matrix(u, speed), path)
+            _forget(law)
+            vector = _per_call(_numpy_kernel(lambda u: law.stiffness_matrix(u, speed)), path)
+            _forget(law)
             rows.append(f"{'':<22} {label:>9} {'trajectory':>10} {forces * 1e6:9.1f} "
-                        f"{stiff * 1e6:9.1f}")
+                        f"{stiff * 1e6:9.1f} {vector * 1e6:9.1f} {'':>10} {vector / stiff:7.1f}")
     return rows
 
 
@@ -143,9 +163,12 @@ def compact_report() -> list[str]:
 
 def main() -> None:
     """Print the timing table and the compact-form report."""
-    print("time per call in us; ratio = naive loop / vectorised stiffness_matrix")
+    if not _jit.enabled():
+        raise SystemExit("the compiled kernels are off (numba missing or DRIVETRAIN_MBS_JIT=0)")
+    print("time per call in us of the compiled kernels (forces, stiffness), of the numpy kernels"
+          " (numpy: stiffness) and of a per-element loop; ratio = numpy / compiled stiffness")
     print(f"{'bearing (16 elements)':<22} {'speed':>9} {'inputs':>10} {'forces':>9} "
-          f"{'stiffness':>9} {'naive loop':>10} {'ratio':>7}")
+          f"{'stiffness':>9} {'numpy':>9} {'naive loop':>10} {'ratio':>7}")
     for name, law in LAWS.items():
         for row in benchmark_law(name, law):
             print(row)

@@ -25,6 +25,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from .. import _jit
 from .._validation import check_int, check_real
 from ..errors import ModelError, SolverError
 from . import ball_kernel
@@ -34,6 +35,7 @@ from .rolling_bearing import (RollingBearing, check_orientation, element_azimuth
 from .rolling_geometry import BallGeometry, ball_geometry
 
 _DEG = math.pi / 180.0
+_NO_WARM = (np.zeros((0, 6), complex), np.zeros(0, complex))
 
 
 class _BallModel:
@@ -98,8 +100,11 @@ class _BallModel:
         With speed, the ball centres of the previous call at the same speed,
         moved by their first-order response dX/dA to the change of A, start
         the Newton iteration when A moved less than 2 um: successive calls
-        along a trajectory converge in one or two steps.
+        along a trajectory converge in one or two steps. The compiled kernel
+        (`ball_jit`) is used unless `drivetrain_mbs._jit` says otherwise.
         """
+        if _jit.enabled():
+            return self._evaluate_compiled(u, speed)
         a = self.start + self.rows @ u
         if speed == 0.0:
             elements = ball_kernel.static_elements(a, self.geometry.groove_distance, self.k)
@@ -107,8 +112,8 @@ class _BallModel:
             kin = self.kinematics(speed)
             last = self._last
             start = None
-            change = None if last is None else a - last[1]
-            if last is not None and last[0] == speed and np.abs(change).max() < 2e-6:
+            change = None if last is None or len(last) != 4 else a - last[1]
+            if change is not None and last[0] == speed and np.abs(change).max() < 2e-6:
                 start = last[2] + last[3][0] * change + last[3][1] * np.conj(change)
             try:
                 elements = ball_kernel.speed_elements(a, kin, start, tangent)
@@ -118,6 +123,28 @@ class _BallModel:
                 elements = ball_kernel.speed_elements(a, kin, None, tangent)
             self._last = (speed, a, elements["centres"], elements["follow"])
         forces, stiff = ball_kernel.assemble(elements, self.rows)
+        return forces, stiff, elements
+
+    def _evaluate_compiled(self, u: np.ndarray, speed: float):
+        """`evaluate` through the compiled kernel (warm start as described there)."""
+        from . import ball_jit  # imports numba at the first call
+        kin = self.kinematics(speed)
+        packed = kin.get("packed")
+        if packed is None:
+            packed = kin["packed"] = ball_jit.constants(kin)
+        last = self._last
+        warm = last[1:] if last is not None and len(last) == 3 and last[0] == speed else _NO_WARM
+        forces, stiff, out, loads, a, status = ball_jit.evaluate(
+            u, self.rows, self.start, packed, speed != 0.0, warm[0], warm[1])
+        if status:
+            raise SolverError(f"the equilibrium of ball {status - 1} with centrifugal and "
+                              "gyroscopic loads did not converge", cause="ball_equilibrium")
+        if speed:
+            self._last = (speed, out, a)
+        elements = {"force": out[:, 0], "c": out[:, 1], "d": out[:, 2], "load": loads[:, 0],
+                    "angle": loads[:, 1], "outer_load": loads[:, 2], "outer_angle": loads[:, 3]}
+        if speed:
+            elements["centres"], elements["follow"] = out[:, 3], (out[:, 4], out[:, 5])
         return forces, stiff, elements
 
     def preload_approach(self) -> float:

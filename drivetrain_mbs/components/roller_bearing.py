@@ -19,6 +19,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from .. import _jit
 from .._validation import check_int, check_real
 from ..errors import ModelError, SolverError
 from . import roller_kernel
@@ -28,6 +29,7 @@ from .rolling_bearing import (RollingBearing, check_orientation, element_azimuth
 from .rolling_geometry import RollerGeometry, roller_geometry
 
 _DEG = math.pi / 180.0
+_NO_WARM = (np.zeros((0, 13)), np.zeros((0, 2)))
 
 
 class _RollerModel:
@@ -69,16 +71,42 @@ class _RollerModel:
         return 0.5 * self.mass * g.pitch_diameter * orbit ** 2 * cos
 
     def evaluate(self, u: np.ndarray, speed: float):
-        """Forces (5,), tangent (5, 5) and element results at a displacement and speed."""
-        w, phi = self.b_w @ u, self.b_p @ u
-        if speed == 0.0:
-            elements = roller_kernel.static_elements(w, phi, self.xi, self.gap, self.k)
+        """Forces (5,), tangent (5, 5) and element results at a displacement and speed.
+
+        The compiled kernel (`roller_jit`) is used unless `drivetrain_mbs._jit`
+        says otherwise; both warm-start the roller equilibrium as
+        `_speed_elements` describes.
+        """
+        if _jit.enabled():
+            elements = self._compiled(u, speed)
+            forces, stiff = elements.pop("forces"), elements.pop("stiffness")
         else:
-            elements = self._speed_elements(w, phi, speed)
-        elements["angle"] = np.full(w.shape, self.geometry.contact_angle)
+            w, phi = self.b_w @ u, self.b_p @ u
+            if speed == 0.0:
+                elements = roller_kernel.static_elements(w, phi, self.xi, self.gap, self.k)
+            else:
+                elements = self._speed_elements(w, phi, speed)
+            forces, stiff = roller_kernel.assemble(elements, self.b_w, self.b_p)
+        elements["angle"] = np.full(self.geometry.count, self.geometry.contact_angle)
         elements["outer_angle"] = elements["angle"]
-        forces, stiff = roller_kernel.assemble(elements, self.b_w, self.b_p)
         return forces, stiff, elements
+
+    def _compiled(self, u: np.ndarray, speed: float) -> dict:
+        """Forces, tangent and element results from the compiled kernel."""
+        from . import roller_jit  # imports numba at the first call
+        last = self._last
+        warm = last[1:] if last is not None and len(last) == 3 and last[0] == speed else _NO_WARM
+        constant, fc = (self.k, 0.0) if speed == 0.0 else (self.k_one, self.centrifugal(speed))
+        forces, stiff, out, laminae, wp, status = roller_jit.evaluate(
+            u, self.b_w, self.b_p, self.xi, self.gap, constant, fc, speed != 0.0, *warm)
+        if status:
+            raise SolverError(f"the equilibrium of roller {status - 1} with centrifugal load "
+                              "did not converge", cause="roller_equilibrium")
+        if speed:
+            self._last = (speed, out, wp)
+        return {"forces": forces, "stiffness": stiff, "f_w": out[:, 0], "f_p": out[:, 1],
+                "k_ww": out[:, 2], "k_wp": out[:, 3], "k_pp": out[:, 4], "load": out[:, 5],
+                "outer_load": out[:, 6], "laminae": laminae}
 
     def _speed_elements(self, w, phi, speed: float):
         """Roller equilibrium, warm-started from the previous call at the same speed.
@@ -89,6 +117,8 @@ class _RollerModel:
         """
         args = (w, phi, self.xi, self.gap, self.k_one, self.centrifugal(speed))
         last, start = self._last, None
+        if last is not None and len(last) != 5:
+            last = None  # left by the compiled kernel
         d_w, d_p = (w - last[1], phi - last[2]) if last is not None else (None, None)
         if last is not None and last[0] == speed and max(
                 np.abs(d_w).max(), np.abs(d_p).max() * self.geometry.length) < 2e-6:
