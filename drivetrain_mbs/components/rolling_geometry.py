@@ -14,8 +14,14 @@ Stribeck's factor):
   6210's and 6310's 12.7 and 19.05 mm balls, f_i + f_o - 1 = 0.05 turns its
   radial clearances into exactly its axial clearances);
 - rolling-element diameter 0.30 (D - d) for balls, 0.25 (D - d) for rollers,
-  a common design proportion (a 6210 has 12.7 mm balls = 0.32 (D - d), a 6205
-  7.94 mm = 0.29 (D - d));
+  to start from. Five deep-groove bearings with published internals (SKF
+  6203 and 6205 of the Case Western Reserve University Bearing Data Center,
+  Harris and Kotzalas's 209, the damping article's 6210 and 6310) have balls
+  of 0.293-0.318 (D - d); from their catalog data the estimate gets their
+  ball counts exactly (6203, 6205) or one ball more, the diameters within
+  0.3 % or 3-7 % smaller and the stiffness within 0.1 % or 4-7 % high
+  (`tests/test_bearing_published.py`). The roller proportion and fill are
+  not yet checked against published roller internals;
 - ball count from C_0 (rounded), then the ball diameter adjusted so that the
   4,200 MPa criterion gives C_0 exactly (Hertz contact, `hertz`);
 - roller count from a pitch-circle fill of 80 %, then the effective roller
@@ -23,7 +29,10 @@ Stribeck's factor):
   Z L_we D_we cos(alpha) (N, mm).
 
 The estimate is uncertain by about one rolling element (a stiffness error of
-some 5-10 %): give the manufacturer's internal data when you have them.
+some 5-10 %): give the manufacturer's internal data when you have them. With
+the published internals, ISO 76's 4,200 MPa definition gives the catalog
+C_0 of the five ball bearings within 6 % (the same test), which is what the
+estimate rests on.
 """
 
 from __future__ import annotations
@@ -41,7 +50,7 @@ BALL_PRESSURE_C0 = 4200e6
 DEFAULT_CONFORMITY = (0.52, 0.53)
 """Inner and outer groove radius over ball diameter when not given (ISO 76 basis)."""
 BALL_PROPORTION = 0.30
-"""Estimated ball diameter over (D - d)."""
+"""Estimated ball diameter over (D - d), before the C_0 adjustment (0.293-0.318 measured)."""
 ROLLER_PROPORTION = 0.25
 """Estimated roller diameter over (D - d)."""
 ROLLER_FILL = 0.80
