@@ -141,6 +141,20 @@ def test_compact_fit_at_an_operating_point_is_exact_there():
             assert report.force_error[vibration].max() < 0.01
 
 
+def test_compact_error_summary_names_cases_without_an_equilibrium():
+    """A compact angular-contact fit cannot carry 1.25 x its load at speed: said in words."""
+    law = dm.AngularContactBallBearing(50 * mm, 90 * mm, 20 * mm, 40e3, 30e3, ball_count=16,
+                                       ball_diameter=11 * mm, contact_angle=40 * deg)
+    compact = law.compact(6000 * rpm, displacement=[15e-6, 0, 20e-6, 0, 0])
+    report = law.compact_error(6000 * rpm, compact=compact)
+    failed = [label for label, d in zip(report.labels, report.displacement_error)
+              if not np.isfinite(d)]
+    assert failed and "1.2 x operating load" in failed
+    text = report.summary()
+    assert "nan" not in text and "no equil." in text
+    assert text.count("no equil.") == len(failed) + 1  # the rows and the footnote
+
+
 def test_compact_expression_evaluates_like_the_forces():
     """The connector's symbolic form: exudyn.symbolic and plain math give the numeric forces."""
     compact = B6210.compact(speed=3000 * rpm, displacement=[12e-6, 3e-6, 4e-6, 1e-4, 0])

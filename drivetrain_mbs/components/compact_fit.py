@@ -211,9 +211,12 @@ class CompactError:
         """
         lines = [f"{'case':<22} {'force %':>8} {'displ. %':>9} {'stiff. %':>9}"]
         for i, label in enumerate(self.labels):
-            lines.append(f"{label:<22} {100 * self.force_error[i]:8.2f} "
-                         f"{100 * self.displacement_error[i]:9.2f} "
+            shift = self.displacement_error[i]
+            shift = f"{100 * shift:9.2f}" if np.isfinite(shift) else f"{'no equil.':>9}"
+            lines.append(f"{label:<22} {100 * self.force_error[i]:8.2f} {shift} "
                          f"{100 * self.stiffness_error[i]:9.2f}")
+        if not np.all(np.isfinite(self.displacement_error)):
+            lines.append("no equil.: the compact law finds no equilibrium under that load")
         return "\n".join(lines)
 
 
