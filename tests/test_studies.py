@@ -97,6 +97,35 @@ def test_grid_and_explicit_cases_are_plain_json(ev):
     assert again.cases[0].key == last.key
 
 
+def test_case_keys_change_with_the_library_version_and_the_housing_file(ev, tmp_path,
+                                                                        monkeypatch):
+    """Old results are not reused after an upgrade or a re-reduced housing of the same name."""
+    import dataclasses
+    import shutil
+
+    from housing_models.catalog import path as catalog_path
+
+    from drivetrain_mbs.studies import cases as case_module
+    housing = tmp_path / "housing.npz"
+    shutil.copyfile(catalog_path("ev_two_stage"), housing)
+    box = dataclasses.replace(ev, housing_model=str(housing))
+
+    def key():
+        return Study("modal", box, store=tmp_path / "store").cases[0].key
+
+    first = key()
+    assert key() == first  # stable: a stopped study resumes on its stored cases
+    monkeypatch.setattr(case_module, "__version__", "99.0")
+    assert key() != first
+    monkeypatch.undo()
+    assert key() == first
+    with open(housing, "ab") as handle:  # new bytes under the same name
+        handle.write(b"\0")
+    assert key() != first
+    housing.unlink()
+    assert key() != first  # a missing file: the case is keyed apart (and fails when run)
+
+
 def test_case_definitions_that_cannot_work_fail_at_construction(ev):
     with pytest.raises(dm.ModelError, match="analysis.speed: forced_response takes no argument"):
         Study("forced_response", ev, grid={"analysis.speed": [1.0]})

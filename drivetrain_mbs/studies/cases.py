@@ -18,8 +18,10 @@ from typing import Any
 
 import numpy as np
 
+from .._version import __version__
 from ..errors import ModelError
-from .paths import ANALYSIS_PREFIX, apply_overrides, digest, set_path, split_path, to_plain
+from .paths import (ANALYSIS_PREFIX, apply_overrides, digest, file_digest, set_path, split_path,
+                    to_plain)
 
 CASE_DIM = "case"
 """Dimension of the explicit cases in collected results."""
@@ -223,8 +225,40 @@ def _case(entry, base_doc, index, label, coords, overrides, arguments) -> Case:
             except ModelError as exc:
                 raise ModelError(exc.reason, path) from None
     entry.check_arguments(args)
-    model_hash = digest(apply_overrides(base_doc, model))
-    key = digest({"analysis": entry.name, "model": model_hash, "arguments": args})
+    doc = apply_overrides(base_doc, model)
+    model_hash = digest(doc)
+    key = digest({"analysis": entry.name, "model": model_hash, "arguments": args,
+                  **inputs_beyond_the_model(doc)})
     text = ", ".join(f"{k}={v}" for k, v in coords.items() if k != CASE_DIM)
     name = label if not text else (f"{label}, {text}" if label else text)
     return Case(index, name or "base", coords, model, args, model_hash, key)
+
+
+def inputs_beyond_the_model(doc: Mapping[str, Any]) -> dict:
+    """What a case's result depends on besides its model dict and arguments.
+
+    A case key covers them, so that a study rerun after an upgrade of
+    drivetrain_mbs, or after the housing file was re-reduced under the same
+    name, computes its cases again instead of reusing old results.
+
+    Parameters
+    ----------
+    doc : dict
+        The case's model-file dict.
+
+    Returns
+    -------
+    dict
+        ``library`` (the drivetrain_mbs version) and, with a housing model,
+        ``housing_file`` (SHA-256 prefix of the file's bytes, or ``"missing"``
+        when it cannot be found: the case then fails and says why).
+    """
+    out = {"library": __version__}
+    reference = doc.get("housing_model")
+    if reference is not None:
+        from housing_models.catalog import resolve
+        try:
+            out["housing_file"] = file_digest(resolve(reference))
+        except (ModelError, OSError):
+            out["housing_file"] = "missing"
+    return out

@@ -23,6 +23,7 @@ import json
 import math
 import re
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -224,3 +225,33 @@ def digest(value: Any, length: int = 16) -> str:
     True
     """
     return hashlib.sha256(canonical_json(value).encode("ascii")).hexdigest()[:length]
+
+
+_FILE_DIGESTS: dict = {}
+
+
+def file_digest(path, length: int = 16) -> str:
+    """Hex SHA-256 prefix of a file's bytes, cached per path, size and modification time.
+
+    Parameters
+    ----------
+    path : str or Path
+        Existing file.
+    length : int, optional
+        Number of hex digits kept (-).
+
+    Returns
+    -------
+    str
+        Hash prefix.
+    """
+    file = Path(path).resolve()
+    stat = file.stat()
+    key = (str(file), stat.st_size, stat.st_mtime_ns, length)
+    if key not in _FILE_DIGESTS:
+        sha = hashlib.sha256()
+        with open(file, "rb") as handle:
+            for block in iter(lambda: handle.read(1 << 20), b""):
+                sha.update(block)
+        _FILE_DIGESTS[key] = sha.hexdigest()[:length]
+    return _FILE_DIGESTS[key]
