@@ -231,6 +231,33 @@ def test_bad_input_is_a_recorded_failure_and_the_others_finish(ev, tmp_path):
     assert (retry.computed, retry.failed, retry.reused) == (0, 1, 2)
 
 
+def test_one_run_at_a_time_per_store(ev, tmp_path):
+    """A live holder refuses a second run; a killed run's lock is taken over; none is left."""
+    import os
+    import socket
+    import subprocess
+    import sys
+
+    from drivetrain_mbs.studies import StoreLocked
+    study = Study("modal", ev, grid={"bearings.B1.stiffness.radial": [2e8]},
+                  store=tmp_path / "s")
+    lock = tmp_path / "s" / "run.lock"
+    here = socket.gethostname()
+    lock.write_text(json.dumps({"pid": os.getpid(), "host": here, "started": "now"}))
+    with pytest.raises(StoreLocked, match=f"process {os.getpid()} on ") as info:
+        study.run()
+    assert info.value.path == "store" and isinstance(info.value, dm.ModelError)
+    lock.write_text(json.dumps({"pid": 1, "host": here + "-elsewhere", "started": "now"}))
+    with pytest.raises(StoreLocked, match="elsewhere"):
+        study.run()  # another host's process cannot be checked: refused
+    assert not (tmp_path / "s" / "cases").exists() or not list((tmp_path / "s" / "cases").iterdir())
+    gone = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True, check=True)
+    lock.write_text(json.dumps({"pid": int(gone.stdout), "host": here, "started": "then"}))
+    report = study.run()  # the holder no longer exists: a killed run
+    assert report.computed == 1 and not lock.exists()
+
+
 def test_interrupted_serial_study_resumes_with_the_missing_cases(ev, tmp_path):
     """A case raising KeyboardInterrupt mid-run (Ctrl-C): finished cases stay, rerun does the rest."""
     import study_helpers  # noqa: F401  (registers interrupting_static)

@@ -17,11 +17,12 @@ tables. `load_study` reads a TOML study file. New analyses plug in with
 from .arrays import Arrays
 from .cases import Case
 from .registry import AnalysisEntry, analysis_entry, register_analysis, registered
+from .lock import StoreLocked
 from .runner import StudyInterrupted, execute_case
 from .store import STORE_SCHEMA, ResultStore
 from .study import RunReport, Study
 from .study_file import STUDY_SCHEMA, bundled_studies, load_study, study_file
 
 __all__ = ["AnalysisEntry", "Arrays", "Case", "ResultStore", "RunReport", "STORE_SCHEMA",
-           "STUDY_SCHEMA", "Study", "StudyInterrupted", "analysis_entry", "bundled_studies",
+           "STUDY_SCHEMA", "StoreLocked", "Study", "StudyInterrupted", "analysis_entry", "bundled_studies",
            "execute_case", "load_study", "register_analysis", "registered", "study_file"]

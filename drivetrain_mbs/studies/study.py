@@ -13,6 +13,7 @@ from pathlib import Path
 from .._version import __version__
 from ..errors import ModelError
 from .cases import CASE_DIM, build_cases, explicit_cases, grid_axes
+from .lock import run_lock
 from .paths import apply_overrides, to_plain
 from .registry import analysis_entry
 from .runner import (StudyInterrupted, ThreadLimit, failure_record, open_executor,
@@ -178,7 +179,13 @@ class Study:
             Counts and time. Raises `StudyInterrupted` (with the report) when
             the executor lost its workers before every case ran; the finished
             cases are stored and the next `run` computes only the rest.
+            Raises `StoreLocked` when another run is using the store.
         """
+        with run_lock(self.store.root):
+            return self._run(executor, workers, retry_failed, progress, threads)
+
+    def _run(self, executor, workers, retry_failed, progress, threads) -> RunReport:
+        """`run` while holding the store's lock."""
         start = time.perf_counter()
         self.store.clean()
         self.store.write_manifest(self.manifest())
