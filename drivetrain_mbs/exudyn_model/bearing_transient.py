@@ -58,10 +58,10 @@ def transient_functions(model, name: str, part, law, displacement5: np.ndarray):
     """
     mode = model.options.bearing_laws
     speed = part.extra["speed"]
-    if mode == "exact":
-        return bearing_user_function(law, speed)
-    cache = model.__dict__.setdefault("_bearing_functions", {})
     damping = np.asarray(model.mbs.GetObjectParameter(part.item, "damping"), dtype=float)
+    if mode == "exact":
+        return bearing_user_function(law, speed, damping)
+    cache = model.__dict__.setdefault("_bearing_functions", {})
     key = (name, damping.tobytes(), mode)
     if key not in cache:
         native = (_native_law(law, mode, speed, displacement5) if mode != "auto" else

@@ -35,7 +35,7 @@ def bearing_stiffness_6x6(law, load=None, speed: float = 0.0) -> np.ndarray:
     return out
 
 
-def bearing_user_function(law, speed: float):
+def bearing_user_function(law, speed: float, damping=None):
     """Exudyn spring-force user function evaluating a bearing law exactly.
 
     Parameters
@@ -44,6 +44,9 @@ def bearing_user_function(law, speed: float):
         The law.
     speed : float
         Shaft speed (rad/s).
+    damping : array_like, shape (6, 6), optional
+        The connector's damping matrix (N s/m, N m s/rad); read from the
+        call's argument when omitted (a conversion per call).
 
     Returns
     -------
@@ -53,13 +56,18 @@ def bearing_user_function(law, speed: float):
         (F, M) in model coordinates; the shaft receives its negative.
     """
     idx = list(BEARING_TO_MODEL)
+    # the law's own evaluation without the per-call argument checks of `law.forces`
+    model = getattr(law, "_model", None)
+    evaluate = ((lambda u: model.evaluate(u, speed)[0]) if hasattr(model, "evaluate")
+                else (lambda u: law.forces(u, speed)))
+    fixed = None if damping is None else np.array(damping, dtype=float)
 
     def force(mbs, t, item, displacement, rotation, velocity, angular_velocity, stiffness,
               damping, rot0, rot1, offset):
-        u6 = np.concatenate([displacement, rotation])
-        v6 = np.concatenate([velocity, angular_velocity])
-        out = np.asarray(damping) @ v6
-        out[idx] -= law.forces(u6[idx], speed)
+        u6 = np.array((*displacement, *rotation))
+        v6 = np.array((*velocity, *angular_velocity))
+        out = (np.asarray(damping) if fixed is None else fixed) @ v6
+        out[idx] -= evaluate(u6[idx])
         return out.tolist()
 
     return force
