@@ -36,7 +36,7 @@ def test_native_compact_law_follows_the_exact_law(rolling):
     for name in ("G1-G2.force", "G3-G4.force", "B3.force.x", "B7.force.axial", "B8.force.y"):
         a, b = runs["compact"].signals[name], runs["exact"].signals[name]
         assert np.abs(a - b).max() <= 0.01 * np.ptp(b), name
-    assert runs["compact"].info["seconds_per_step"] < runs["exact"].info["seconds_per_step"]
+    # (their cost per step is measured by benchmarks/bearing_speed.py, not asserted here)
 
 
 def test_bad_bearing_law_mode():
