@@ -18,7 +18,9 @@ connectors can carry
   exact there) as an Exudyn symbolic user function, evaluated natively every
   Newton iteration;
 - ``"exact"``: the full law through a Python user function (the reference; each
-  call runs the element-load solve, so it costs milliseconds per step);
+  call runs the element-load solve in the compiled kernels: about 0.9 ms per step
+  for the EV axle's eight bearings against 0.1 ms with native forms,
+  ``benchmarks/bearing_speed.py``);
 - ``"tangent"``: the law linearized at the static displacement, f = f_s + K_t (u - u_s)
   (a linear spring that keeps the static preload), natively.
 
