@@ -119,3 +119,16 @@ def test_a_ball_that_does_not_converge_is_a_solver_error():
     law._model._last = None
     with pytest.raises(SolverError, match="ball 0"):
         law.forces(BASE * [1, 1, 0, 0, 0], 5000 * rpm)
+
+
+def test_without_numba_the_numpy_kernels_serve(monkeypatch):
+    """A platform without numba (the import fails): the laws run on the numpy kernels."""
+    law, speed, u = LAWS["angular"], 7000 * rpm, BASE * [1, 1, 1, 1, 1]
+    law._model._last = None
+    compiled = law.forces_and_stiffness(u, speed)
+    monkeypatch.setattr(_jit, "_numba", lambda: None)
+    assert not _jit.enabled()
+    law._model._last = None
+    fallback = law.forces_and_stiffness(u, speed)
+    assert np.allclose(fallback[0], compiled[0], rtol=1e-9, atol=1e-6)
+    assert np.allclose(fallback[1], compiled[1], rtol=1e-5, atol=1e-5 * np.abs(compiled[1]).max())
