@@ -110,18 +110,18 @@ class _BallModel:
             elements = ball_kernel.static_elements(a, self.geometry.groove_distance, self.k)
         else:
             kin = self.kinematics(speed)
-            last = self._last
+            last = self._last  # ("numpy", speed, A, centres, dX/dA) of the previous call
             start = None
-            change = None if last is None or len(last) != 4 else a - last[1]
-            if change is not None and last[0] == speed and np.abs(change).max() < 2e-6:
-                start = last[2] + last[3][0] * change + last[3][1] * np.conj(change)
+            change = None if last is None or last[:2] != ("numpy", speed) else a - last[2]
+            if change is not None and np.abs(change).max() < 2e-6:
+                start = last[3] + last[4][0] * change + last[4][1] * np.conj(change)
             try:
                 elements = ball_kernel.speed_elements(a, kin, start, tangent)
             except SolverError:
                 if start is None:
                     raise
                 elements = ball_kernel.speed_elements(a, kin, None, tangent)
-            self._last = (speed, a, elements["centres"], elements["follow"])
+            self._last = ("numpy", speed, a, elements["centres"], elements["follow"])
         forces, stiff = ball_kernel.assemble(elements, self.rows)
         return forces, stiff, elements
 
@@ -132,15 +132,15 @@ class _BallModel:
         packed = kin.get("packed")
         if packed is None:
             packed = kin["packed"] = ball_jit.constants(kin)
-        last = self._last
-        warm = last[1:] if last is not None and len(last) == 3 and last[0] == speed else _NO_WARM
+        last = self._last  # ("compiled", speed, element results, A) of the previous call
+        warm = last[2:] if last is not None and last[:2] == ("compiled", speed) else _NO_WARM
         forces, stiff, out, loads, a, status = ball_jit.evaluate(
             u, self.rows, self.start, packed, speed != 0.0, warm[0], warm[1])
         if status:
             raise SolverError(f"the equilibrium of ball {status - 1} with centrifugal and "
                               "gyroscopic loads did not converge", cause="ball_equilibrium")
         if speed:
-            self._last = (speed, out, a)
+            self._last = ("compiled", speed, out, a)
         elements = {"force": out[:, 0], "c": out[:, 1], "d": out[:, 2], "load": loads[:, 0],
                     "angle": loads[:, 1], "outer_load": loads[:, 2], "outer_angle": loads[:, 3]}
         if speed:

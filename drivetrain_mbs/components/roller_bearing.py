@@ -94,8 +94,8 @@ class _RollerModel:
     def _compiled(self, u: np.ndarray, speed: float) -> dict:
         """Forces, tangent and element results from the compiled kernel."""
         from . import roller_jit  # imports numba at the first call
-        last = self._last
-        warm = last[1:] if last is not None and len(last) == 3 and last[0] == speed else _NO_WARM
+        last = self._last  # ("compiled", speed, element results, (w, phi)) of the previous call
+        warm = last[2:] if last is not None and last[:2] == ("compiled", speed) else _NO_WARM
         constant, fc = (self.k, 0.0) if speed == 0.0 else (self.k_one, self.centrifugal(speed))
         forces, stiff, out, laminae, wp, status = roller_jit.evaluate(
             u, self.b_w, self.b_p, self.xi, self.gap, constant, fc, speed != 0.0, *warm)
@@ -103,7 +103,7 @@ class _RollerModel:
             raise SolverError(f"the equilibrium of roller {status - 1} with centrifugal load "
                               "did not converge", cause="roller_equilibrium")
         if speed:
-            self._last = (speed, out, wp)
+            self._last = ("compiled", speed, out, wp)
         return {"forces": forces, "stiffness": stiff, "f_w": out[:, 0], "f_p": out[:, 1],
                 "k_ww": out[:, 2], "k_wp": out[:, 3], "k_pp": out[:, 4], "load": out[:, 5],
                 "outer_load": out[:, 6], "laminae": laminae}
@@ -116,21 +116,21 @@ class _RollerModel:
         below 2 um (calls along a trajectory or in a Newton solve).
         """
         args = (w, phi, self.xi, self.gap, self.k_one, self.centrifugal(speed))
-        last, start = self._last, None
-        if last is not None and len(last) != 5:
-            last = None  # left by the compiled kernel
-        d_w, d_p = (w - last[1], phi - last[2]) if last is not None else (None, None)
-        if last is not None and last[0] == speed and max(
+        last, start = self._last, None  # ("numpy", speed, w, phi, state, follow)
+        if last is not None and last[:2] != ("numpy", speed):
+            last = None
+        d_w, d_p = (w - last[2], phi - last[3]) if last is not None else (None, None)
+        if last is not None and max(
                 np.abs(d_w).max(), np.abs(d_p).max() * self.geometry.length) < 2e-6:
-            m_aa, m_ar, m_ra, m_rr = last[4]
-            start = (last[3][0] + m_aa * d_w + m_ar * d_p, last[3][1] + m_ra * d_w + m_rr * d_p)
+            m_aa, m_ar, m_ra, m_rr = last[5]
+            start = (last[4][0] + m_aa * d_w + m_ar * d_p, last[4][1] + m_ra * d_w + m_rr * d_p)
         try:
             elements = roller_kernel.speed_elements(*args, start=start, weights=self.weights)
         except SolverError:
             if start is None:
                 raise
             elements = roller_kernel.speed_elements(*args, weights=self.weights)
-        self._last = (speed, w, phi, elements["state"], elements["follow"])
+        self._last = ("numpy", speed, w, phi, elements["state"], elements["follow"])
         return elements
 
     def c0_approach(self, static_load_rating: float) -> float:
