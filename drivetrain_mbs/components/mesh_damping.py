@@ -18,7 +18,9 @@ mesh spring on the equivalent mass of the two gears along the line of action.)
 - ``proportional``: c = 2 xi sqrt(k_m m_e), k_m the mean mesh stiffness.
 - ``time_varying``: c(phi) = (2 xi sqrt(m_e / k_m)) k(phi), proportional to the
   time-varying stiffness with the factor that gives eq. 2 at the mean stiffness,
-  so that its mean equals the ``proportional`` coefficient.
+  so that its mean equals the ``proportional`` coefficient. The variation acts
+  in time integration only: the frequency-domain analyses (linear,
+  time-invariant) use the mean, the same coefficient as ``proportional``.
 """
 
 from __future__ import annotations
