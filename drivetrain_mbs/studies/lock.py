@@ -24,7 +24,15 @@ LOCK_NAME = "run.lock"
 
 
 class StoreLocked(ModelError):
-    """Another run holds the result store (``path`` is ``"store"``)."""
+    """Another run holds the result store.
+
+    Parameters
+    ----------
+    message : str
+        Who holds the store (host, process, start) and what to do.
+    path : str, optional
+        The field: ``"store"``.
+    """
 
 
 def _alive(pid: int) -> bool:
