@@ -198,12 +198,11 @@ def evaluate(u, rows, start, kin, speed, warm, warm_a):
                 change = a[j] - warm_a[j]
                 guess = warm[j, 3] + warm[j, 4] * change + warm[j, 5] * change.conjugate()
                 ok, q_i, ang_i, q_o, ang_o = _solve_ball(a[j], guess, kin, False, out, j)
-            if not ok:
-                ok, q_i, ang_i, q_o, ang_o = _solve_ball(a[j], _predict(a[j], kin), kin, False,
-                                                         out, j)
-            if not ok:
-                ok, q_i, ang_i, q_o, ang_o = _solve_ball(a[j], _predict(a[j], kin), kin, True,
-                                                         out, j)
+            if not ok:  # from the predictor, plain Newton, then with step control
+                guess = _predict(a[j], kin)
+                ok, q_i, ang_i, q_o, ang_o = _solve_ball(a[j], guess, kin, False, out, j)
+                if not ok:
+                    ok, q_i, ang_i, q_o, ang_o = _solve_ball(a[j], guess, kin, True, out, j)
             if not ok and status == 0:
                 status = 1 + j
         loads[j, 0], loads[j, 1], loads[j, 2], loads[j, 3] = q_i, ang_i, q_o, ang_o

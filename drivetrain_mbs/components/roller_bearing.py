@@ -78,8 +78,7 @@ class _RollerModel:
         `_speed_elements` describes.
         """
         if _jit.enabled():
-            elements = self._compiled(u, speed)
-            forces, stiff = elements.pop("forces"), elements.pop("stiffness")
+            forces, stiff, elements = self._compiled(u, speed)
         else:
             w, phi = self.b_w @ u, self.b_p @ u
             if speed == 0.0:
@@ -91,7 +90,7 @@ class _RollerModel:
         elements["outer_angle"] = elements["angle"]
         return forces, stiff, elements
 
-    def _compiled(self, u: np.ndarray, speed: float) -> dict:
+    def _compiled(self, u: np.ndarray, speed: float):
         """Forces, tangent and element results from the compiled kernel."""
         from . import roller_jit  # imports numba at the first call
         last = self._last  # ("compiled", speed, element results, (w, phi)) of the previous call
@@ -104,9 +103,9 @@ class _RollerModel:
                               "did not converge", cause="roller_equilibrium")
         if speed:
             self._last = ("compiled", speed, out, wp)
-        return {"forces": forces, "stiffness": stiff, "f_w": out[:, 0], "f_p": out[:, 1],
-                "k_ww": out[:, 2], "k_wp": out[:, 3], "k_pp": out[:, 4], "load": out[:, 5],
-                "outer_load": out[:, 6], "laminae": laminae}
+        return forces, stiff, {"f_w": out[:, 0], "f_p": out[:, 1], "k_ww": out[:, 2],
+                               "k_wp": out[:, 3], "k_pp": out[:, 4], "load": out[:, 5],
+                               "outer_load": out[:, 6], "laminae": laminae}
 
     def _speed_elements(self, w, phi, speed: float):
         """Roller equilibrium, warm-started from the previous call at the same speed.

@@ -56,9 +56,10 @@ def bearing_user_function(law, speed: float, damping=None):
         (F, M) in model coordinates; the shaft receives its negative.
     """
     idx = list(BEARING_TO_MODEL)
-    # the law's own evaluation without the per-call argument checks of `law.forces`
+    # a rolling law's own evaluation without the per-call argument checks of `law.forces`
+    # (which also takes the speed's magnitude)
     model = getattr(law, "_model", None)
-    evaluate = ((lambda u: model.evaluate(u, speed)[0]) if hasattr(model, "evaluate")
+    evaluate = ((lambda u: model.evaluate(u, abs(speed))[0]) if hasattr(model, "evaluate")
                 else (lambda u: law.forces(u, speed)))
     fixed = None if damping is None else np.array(damping, dtype=float)
 

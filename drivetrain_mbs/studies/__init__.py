@@ -24,5 +24,6 @@ from .study import RunReport, Study
 from .study_file import STUDY_SCHEMA, bundled_studies, load_study, study_file
 
 __all__ = ["AnalysisEntry", "Arrays", "Case", "ResultStore", "RunReport", "STORE_SCHEMA",
-           "STUDY_SCHEMA", "StoreLocked", "Study", "StudyInterrupted", "analysis_entry", "bundled_studies",
-           "execute_case", "load_study", "register_analysis", "registered", "study_file"]
+           "STUDY_SCHEMA", "StoreLocked", "Study", "StudyInterrupted", "analysis_entry",
+           "bundled_studies", "execute_case", "load_study", "register_analysis", "registered",
+           "study_file"]
