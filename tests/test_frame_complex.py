@@ -18,7 +18,7 @@ def test_rotation_of_complex_vectors_is_linear():
     z = np.array([[1 + 2j, -0.5j, 3.0], [0.2, 1j, -1 - 1j]])
     np.testing.assert_allclose(frame.to_housing(z),
                                frame.to_housing(z.real) + 1j * frame.to_housing(z.imag))
-    np.testing.assert_allclose(frame.to_model(frame.to_housing(z)), z, atol=1e-15)
+    np.testing.assert_allclose(frame.to_model(frame.to_housing(z)), z, atol=1e-14 * np.abs(z).max())
     assert frame.to_housing([1, 0, 0]).dtype == float
 
 

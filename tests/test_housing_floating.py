@@ -255,14 +255,21 @@ def test_free_housing_rows_give_the_absolute_motion_and_damping_spares_rigid_mot
         assert free.interfaces[name].rows @ w == pytest.approx(expected, abs=1e-12 * 1e-4), name
     for name, p in housing.measuring_points.items():
         expected = p.rows @ q + rigid(p.position)
-        assert free.measuring_points[name].rows @ w == pytest.approx(expected, abs=1e-16), name
+        assert free.measuring_points[name].rows @ w == pytest.approx(
+            expected, abs=1e-12 * np.abs(expected).max()), name
     patches = np.asarray(housing.patches.rows, float) @ q + np.array(
         [rigid(c) for c in housing.patches.centroids])
     assert np.asarray(free.patches.rows, float) @ w == pytest.approx(
         patches, abs=1e-6 * np.abs(patches).max())
     assert free.coordinate_names()[nb:nb + 6] == [f"frame.{d}" for d in
                                                   ("ux", "uy", "uz", "rx", "ry", "rz")]
-    assert free.eigenfrequencies(14) == pytest.approx(housing.free_frequencies(14), abs=1e-6)
+    # the six rigid-body frequencies are zero to rounding: sqrt(eps * lambda_max) / (2 pi)
+    # of the problem's largest eigenvalue, which depends on the LAPACK build (1e-6 to 2e-4 Hz
+    # measured), so they are compared with that scale; the elastic ones relatively
+    f_free, f_ref = free.eigenfrequencies(14), housing.free_frequencies(14)
+    zero = 1e-6 * housing.free_frequencies().max()
+    assert np.all(np.abs(f_free[:6]) < zero) and np.all(np.abs(f_ref[:6]) < zero)
+    assert f_free[6:] == pytest.approx(f_ref[6:], rel=1e-8)
     w2, modes = la.eigh(free.stiffness, free.mass)
     d = modes.T @ free.damping_matrix() @ modes
     omega = np.sqrt(w2[6:])

@@ -92,7 +92,9 @@ def test_cantilever_axial_torsion_and_bending():
 def test_free_free_beam_has_six_rigid_body_modes():
     model = _uniform(0.4, 0.06, 8, d_i=0.02)
     f = _frequencies(model, [])
-    assert np.all(f[:6] < 1e-3) and f[6] > 100
+    # zero to rounding: compare with the model's own scale, sqrt(eps) of its highest frequency
+    # would already be generous (the value depends on the LAPACK build)
+    assert np.all(np.abs(f[:6]) < 1e-6 * f.max()) and f[6] > 100
 
 
 def test_mass_matrix_carries_the_exact_mass_and_inertia():
