@@ -184,7 +184,11 @@ def forced_response(box, torque: float | None = None, speeds=None, harmonics: in
     with the pair's microgeometry) and k_m its mean mesh stiffness, at h times
     the mesh frequency of each speed; the operating point's engine orders and
     given unbalances add their own sources. Speed-dependent bearing stiffness and
-    the gyroscopic terms follow the speed.
+    the gyroscopic terms follow the speed. With engine orders a speed-driven
+    input (the default ``BuildOptions(input_boundary="speed")``) sets the mean
+    speed only: its torsion is free in the linear model, so the orders' torque
+    acts against the input side's inertia, as with a torque-driven input
+    (``Linearization.released``; docs/exudyn_model.md, "Drives").
 
     Parameters
     ----------
@@ -303,7 +307,9 @@ def _linearize(box, torque, speeds, options):
     t = (op0.input_torque if op0 else 0.0) if torque is None else float(torque)
     first = _speeds(speeds)[0]
     excitation = op0.excitation if op0 else None
-    return linearize(box, OperatingPoint(first, t, excitation), options)
+    # engine orders: a speed-driven input holds the mean speed only (harmonic_solver.engine_sources)
+    release = ("input",) if excitation is not None else ()
+    return linearize(box, OperatingPoint(first, t, excitation), options, release=release)
 
 
 def _speeds(speeds) -> np.ndarray:

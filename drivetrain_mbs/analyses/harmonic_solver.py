@@ -38,6 +38,11 @@ class Source:
         STE harmonic e_h of mesh sources (m), else 0.
     speed_power : int
         The load scales with (shaft speed)^speed_power (2 for unbalance).
+    zero : bool
+        The excitation is zero at this operating point (an engine order of
+        amplitude 0, a vanishing transmission-error harmonic, a zero unbalance):
+        the source is kept so that results and reports can say so
+        (`zero_sources`), and it contributes nothing.
     """
 
     name: str
@@ -47,6 +52,29 @@ class Source:
     load: np.ndarray
     excitation: complex = 0.0
     speed_power: int = 0
+    zero: bool = False
+
+
+ZERO_HARMONIC = 1e-9
+"""A transmission-error harmonic at most this fraction of the STE's largest coefficient
+(mean or harmonic) is zero (-)."""
+
+
+def zero_sources(result) -> list[str]:
+    """Names of the sources whose excitation is zero at the operating point.
+
+    Parameters
+    ----------
+    result : ForcedResponse or sequence of Source
+        A forced response (its ``sources``) or the sources themselves.
+
+    Returns
+    -------
+    list of str
+        `Source.name` of every source with ``zero`` set, in order.
+    """
+    sources = getattr(result, "sources", result)
+    return [s.name for s in sources if s.zero]
 
 
 def mesh_sources(lin, harmonics: int, points: int = 180) -> list[Source]:
@@ -86,14 +114,23 @@ def mesh_sources(lin, harmonics: int, points: int = 180) -> list[Source]:
         row = lin.mesh_row(name)
         gear = pair.gear_a
         ratio = abs(box.topology.speed_ratio[gear.shaft])
+        scale = np.max(np.abs(ste))  # the mean (static deflection) and the harmonics
         for h in range(1, harmonics + 1):
             out.append(Source(f"{name} x{h}", "mesh", name, h * gear.teeth * ratio,
-                              k_m * ste[h] * row.astype(complex), complex(ste[h])))
+                              k_m * ste[h] * row.astype(complex), complex(ste[h]),
+                              zero=bool(abs(ste[h]) <= ZERO_HARMONIC * scale)))
     return out
 
 
 def engine_sources(lin) -> list[Source]:
     """Input torque harmonics of the operating point's `EngineExcitation`, at the input station.
+
+    The torque A_k e^{i phase_k} acts on the input station's torsion, which the
+    linear model must leave free: a torque-driven input, or a speed-driven one
+    released to the mean-speed condition (``linearize(..., release=("input",))``,
+    what `forced_response` does with an engine excitation). The inertia resisting
+    it is the model's own at the input (shaft, gears, disks such as a clutch or a
+    flywheel added as a `Disk`) and everything it drives.
 
     Parameters
     ----------
@@ -103,7 +140,14 @@ def engine_sources(lin) -> list[Source]:
     Returns
     -------
     list of Source
-        One per engine order (none without an excitation).
+        One per engine order (none without an excitation); ``zero`` marks an
+        order of amplitude 0.
+
+    Raises
+    ------
+    ModelError
+        ``options.input_boundary``: the linearization holds the input torsion, on
+        which every engine order would vanish.
     """
     model = lin.model
     excitation = model.operating.excitation
@@ -111,11 +155,16 @@ def engine_sources(lin) -> list[Source]:
         return []
     station = model.registry.drives["input"].station
     rows = lin.station_rows(station.shaft, station.position)
+    if not np.any(rows[3]):
+        raise ModelError("the engine orders act on the input torsion, which this linearization "
+                         "holds (speed boundary): linearize with release=('input',) or use "
+                         "BuildOptions(input_boundary='torque')", "options.input_boundary")
     direction = model.registry.shafts[station.shaft].direction
     out = []
     for n, a, p in zip(excitation.orders, excitation.amplitudes, excitation.phases):
         load = rows[3] * direction * a * np.exp(1j * p)
-        out.append(Source(f"input order {n:g}", "engine", None, n, load.astype(complex)))
+        out.append(Source(f"input order {n:g}", "engine", None, n, load.astype(complex),
+                          zero=a == 0.0))
     return out
 
 
@@ -146,7 +195,8 @@ def unbalance_sources(lin, unbalance) -> list[Source]:
         spin = np.sign(ratio * model.registry.shafts[station.shaft].direction) or 1.0
         # F(t) = U w^2 (cos wt e_y + sin wt e_z) for a spin about +x: Re(U w^2 (e_y - i e_z) e^{iwt})
         load = float(u) * (rows[1] - 1j * spin * rows[2])
-        out.append(Source(f"unbalance {name}", "unbalance", None, abs(ratio), load, 0.0, 2))
+        out.append(Source(f"unbalance {name}", "unbalance", None, abs(ratio), load, 0.0, 2,
+                          zero=float(u) == 0.0))
     return out
 
 

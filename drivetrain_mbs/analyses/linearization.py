@@ -8,8 +8,14 @@ map them back to named outputs (mesh compression, station motion).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
+
+from .._validation import check_choice, check_sequence
+
+DriveRole = Literal["input", "output"]
+"""A drive station of the model: ``"input"`` or ``"output"``."""
 
 
 @dataclass(frozen=True)
@@ -27,6 +33,10 @@ class Linearization:
     mass, stiffness, damping, gyroscopic : numpy.ndarray
         Reduced M, K, D and G at the operating speed (kg, N/m, N s/m, N m s/rad
         in the mixed translational/rotational coordinates).
+    released : tuple of str
+        Drives (``"input"``, ``"output"``) whose speed boundary was released: it
+        set the mean speed (the operating point) only, and their torsion is free
+        in this linear model (see `linearize`); empty by default.
     """
 
     model: object
@@ -36,6 +46,7 @@ class Linearization:
     stiffness: np.ndarray
     damping: np.ndarray
     gyroscopic: np.ndarray
+    released: tuple[str, ...] = ()
 
     @property
     def size(self) -> int:
@@ -167,7 +178,8 @@ class Linearization:
         return scale * self.gyroscopic
 
 
-def linearize(box, operating=None, options=None) -> Linearization:
+def linearize(box, operating=None, options=None, *,
+              release: tuple[DriveRole, ...] = ()) -> Linearization:
     """Build the model, solve the static state and linearize there.
 
     Parameters
@@ -179,6 +191,13 @@ def linearize(box, operating=None, options=None) -> Linearization:
         state); default the model's own.
     options : BuildOptions, optional
         Model options.
+    release : tuple of {"input", "output"}, optional
+        Drives whose speed boundary only sets the mean speed: the statics hold
+        them as usual, the linear model leaves their torsion free (a torque
+        boundary for the vibration). `forced_response` releases the input when
+        the operating point has an `EngineExcitation` (its torque fluctuation
+        acts on that torsion; docs/exudyn_model.md, "Drives"). Drives with a
+        torque boundary are free anyway.
 
     Returns
     -------
@@ -187,30 +206,38 @@ def linearize(box, operating=None, options=None) -> Linearization:
     """
     from ..exudyn_model import build
     model = build(box, operating, options)
-    return linearize_model(model)
+    return linearize_model(model, release=release)
 
 
-def linearize_model(model) -> Linearization:
+def linearize_model(model, *, release: tuple[DriveRole, ...] = ()) -> Linearization:
     """Static solve and linearization of an already built model.
 
     Parameters
     ----------
     model : BuiltModel
         The model.
+    release : tuple of {"input", "output"}, optional
+        Drives whose speed boundary is released in the linear model (see `linearize`).
 
     Returns
     -------
     Linearization
         The linear model at the static state.
     """
+    roles = tuple(check_choice(r, f"release[{i}]", ("input", "output"))
+                  for i, r in enumerate(check_sequence(release, "release")))
     static = model.solve_static()
     m, k, d = model.linearize()
     g = model.gyroscopic()
-    held = set(model.held_coordinates("dynamic"))
+    drives = model.registry.drives
+    released = tuple(r for r in ("input", "output")
+                     if r in roles and drives[r].boundary == "speed")
+    held = set(model.held_coordinates("dynamic")) - {
+        model.coordinate_index(drives[r].station) + 3 for r in released}
     if model.options.dofs == "torsion":
         held |= {model.coordinate_index(st) + k for st in model.registry.stations()
                  for k in (0, 1, 2, 4, 5)}
     free = np.setdiff1d(np.arange(model.n_coordinates), sorted(held))
     sub = np.ix_(free, free)
     k_sym = 0.5 * (k + k.T)
-    return Linearization(model, static, free, m[sub], k_sym[sub], d[sub], g[sub])
+    return Linearization(model, static, free, m[sub], k_sym[sub], d[sub], g[sub], released)
