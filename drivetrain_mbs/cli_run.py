@@ -152,6 +152,8 @@ def _forced(args) -> int:
         print(f"Dynamic factor peaks of {mesh} (max {result.dynamic_factor[mesh].max():.3f})")
         print(table(["speed rpm", "DF", "source", "f Hz", "mode Hz", "mode"], rows))
         print()
+    print(_source_table(result))
+    print()
     if args.out is not None:
         header = ["speed_rpm"] + [f"DF_{m}" for m in result.mesh_force] + [
             f"p2p_{b}_N" for b in result.bearing_force_p2p]
@@ -162,6 +164,16 @@ def _forced(args) -> int:
         _save(result.plot(), args.out / "dynamic_factor.png")
         _save(result.plot_bearings(), args.out / "bearing_p2p.png")
     return 0
+
+
+def _source_table(result) -> str:
+    """Largest dynamic mesh force of every source over the sweep, and its order (-)."""
+    from .report import table
+    rows = [[s.name, f"{s.factor:.4g}"] + [f"{np.abs(f[:, j]).max():.4g}"
+                                          for f in result.mesh_force.values()]
+            for j, s in enumerate(result.sources)]
+    return "Largest dynamic mesh force per source (N)\n" + table(
+        ["source", "order"] + list(result.mesh_force), rows)
 
 
 def _erp(args) -> int:
