@@ -73,7 +73,8 @@ def test_a_held_input_torsion_refuses_engine_orders(vehicle):
     """A linearization that holds the input torsion (plain `dm.linearize` with the speed
     boundary) would make every engine order vanish: `forced_response` on it refuses, naming
     options.input_boundary, like `simulate`; without engine orders it runs."""
-    held = dm.linearize(vehicle, dm.OperatingPoint(VEHICLE_SPEED, 888.0, vehicle.operating.excitation))
+    operating = dm.OperatingPoint(VEHICLE_SPEED, 888.0, vehicle.operating.excitation)
+    held = dm.linearize(vehicle, operating)
     assert held.released == ()
     with pytest.raises(dm.ModelError, match="input torsion") as err:
         dm.forced_response(vehicle, speeds=[VEHICLE_SPEED], linearization=held)

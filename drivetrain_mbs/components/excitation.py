@@ -17,7 +17,11 @@ class EngineExcitation:
 
     The input torque is T(phi) = T_mean + sum_k A_k cos(n_k phi + phase_k),
     phi the input shaft angle; an internal-combustion engine's firing orders
-    or an electric motor's torque ripple.
+    or an electric motor's torque ripple. The torque acts at the model's input
+    station on its torsion, against the inertia the gearbox model has there: an
+    engine-side inertia (flywheel, clutch) rigidly on the input belongs in the
+    model as a `Disk` on the input shaft. A speed-driven input then holds the
+    mean speed only (`forced_response`; docs/exudyn_model.md).
 
     Parameters
     ----------

@@ -73,7 +73,10 @@ class BuildOptions:
         Fixed-interface housing modes kept (-); None keeps all of the file.
     input_boundary : {"speed", "torque"}, optional
         ``"speed"`` holds the torsion of the input station (a prescribed speed
-        in vibration terms); ``"torque"`` leaves it free (torque driven).
+        in vibration terms); ``"torque"`` leaves it free (torque driven). With
+        engine orders the forced response takes ``"speed"`` as the mean speed
+        only and frees the torsion (their torque acts on it), and `simulate`
+        requires ``"torque"``; see docs/exudyn_model.md.
     output_boundary : {"speed", "torque"}, optional
         Same for the output station.
     input_position : float or None, optional
