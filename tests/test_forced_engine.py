@@ -146,16 +146,20 @@ def test_sources_that_are_zero_at_the_operating_point_are_reported():
             assert size > 1e-6 * np.abs(force).max(), source.name
 
 
-def test_cli_forced_response_of_the_vehicle_shows_the_engine_order(capsys):
+def test_cli_forced_response_of_the_vehicle_shows_the_engine_order(vehicle, capsys):
     """`drivetrain-mbs run forced-response vehicle_3axis` (default options) lists the engine
-    order among the sources with its mesh forces (at 2,000 rpm the same as the library's,
-    1,345 and 606 N), not zero."""
+    order among the sources with its mesh forces, those of the library's default run at
+    2,000 rpm to the 4 printed digits (1,345 and 606 N): not zero."""
     assert main(["run", "forced-response", "vehicle_3axis", "--range", "2000", "2000", "1"]) == 0
     out = capsys.readouterr().out
     line = next(row for row in out.splitlines() if row.startswith("input order 6"))
     order, forces = line.split()[3], [float(v) for v in line.split()[4:]]
     assert order == "6"
-    np.testing.assert_allclose(forces, [1345.0, 606.1], rtol=1e-3)
+    library = dm.forced_response(vehicle, None, [VEHICLE_SPEED])
+    j = _engine_index(library)
+    expected = [abs(f[0, j]) for f in library.mesh_force.values()]
+    assert min(expected) > 100.0
+    np.testing.assert_allclose(forces, expected, rtol=5e-4)
 
 
 def test_bundled_vehicle_study_shows_the_engine_order():
@@ -171,3 +175,21 @@ def test_bundled_vehicle_study_shows_the_engine_order():
     engine = np.abs(ds["mesh_force"].sel(source="input order 6")).values
     static = ds["static_force"].values
     assert engine.shape[0] == 5 and np.all(engine[..., 0] > 0.03 * static)
+
+
+def test_released_input_modal_solution_equals_direct_solves(vehicle):
+    """The released input adds a rigid-body torsion mode (0 Hz; the output is torque
+    driven too) to the modal basis of the vehicle gearbox. Through the free-free torsion
+    mode (366 Hz, engine order 6 at 3,660 rpm) the modal superposition with static
+    correction equals full direct solves: engine-order mesh forces within 0.5 % (measured
+    at most 0.12 %), every source within 0.1 % of the largest force."""
+    speeds = np.array([2000.0, 3400.0, 3660.0, 3900.0]) * rpm
+    modal = dm.forced_response(vehicle, None, speeds)
+    direct = dm.forced_response(vehicle, None, speeds, method="direct")
+    j = _engine_index(modal)
+    for name, force in modal.mesh_force.items():
+        reference = direct.mesh_force[name]
+        np.testing.assert_allclose(force[:, j], reference[:, j], rtol=5e-3)
+        assert np.abs(force - reference).max() <= 1e-3 * np.abs(reference).max(), name
+    # the sweep crosses the torsion mode: the engine order grows tenfold there
+    assert np.abs(modal.mesh_force["A-B"][2, j]) > 10 * np.abs(modal.mesh_force["A-B"][0, j])
