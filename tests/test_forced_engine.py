@@ -9,7 +9,8 @@ References
   gearbox input fluctuates; with a speed-driven input the held speed is then the mean
   speed of the operating point (what the linearization is taken at), and the fluctuation
   acts on the free input torsion against the inertia of the input side and everything it
-  drives: the linear model of a torque-driven input (docs/exudyn_model.md, "Drives").
+  drives: the linear model of a torque-driven input (docs/exudyn_model.md, "Engine orders
+  in the forced response").
 - Two-inertia torsional model (e.g. Rao, "Mechanical Vibrations", 6th ed., Sect. 5.3:
   two masses coupled by a spring; here through the base radii of a gear pair): J1 th1'' =
   T - F r1, J2 th2'' = -F r2, F = k (r1 th1 + r2 th2), so for T e^{iwt}

@@ -188,7 +188,8 @@ def forced_response(box, torque: float | None = None, speeds=None, harmonics: in
     input (the default ``BuildOptions(input_boundary="speed")``) sets the mean
     speed only: its torsion is free in the linear model, so the orders' torque
     acts against the input side's inertia, as with a torque-driven input
-    (``Linearization.released``; docs/exudyn_model.md, "Drives").
+    (``Linearization.released``; docs/exudyn_model.md, "Engine orders in the
+    forced response").
 
     Parameters
     ----------

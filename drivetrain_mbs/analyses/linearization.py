@@ -196,8 +196,8 @@ def linearize(box, operating=None, options=None, *,
         them as usual, the linear model leaves their torsion free (a torque
         boundary for the vibration). `forced_response` releases the input when
         the operating point has an `EngineExcitation` (its torque fluctuation
-        acts on that torsion; docs/exudyn_model.md, "Drives"). Drives with a
-        torque boundary are free anyway.
+        acts on that torsion; docs/exudyn_model.md, "Engine orders in the
+        forced response"). Drives with a torque boundary are free anyway.
 
     Returns
     -------
@@ -229,6 +229,14 @@ def linearize_model(model, *, release: tuple[DriveRole, ...] = ()) -> Linearizat
     static = model.solve_static()
     m, k, d = model.linearize()
     g = model.gyroscopic()
+    free, released = _free_coordinates(model, roles)
+    sub = np.ix_(free, free)
+    k_sym = 0.5 * (k + k.T)
+    return Linearization(model, static, free, m[sub], k_sym[sub], d[sub], g[sub], released)
+
+
+def _free_coordinates(model, roles: tuple[str, ...]) -> tuple[np.ndarray, tuple[str, ...]]:
+    """Coordinates of the linear model, and the speed-driven drives of ``roles`` released."""
     drives = model.registry.drives
     released = tuple(r for r in ("input", "output")
                      if r in roles and drives[r].boundary == "speed")
@@ -237,7 +245,4 @@ def linearize_model(model, *, release: tuple[DriveRole, ...] = ()) -> Linearizat
     if model.options.dofs == "torsion":
         held |= {model.coordinate_index(st) + k for st in model.registry.stations()
                  for k in (0, 1, 2, 4, 5)}
-    free = np.setdiff1d(np.arange(model.n_coordinates), sorted(held))
-    sub = np.ix_(free, free)
-    k_sym = 0.5 * (k + k.T)
-    return Linearization(model, static, free, m[sub], k_sym[sub], d[sub], g[sub], released)
+    return np.setdiff1d(np.arange(model.n_coordinates), sorted(held)), released
