@@ -10,6 +10,7 @@ case runs normally.
 import os
 import signal
 import time
+from pathlib import Path
 
 from drivetrain_mbs.analyses import static
 from drivetrain_mbs.studies import register_analysis
@@ -17,7 +18,7 @@ from drivetrain_mbs.studies.converters import static_arrays
 
 
 def interrupting_static(box, delay: float = 0.0, marker: str | None = None,
-                        how: str = "sigterm"):
+                        how: str = "sigterm", after: str | None = None):
     """Static analysis that may stop mid-case (see the module docstring).
 
     Parameters
@@ -30,6 +31,9 @@ def interrupting_static(box, delay: float = 0.0, marker: str | None = None,
         Marker file; whoever removes it first stops.
     how : {"sigterm", "interrupt"}, optional
         SIGTERM to the own process, or KeyboardInterrupt.
+    after : str, optional
+        A store's case folder: wait (at most 120 s) until it holds a finished case file
+        before going on, so "some cases are done" does not depend on the machine's load.
 
     Returns
     -------
@@ -37,6 +41,8 @@ def interrupting_static(box, delay: float = 0.0, marker: str | None = None,
         The static result.
     """
     time.sleep(delay)
+    if after is not None:
+        _wait_for_a_case(Path(after))
     if marker is not None:
         try:
             os.remove(marker)
@@ -48,6 +54,12 @@ def interrupting_static(box, delay: float = 0.0, marker: str | None = None,
                 time.sleep(30)  # never returns: the signal ends the process
             raise KeyboardInterrupt
     return static(box)
+
+
+def _wait_for_a_case(folder: Path, timeout: float = 120.0) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and not any(folder.glob("*.npz")):
+        time.sleep(0.05)
 
 
 register_analysis("interrupting_static", interrupting_static, static_arrays,

@@ -44,10 +44,12 @@ def serial_reference(ev, tmp_path_factory):
     return study.results()
 
 
-def _interrupting(ev, store, marker, delay=0.0):
+def _interrupting(ev, store, marker, delay=0.0, after_a_case=False):
     import study_helpers  # noqa: F401  (registers interrupting_static)
     cases = [{"operating.input_torque": t} for t in (100.0, 150.0, 200.0, 250.0, 300.0)]
     cases[1].update({"analysis.marker": str(marker), "analysis.delay": delay})
+    if after_a_case:  # the stop waits for a finished case, whatever the machine's load
+        cases[1]["analysis.after"] = str(Path(store) / "cases")
     return Study("interrupting_static", ev, cases=cases, store=store)
 
 
@@ -87,7 +89,7 @@ def test_dask_local_cluster_matches_serial_and_survives_a_killed_worker(
 def test_killed_local_worker_leaves_finished_cases_and_the_rerun_does_the_rest(ev, tmp_path):
     marker = tmp_path / "kill"
     marker.touch()
-    study = _interrupting(ev, tmp_path / "store", marker, delay=1.0)
+    study = _interrupting(ev, tmp_path / "store", marker, after_a_case=True)
     with pytest.raises(StudyInterrupted) as info:
         study.run("processes", workers=2)
     assert not marker.exists()
