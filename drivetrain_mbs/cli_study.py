@@ -62,7 +62,11 @@ def run_study_command(args) -> int:
     print(f"study {study.name}: {study.entry.name}, {len(study.cases)} cases over "
           f"{', '.join(study.dims) or 'one case'}; store {study.store.root}")
     if args.list:
-        print(study.table()[["label", "status"]].to_string())
+        table = study.table()
+        print(table[["label", "status"]].to_string())
+        for _, row in table[table["status"] == "damaged"].iterrows():
+            print(f"  damaged: {row['label']}: {row['message']} (the next run moves the file "
+                  "to store/damaged/ and computes the case again)")
         return 0
     previous = signal.signal(signal.SIGTERM, _terminate)  # stop cleanly: finished cases stay
     client = None

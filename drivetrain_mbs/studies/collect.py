@@ -126,6 +126,9 @@ def case_table(study):
             meta = study.store.read_meta(case.key)
         elif status == "failed":
             meta = study.store.read_failure(case.key)
+        elif status == "damaged":  # the reading error of the unreadable file
+            meta = {"message": study.store.damage(study.store.done_path(case.key))
+                    or study.store.damage(study.store.failed_path(case.key))}
         else:
             meta = {}
         row.update({k: meta.get(k) for k in ("seconds", "cpu_seconds", "library_version",

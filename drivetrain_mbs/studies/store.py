@@ -8,11 +8,15 @@ Layout of a store folder::
                                description, library version, model hash, timing,
                                array layout)
     cases/<key>.failed.json    a failed case: the error, its key path, the traceback
+    damaged/<key>.npz.<n>      a case file found unreadable, moved aside by a run
 
 Every file is written to a temporary name in the same folder, flushed to disk
 and renamed (`os.replace`), so a study stopped at any moment leaves only whole
 files; leftover temporary files are removed when a run starts. Files are read
-with ``allow_pickle=False``. A case's key hashes the analysis, the overridden
+with ``allow_pickle=False``. A case file counts as done only when it reads
+back whole: every zip member's CRC-32 checks and the metadata and arrays
+decode (`ResultStore.status` says ``"damaged"`` otherwise); a run moves a
+damaged file to ``damaged/`` and computes the case again. A case's key hashes the analysis, the overridden
 model and the arguments, so the store is content-addressed: a changed study
 reuses every case it shares with the old one.
 """
@@ -23,6 +27,8 @@ import io
 import json
 import os
 import tempfile
+import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +41,23 @@ STORE_SCHEMA = 1
 
 _META = "__meta__"
 _TMP = ".tmp-"
+_DAMAGED = "damaged"
+
+# what reading a damaged file raises (truncated zip, bad CRC, broken JSON or npy header)
+_DAMAGE = (zipfile.BadZipFile, zlib.error, EOFError, OSError, ValueError, KeyError, TypeError,
+           AttributeError, IndexError)
+
+
+class CaseDamaged(ModelError):
+    """A case file of the store cannot be read back whole (truncated or corrupted).
+
+    Parameters
+    ----------
+    message : str
+        What failed while reading it.
+    path : str, optional
+        The file.
+    """
 
 
 def encode_case(meta: dict, arrays: Arrays) -> bytes:
@@ -72,10 +95,19 @@ def decode_case(source) -> tuple[dict, Arrays]:
     tuple of (dict, Arrays)
         Metadata and result.
     """
-    with np.load(source, allow_pickle=False) as npz:
-        meta = json.loads(str(npz[_META][()]))
-        _check_schema(meta.get("schema_version"), str(source))
-        arrays = Arrays.from_npz({k: npz[k] for k in npz.files if k != _META}, meta["layout"])
+    try:
+        with np.load(source, allow_pickle=False) as npz:
+            meta = json.loads(str(npz[_META][()]))
+            _check_schema(meta.get("schema_version"), str(source))
+            arrays = Arrays.from_npz({k: npz[k] for k in npz.files if k != _META},
+                                     meta["layout"])
+    except ModelError as exc:
+        if not isinstance(exc, CaseDamaged) and "newer" in exc.reason:
+            raise
+        raise CaseDamaged(f"unreadable case file ({exc.reason})", str(source)) from None
+    except _DAMAGE as exc:
+        raise CaseDamaged(f"unreadable case file ({type(exc).__name__}: {exc})",
+                          str(source)) from None
     return meta, arrays
 
 
@@ -100,6 +132,7 @@ class ResultStore:
         self.root = Path(root)
         self.cases = self.root / "cases"
         self.cases.mkdir(parents=True, exist_ok=True)
+        self._verdicts: dict = {}  # (path, inode, size, mtime) -> damage text or ""
 
     def __repr__(self) -> str:
         return f"ResultStore({str(self.root)!r})"
@@ -135,7 +168,12 @@ class ResultStore:
         return self.cases / f"{key}.failed.json"
 
     def status(self, key: str) -> str:
-        """``"done"``, ``"failed"`` or ``"missing"``.
+        """``"done"``, ``"failed"``, ``"damaged"`` or ``"missing"``.
+
+        A case file is read back whole (CRC of every member, metadata and
+        arrays decoded) the first time it is seen; ``"damaged"`` means it
+        exists but cannot be read (a run moves it aside and computes the
+        case again, see `quarantine`).
 
         Parameters
         ----------
@@ -147,9 +185,57 @@ class ResultStore:
         str
             The case's state in the store.
         """
-        if self.done_path(key).exists():
-            return "done"
-        return "failed" if self.failed_path(key).exists() else "missing"
+        for path, state in ((self.done_path(key), "done"), (self.failed_path(key), "failed")):
+            damage = self.damage(path)
+            if damage is not None:
+                return "damaged" if damage else state
+        return "missing"
+
+    def damage(self, path: Path) -> str | None:
+        """Why a case or failure file cannot be read: None when missing, "" when whole.
+
+        Parameters
+        ----------
+        path : Path
+            A ``cases/`` file.
+
+        Returns
+        -------
+        str or None
+            The reading error, ``""`` for a whole file, None for no file.
+        """
+        try:
+            st = path.stat()
+        except FileNotFoundError:
+            return None
+        stamp = (str(path), st.st_ino, st.st_size, st.st_mtime_ns)
+        if stamp not in self._verdicts:
+            self._verdicts[stamp] = _read_error(path)
+        return self._verdicts[stamp]
+
+    def quarantine(self, key: str) -> list[Path]:
+        """Move a case's damaged files to ``damaged/`` (never overwriting an earlier one).
+
+        Parameters
+        ----------
+        key : str
+            Case key.
+
+        Returns
+        -------
+        list of Path
+            Where the damaged files are now.
+        """
+        moved = []
+        for path in (self.done_path(key), self.failed_path(key)):
+            if self.damage(path):
+                folder = self.root / _DAMAGED
+                folder.mkdir(exist_ok=True)
+                n = len(list(folder.glob(f"{path.name}.*")))
+                target = folder / f"{path.name}.{n + 1}"
+                os.replace(path, target)
+                moved.append(target)
+        return moved
 
     def write_done(self, key: str, content: bytes) -> Path:
         """Store a finished case atomically and drop its failure record, if any.
@@ -219,11 +305,7 @@ class ResultStore:
         dict
             Case description, versions, timing, array layout.
         """
-        path = self.done_path(key)
-        with np.load(path, allow_pickle=False) as npz:
-            meta = json.loads(str(npz[_META][()]))
-        _check_schema(meta.get("schema_version"), str(path))
-        return meta
+        return decode_case(self.done_path(key))[0]
 
     def read_failure(self, key: str) -> dict:
         """The failure record of a case.
@@ -238,9 +320,7 @@ class ResultStore:
         dict
             Error type, message, key path, traceback, case description.
         """
-        record = json.loads(self.failed_path(key).read_text(encoding="utf-8"))
-        _check_schema(record.get("schema_version"), str(self.failed_path(key)))
-        return record
+        return _failure(self.failed_path(key))
 
     def clean(self) -> int:
         """Remove temporary files left by an interrupted write.
@@ -277,9 +357,39 @@ class ResultStore:
         path = self.root / "study.json"
         if not path.exists():
             raise ModelError("no study.json: not a study folder", str(self.root))
-        manifest = json.loads(path.read_text(encoding="utf-8"))
+        try:
+            manifest = json.loads(path.read_text(encoding="utf-8"))
+        except (UnicodeDecodeError, ValueError) as exc:
+            raise ModelError(f"unreadable study.json ({exc})", str(path)) from None
         _check_schema(manifest.get("schema_version"), str(path))
         return manifest
+
+
+def _failure(path: Path) -> dict:
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+        if not isinstance(record, dict):
+            raise ValueError("not a table")
+    except (UnicodeDecodeError, ValueError) as exc:
+        raise CaseDamaged(f"unreadable failure record ({exc})", str(path)) from None
+    _check_schema(record.get("schema_version"), str(path))
+    return record
+
+
+def _read_error(path: Path) -> str:
+    """The error reading a case or failure file whole raises ("" when it reads)."""
+    try:
+        if path.name.endswith(".npz"):
+            decode_case(path)
+        else:
+            _failure(path)
+    except CaseDamaged as exc:
+        return exc.reason
+    except ModelError:  # a newer schema: whole, but not for this version (read says so)
+        return ""
+    except OSError as exc:
+        return f"{type(exc).__name__}: {exc}"
+    return ""
 
 
 def _atomic_write(path: Path, content: bytes) -> None:

@@ -43,6 +43,9 @@ class RunReport:
         Wall time of the run (s).
     executor : str
         Where the cases ran.
+    damaged : int
+        Cases whose stored file was unreadable (truncated, corrupted): moved
+        to the store's ``damaged/`` folder and run again (-).
     """
 
     total: int
@@ -53,11 +56,14 @@ class RunReport:
     not_run: int
     seconds: float
     executor: str
+    damaged: int = 0
 
     def __str__(self) -> str:
+        damaged = (f", {self.damaged} damaged (moved to damaged/, run again)" if self.damaged
+                   else "")
         return (f"{self.total} cases: {self.computed} computed, {self.reused} reused, "
                 f"{self.failed} failed, {self.skipped_failed} failed before (not retried), "
-                f"{self.not_run} not run; {self.seconds:.1f} s on {self.executor}")
+                f"{self.not_run} not run{damaged}; {self.seconds:.1f} s on {self.executor}")
 
 
 class Study:
@@ -141,11 +147,14 @@ class Study:
         Returns
         -------
         dict
-            ``{"done": n, "failed": n, "missing": n}``.
+            ``{"done": n, "failed": n, "missing": n}``; a case whose file is
+            damaged counts as missing (the next run computes it; `table`
+            shows ``damaged``).
         """
         out = {"done": 0, "failed": 0, "missing": 0}
         for case in self.cases:
-            out[self.store.status(case.key)] += 1
+            state = self.store.status(case.key)
+            out["missing" if state == "damaged" else state] += 1
         return out
 
     def run(self, executor=None, *, workers: int | None = None, retry_failed: bool = False,
@@ -190,8 +199,11 @@ class Study:
         self.store.clean()
         self.store.write_manifest(self.manifest())
         state = {c.key: self.store.status(c.key) for c in self.cases}
-        todo = {c.key: c for c in self.cases
-                if state[c.key] == "missing" or (retry_failed and state[c.key] == "failed")}
+        damaged = [key for key, s in state.items() if s == "damaged"]
+        for key in damaged:  # unreadable: kept aside for inspection, computed again
+            self.store.quarantine(key)
+        todo = {c.key: c for c in self.cases if state[c.key] in ("missing", "damaged")
+                or (retry_failed and state[c.key] == "failed")}
         tasks = [(key, self._task(case, threads)) for key, case in todo.items()]
         reused = sum(1 for c in self.cases if state[c.key] == "done")
         counts = {"done": 0, "failed": 0}
@@ -204,7 +216,7 @@ class Study:
         skipped = sum(1 for c in self.cases if state[c.key] == "failed" and c.key not in todo)
         report = RunReport(len(self.cases), reused, counts["done"], counts["failed"], skipped,
                            len(todo) - counts["done"] - counts["failed"],
-                           time.perf_counter() - start, where)
+                           time.perf_counter() - start, where, len(damaged))
         if not complete:
             raise StudyInterrupted(f"the executor lost its workers: {report}; run again to "
                                    "compute the rest", report)
