@@ -1,17 +1,31 @@
-"""One run at a time per result store: a lock file with the owner's host and process.
+"""One run at a time per result store: a kernel lock on ``run.lock``, with the owner's record.
 
 Two runs on one store would compute the same cases twice, and the second's
-start-up clean would delete the first's half-written files. `run_lock`
-creates ``<store>/run.lock`` exclusively for the duration of a run; a lock
-left by a process that no longer exists on this host (a killed run) is
-taken over, one held by a live process or by another host is refused with
-`StoreLocked`.
+start-up clean would delete the first's half-written files. `run_lock` holds
+an exclusive ``flock`` on ``<store>/run.lock`` for the duration of a run. The
+kernel drops that lock when its process ends in any way (``kill -9``
+included), so there is no stale lock to take over and no window in which two
+runs hold it: the one that gets the kernel lock is the owner, every other
+run is refused with `StoreLocked`. The file holds the owner's host, process
+and start time, written after the lock is taken, for the refusal message.
+
+Taking the lock checks that the locked file is still the one at the path
+(a releasing run deletes it; a run that opened the old file and locked it
+after the deletion tries again). A record found under a free kernel lock is
+left by a run that ended without releasing: empty or unreadable (killed
+between creating and writing the file), or naming a process that no longer
+exists; it is taken over. A record naming a live process on this host, or
+a process on another host (a run of an older drivetrain_mbs, which wrote the
+record without a kernel lock, or a file system without ``flock``) is
+respected and the run refused.
 """
 
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import json
+import logging
 import os
 import socket
 import time
@@ -21,6 +35,8 @@ from ..errors import ModelError
 
 LOCK_NAME = "run.lock"
 """File name of the lock inside the store folder."""
+
+_LOG = logging.getLogger(__name__)
 
 
 class StoreLocked(ModelError):
@@ -45,32 +61,80 @@ def _alive(pid: int) -> bool:
     return True
 
 
-def _owner(lock: Path) -> dict:
+def _record(fd: int) -> dict | None:
+    """The owner record in an open lock file; None when empty or unreadable."""
     try:
-        return json.loads(lock.read_text())
+        data = os.pread(fd, 4096, 0)
+        record = json.loads(data.decode("utf-8"))
     except (OSError, ValueError):
-        return {}
+        return None
+    return record if isinstance(record, dict) else None
 
 
-def _acquire(lock: Path, record: str) -> None:
-    for _ in range(3):
+def _who(record: dict | None) -> str:
+    if record is None:
+        return "a run whose owner record is not written yet or unreadable"
+    return (f"process {record.get('pid', '?')} on {record.get('host', '?')}, started "
+            f"{record.get('started', '?')}")
+
+
+def _refuse(lock: Path, record: dict | None) -> StoreLocked:
+    return StoreLocked(f"another run ({_who(record)}) is using this store; wait for it, or "
+                       f"delete {lock} if no run is active", "store")
+
+
+def _left_by_live_run(record: dict | None) -> bool:
+    """A record found under a free kernel lock that still names a possible owner."""
+    if record is None:
+        return False
+    if record.get("host") != socket.gethostname():
+        return True  # another host's process cannot be checked
+    pid = record.get("pid")
+    return not isinstance(pid, int) or isinstance(pid, bool) or _alive(pid)
+
+
+def _lock_open(lock: Path) -> int | None:
+    """An fd of the file at ``lock`` holding its kernel lock; None when someone else holds it."""
+    while True:
+        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
         try:
-            handle = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-        except FileExistsError:
-            owner = _owner(lock)
-            here = owner.get("host") == socket.gethostname()
-            if here and isinstance(owner.get("pid"), int) and not _alive(owner["pid"]):
-                with contextlib.suppress(FileNotFoundError):
-                    lock.unlink()  # left by a run that was killed
-                continue
-            who = f"process {owner.get('pid', '?')} on {owner.get('host', '?')}"
-            raise StoreLocked(f"another run ({who}, started {owner.get('started', '?')}) is "
-                              f"using this store; wait for it, or delete {lock} if no run is "
-                              "active", "store") from None
-        with os.fdopen(handle, "w") as out:
-            out.write(record)
-        return
-    raise StoreLocked(f"could not take the lock {lock}", "store")
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            return None
+        except BaseException:
+            os.close(fd)
+            raise
+        try:
+            same = os.stat(lock).st_ino == os.fstat(fd).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            return fd
+        os.close(fd)  # locked a file a releasing run had deleted: try the new one
+
+
+def _acquire(lock: Path, record: str) -> int:
+    fd = _lock_open(lock)
+    if fd is None:
+        owner = None
+        with contextlib.suppress(OSError, ValueError):
+            owner = json.loads(lock.read_text(encoding="utf-8"))
+        raise _refuse(lock, owner if isinstance(owner, dict) else None) from None
+    try:
+        previous = _record(fd)
+        if _left_by_live_run(previous):
+            raise _refuse(lock, previous)
+        if previous is not None or os.fstat(fd).st_size:
+            _LOG.warning("taking over the lock %s left by %s, which ended without releasing it",
+                         lock, _who(previous))
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, record.encode("utf-8"), 0)
+        os.fsync(fd)
+    except BaseException:
+        os.close(fd)
+        raise
+    return fd
 
 
 @contextlib.contextmanager
@@ -92,10 +156,13 @@ def run_lock(root):
     lock = folder / LOCK_NAME
     record = json.dumps({"pid": os.getpid(), "host": socket.gethostname(),
                          "started": time.strftime("%Y-%m-%d %H:%M:%S")})
-    _acquire(lock, record)
+    fd = _acquire(lock, record)
     try:
         yield lock
     finally:
-        if _owner(lock).get("pid") == os.getpid():
+        try:  # delete while still holding the kernel lock, then release it
             with contextlib.suppress(FileNotFoundError):
-                lock.unlink()
+                if os.stat(lock).st_ino == os.fstat(fd).st_ino:
+                    lock.unlink()
+        finally:
+            os.close(fd)
