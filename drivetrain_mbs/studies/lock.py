@@ -93,10 +93,23 @@ def _left_by_live_run(record: dict | None) -> bool:
     return not isinstance(pid, int) or isinstance(pid, bool) or _alive(pid)
 
 
-def _lock_open(lock: Path) -> int | None:
-    """An fd of the file at ``lock`` holding its kernel lock; None when someone else holds it."""
+def _open(lock: Path) -> tuple[int, bool]:
+    """An fd of the file at ``lock`` (created when missing) and whether it was there before."""
     while True:
-        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            return os.open(lock, os.O_RDWR | os.O_CREAT | os.O_EXCL, 0o644), False
+        except FileExistsError:
+            pass
+        try:
+            return os.open(lock, os.O_RDWR), True
+        except FileNotFoundError:  # deleted in between by a releasing run
+            continue
+
+
+def _lock_open(lock: Path) -> tuple[int, bool] | None:
+    """(fd, found) of the file at ``lock`` holding its kernel lock; None when another holds it."""
+    while True:
+        fd, found = _open(lock)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
@@ -110,24 +123,26 @@ def _lock_open(lock: Path) -> int | None:
         except FileNotFoundError:
             same = False
         if same:
-            return fd
+            return fd, found
         os.close(fd)  # locked a file a releasing run had deleted: try the new one
 
 
 def _acquire(lock: Path, record: str) -> int:
-    fd = _lock_open(lock)
-    if fd is None:
+    opened = _lock_open(lock)
+    if opened is None:
         owner = None
         with contextlib.suppress(OSError, ValueError):
             owner = json.loads(lock.read_text(encoding="utf-8"))
         raise _refuse(lock, owner if isinstance(owner, dict) else None) from None
+    fd, found = opened
     try:
         previous = _record(fd)
         if _left_by_live_run(previous):
             raise _refuse(lock, previous)
-        if previous is not None or os.fstat(fd).st_size:
+        if found:
+            who = _who(previous) if previous else "a run (empty or unreadable record)"
             _LOG.warning("taking over the lock %s left by %s, which ended without releasing it",
-                         lock, _who(previous))
+                         lock, who)
         os.ftruncate(fd, 0)
         os.pwrite(fd, record.encode("utf-8"), 0)
         os.fsync(fd)

@@ -6,16 +6,23 @@ returns plain data: the case file's bytes, or a failure record as JSON text.
 Any ``concurrent.futures``-style executor runs it; a Dask ``distributed``
 ``Client`` is used through its ``get_executor()``. Results are written by the
 calling process as they arrive, so workers need no shared file system.
+Local worker processes end with the process that started them, however it
+ends (``kill -9`` included): on Linux the kernel sends them SIGKILL
+(``PR_SET_PDEATHSIG``), elsewhere a watchdog thread sees the parent gone.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
+import ctypes
+import ctypes.util
 import json
 import multiprocessing
 import os
+import signal
 import socket
 import sys
+import threading
 import time
 import traceback
 
@@ -25,6 +32,39 @@ from ..errors import ModelError
 
 # errors of the executor rather than of a case: workers or the connection lost
 _INTERRUPTIONS = (cf.BrokenExecutor, cf.CancelledError, OSError, EOFError)
+_PR_SET_PDEATHSIG = 1  # linux/prctl.h
+
+
+def _end_with_parent(parent: int) -> None:
+    """Worker initializer: end this process when the process ``parent`` ends.
+
+    Parameters
+    ----------
+    parent : int
+        Process id of the study run that started the worker.
+    """
+    if not _kernel_parent_signal():
+        threading.Thread(target=_watch_parent, args=(parent,), daemon=True,
+                         name="parent-watchdog").start()
+    if os.getppid() != parent:  # the parent died before the signal was armed
+        os._exit(1)
+
+
+def _kernel_parent_signal() -> bool:
+    """Ask Linux to SIGKILL this process when its parent ends; False where unavailable."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+        return libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
+
+
+def _watch_parent(parent: int, interval: float = 1.0) -> None:
+    while os.getppid() == parent:
+        time.sleep(interval)
+    os._exit(1)
 
 
 class StudyInterrupted(RuntimeError):
@@ -160,7 +200,8 @@ def open_executor(executor, workers: int | None, n_tasks: int):
         n = max(1, min(n, n_tasks))
         if n == 1:
             return None, False, "serial"
-        pool = cf.ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"))
+        pool = cf.ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"),
+                                      initializer=_end_with_parent, initargs=(os.getpid(),))
         return pool, True, f"{n} local processes"
     if hasattr(executor, "get_executor") and hasattr(executor, "scheduler_info"):
         return executor.get_executor(pure=False), True, f"Dask client {executor.scheduler.address}"
