@@ -24,11 +24,21 @@ Layout (all values SI: m, kg, s, N, rad, Pa)::
 Every problem (invalid TOML, an unknown key, a missing field, a wrong type, a
 value in the wrong unit scale, a broken reference) raises `ModelError` with
 the key path, e.g. ``gears.G1.normal_module``.
+
+`save_gearbox` writes atomically (a temporary file in the same folder,
+flushed, renamed over the target) and seals the file: its first line names a
+seal (a hash of the model text) and its last line, ``# end of model <seal>``,
+closes it. A sealed file that lacks its closing line was cut short (an
+interrupted copy or write) and is refused, since TOML cut at a line boundary
+still parses, with fields silently at their defaults. Editing a sealed file
+by hand is fine (the seal is not a checksum of the current text); files
+without a seal (hand-written, older versions) load as before.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
 import math
 import os
@@ -39,6 +49,7 @@ from pathlib import Path
 from typing import Any
 
 from . import components  # noqa: F401  (imports, and so registers, every stiffness law)
+from ._files import atomic_write
 from .components.bearing import Bearing, BearingCatalog, BearingDamping, BearingStiffness
 from .components.excitation import EngineExcitation, OperatingPoint
 from .components.gear import Gear
@@ -60,6 +71,8 @@ _TOP_KEYS = {"schema_version", "name", "description", "input_shaft", "output_sha
              "disks", "housing_model", "housing_mounts"}
 _HEADER = ("# drivetrain_mbs gearbox model. Units are SI throughout: m, kg, s, N, rad, Pa\n"
            "# (speeds rad/s, stiffness N/m and N m/rad, damping N s/m and N m s/rad).\n")
+_SEAL = re.compile(r"^# sealed (?P<seal>[0-9a-f]{16}): the file ends with the line "
+                   r"'# end of model (?P=seal)'$", re.MULTILINE)
 
 
 # --------------------------------------------------------------------- reading
@@ -83,11 +96,24 @@ def load_gearbox(path: str | Path) -> Gearbox:
         raise ModelError(f"cannot read the model file: {exc.strerror or exc}", str(file)) from None
     except UnicodeDecodeError:
         raise ModelError("the model file is not UTF-8 text", str(file)) from None
+    _check_sealed(text, str(file))
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ModelError(f"not valid TOML: {exc}", str(file)) from None
     return gearbox_from_dict(doc, folder=file.parent)
+
+
+def _check_sealed(text: str, where: str) -> None:
+    """A file `save_gearbox` sealed must still end with its closing line."""
+    head = _SEAL.search(text[:2000])
+    if head is None:
+        return
+    if f"\n# end of model {head['seal']}" not in text:
+        raise ModelError(f"the file is cut short: it was saved by drivetrain_mbs with the "
+                         f"seal {head['seal']} but lacks its last line '# end of model "
+                         f"{head['seal']}' (an interrupted write or copy); its values cannot "
+                         "be trusted", where)
 
 
 def gearbox_from_dict(doc: Mapping[str, Any], folder: str | Path | None = None) -> Gearbox:
@@ -403,14 +429,23 @@ def save_gearbox(box: Gearbox, path: str | Path) -> None:
     box : Gearbox
         The model.
     path : str or Path
-        Target file. A housing file (``housing_model`` a path, relative to the
+        Target file, replaced atomically (a crash leaves the old file or the
+        new one, whole). A housing file (``housing_model`` a path, relative to the
         working directory in the model object) is written relative to the
         target's folder, so the pair can move together.
     """
     doc = gearbox_to_dict(box)
     if "housing_model" in doc:
         doc["housing_model"] = _relative_housing(doc["housing_model"], Path(path).parent)
-    Path(path).write_text(_HEADER + to_toml(doc), encoding="utf-8")
+    body = to_toml(doc)
+    seal = hashlib.sha256(body.encode("utf-8")).hexdigest()[:16]
+    text = (f"{_HEADER}# sealed {seal}: the file ends with the line '# end of model {seal}'\n"
+            f"{body}# end of model {seal}\n")
+    try:
+        atomic_write(path, text.encode("utf-8"))
+    except OSError as exc:
+        raise ModelError(f"cannot write the model file: {exc.strerror or exc}",
+                         str(path)) from None
 
 
 _BARE_KEY = re.compile(r"^[A-Za-z0-9_-]+$")

@@ -26,13 +26,13 @@ from __future__ import annotations
 import io
 import json
 import os
-import tempfile
 import zipfile
 import zlib
 from pathlib import Path
 
 import numpy as np
 
+from .._files import TMP_PREFIX, atomic_write
 from ..errors import ModelError
 from .arrays import Arrays
 
@@ -40,7 +40,7 @@ STORE_SCHEMA = 1
 """Version of the case-file layout written by this library."""
 
 _META = "__meta__"
-_TMP = ".tmp-"
+_TMP = TMP_PREFIX
 _DAMAGED = "damaged"
 
 # what reading a damaged file raises (truncated zip, bad CRC, broken JSON or npy header)
@@ -394,23 +394,4 @@ def _read_error(path: Path) -> str:
 
 def _atomic_write(path: Path, content: bytes) -> None:
     """Write to a temporary file in the target folder, fsync, then rename over the target."""
-    fd, tmp = tempfile.mkstemp(prefix=f"{_TMP}{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(content)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    try:  # make the rename itself durable
-        dir_fd = os.open(path.parent, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(dir_fd)
-    except OSError:
-        pass
-    finally:
-        os.close(dir_fd)
+    atomic_write(path, content, mode=0o600)  # as tempfile makes them: private to the owner
