@@ -35,6 +35,11 @@ def _frequencies(K: np.ndarray, M: np.ndarray, count: int | None) -> np.ndarray:
     """Lowest undamped eigenfrequencies of (K, M), ascending (Hz)."""
     w2 = la.eigh(K, M, eigvals_only=True, subset_by_index=None if count is None else
                  [0, min(count, len(M)) - 1])
+    scale = np.max(np.abs(np.diag(K)) / np.abs(np.diag(M)))  # the stiffest coordinate's w^2
+    if w2.size and w2[0] < -1e-8 * scale:  # a round-off zero of a rigid-body mode is clipped
+        raise ModelError(f"negative eigenvalue w^2 = {w2[0]:.4g} rad^2/s^2 (largest "
+                         f"diagonal ratio {scale:.4g}): the stiffness matrix is not positive "
+                         "semi-definite", "stiffness")
     return np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
 
 

@@ -6,11 +6,22 @@ positions, the damping model, the metadata and a SHA-256 checksum over every
 array (name, dtype, shape, bytes) and the rest of the header. Reading uses
 ``numpy.load(..., allow_pickle=False)``; a file of a newer schema, a modified,
 truncated or byte-damaged file, or a file of another kind raises `ModelError`.
+
+A file that reads back whole is also checked as physics (a checksum only says
+the file is what its writer wrote): the header lists as many interfaces and
+measuring points as the arrays hold rows for; the mass matrix is symmetric
+positive definite (the floating one too, when stored); the stiffness matrix is
+symmetric positive semi-definite with as many rigid-body modes as the
+interface conditions leave: none with the feet fixed, six for a free housing
+(`ReducedHousing.floating_housing`) or one without feet. Eigenvalues are
+judged on the matrix scaled to a unit diagonal, against its largest one
+(`PHYSICS_RTOL`), never absolutely. `save_housing` writes atomically.
 """
 
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import zipfile
 import zlib
@@ -19,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from drivetrain_mbs._files import atomic_write
 from drivetrain_mbs.errors import ModelError
 
 from .floating import FloatingTerms
@@ -31,6 +43,9 @@ _FLOATING = ("rigid_mass", "coupling", "mode_products", "position_products")
 FORMAT = "drivetrain_mbs.reduced_housing"
 """Value of the header's ``format`` field."""
 _HEADER = "header_json"
+PHYSICS_RTOL = 1e-8
+"""Eigenvalues of a unit-diagonal-scaled matrix below this fraction of its largest are zero."""
+_ZIP, _NPY = b"PK\x03\x04", b"\x93NUMPY"
 
 
 def housing_arrays(housing) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
@@ -108,7 +123,9 @@ def save_housing(housing, path: str | Path) -> Path:
     arrays, header = housing_arrays(housing)
     header["checksum"] = _checksum(arrays, header)
     text = json.dumps(header, sort_keys=True, allow_nan=False)
-    np.savez_compressed(file, **arrays, **{_HEADER: np.frombuffer(text.encode(), np.uint8)})
+    buffer = io.BytesIO()
+    np.savez_compressed(buffer, **arrays, **{_HEADER: np.frombuffer(text.encode(), np.uint8)})
+    atomic_write(file, buffer.getvalue())
     return file
 
 
@@ -137,6 +154,7 @@ def _read(file: Path, with_arrays: bool) -> tuple[dict[str, Any], dict[str, np.n
     """The checked header and (if asked) every array of a housing file; `ModelError`
     naming the file when it cannot be read."""
     try:
+        _check_magic(file)
         data = np.load(file, allow_pickle=False)
         if not isinstance(data, np.lib.npyio.NpzFile):      # a plain .npy array
             raise ModelError("not a housing file (one array, not an .npz archive)", str(file))
@@ -154,6 +172,23 @@ def _read(file: Path, with_arrays: bool) -> tuple[dict[str, Any], dict[str, np.n
                          f".npz archive ({_kind(exc)}: {exc})", str(file)) from None
     _check_header(header, str(file))
     return header, arrays
+
+
+def _check_magic(file: Path) -> None:
+    """A file that is neither a zip (npz) nor an npy array is named for what it is."""
+    with open(file, "rb") as f:
+        start = f.read(8)
+    if start.startswith(_ZIP) or start.startswith(_NPY):
+        return
+    if not start:
+        raise ModelError("cannot read the housing file: it is empty", str(file))
+    try:
+        start.decode("utf-8")
+        what = "a text file"
+    except UnicodeDecodeError:
+        what = "binary data of another kind"
+    raise ModelError(f"cannot read the housing file: it is {what} (starts with {start!r}), "
+                     "not a housing .npz archive", str(file))
 
 
 def _kind(exc: Exception) -> str:
@@ -193,6 +228,7 @@ def load_housing(path: str | Path):
     if stored != _checksum(arrays, header):
         raise ModelError("the contents do not match the file's checksum: the file was "
                          "modified or damaged after it was written", str(file))
+    _check_counts(header, arrays, str(file))
     try:
         ifs = [InterfacePoint(i["name"], i["kind"], tuple(i["position"]), arrays["interface_rows"][k],
                               axis=None if i["axis"] is None else tuple(i["axis"]),
@@ -211,11 +247,77 @@ def load_housing(path: str | Path):
         floating = None
         if header.get("floating", False):
             floating = FloatingTerms(*(arrays[f"floating_{k}"] for k in _FLOATING))
-        return ReducedHousing(header["name"], arrays["mass"], arrays["stiffness"], ifs, patches,
-                              pts, surface, HousingDamping(**header["damping"]),
-                              header["metadata"], floating)
+        housing = ReducedHousing(header["name"], arrays["mass"], arrays["stiffness"], ifs,
+                                 patches, pts, surface, HousingDamping(**header["damping"]),
+                                 header["metadata"], floating)
     except (KeyError, TypeError, IndexError) as exc:
         raise ModelError(f"incomplete housing file ({type(exc).__name__}: {exc})",
                          str(file)) from None
     except ModelError as exc:
         raise ModelError(exc.reason, f"{file}: {exc.path}") from None
+    check_physics(housing, str(file))
+    return housing
+
+
+def _check_counts(header: dict, arrays: dict, where: str) -> None:
+    """The header names exactly as many interfaces and points as the arrays have rows for."""
+    for section, member in (("interfaces", "interface_rows"), ("measuring_points", "point_rows")):
+        named, rows = header.get(section), arrays.get(member)
+        if not isinstance(named, list) or rows is None:
+            continue  # reported as an incomplete file
+        if len(named) != len(rows):
+            raise ModelError(f"header and arrays disagree: the header lists {len(named)} "
+                             f"{section}, the array {member} holds rows for {len(rows)}",
+                             f"{where}: {section}")
+
+
+def check_physics(housing, where: str) -> None:
+    """Mass positive definite, stiffness positive semi-definite with the implied rigid modes.
+
+    Parameters
+    ----------
+    housing : ReducedHousing
+        The housing read from a file.
+    where : str
+        The file (for the error's key path).
+    """
+    _definite(housing.mass, f"{where}: mass", "mass matrix")
+    if housing.floating is not None:
+        _definite(housing.floating_matrices()[0], f"{where}: floating", "floating mass matrix")
+    rigid = 6 if housing.is_free or not housing.feet else 0
+    zero = _semi_definite(housing.stiffness, f"{where}: stiffness")
+    if zero != rigid:
+        held = ("free (no fixed feet): six rigid-body modes" if rigid else
+                f"held at its {len(housing.feet)} fixed feet: no rigid-body mode")
+        raise ModelError(f"check 'stiffness rigid-body modes' failed: the stiffness matrix has "
+                         f"{zero} zero eigenvalues, but the housing is {held}", f"{where}: "
+                         "stiffness")
+
+
+def _scaled_eigenvalues(A: np.ndarray, where: str, what: str) -> np.ndarray:
+    d = np.diag(A)
+    if not np.all(np.isfinite(A)):
+        raise ModelError(f"check '{what} finite' failed: it holds NaN or infinite values", where)
+    bad = np.flatnonzero(d <= 0.0)
+    if bad.size:
+        raise ModelError(f"check '{what} positive diagonal' failed: diagonal entry {bad[0]} is "
+                         f"{d[bad[0]]:.6g} (a kinetic or strain energy cannot be <= 0)", where)
+    s = 1.0 / np.sqrt(d)
+    return np.linalg.eigvalsh(A * np.outer(s, s))
+
+
+def _definite(A: np.ndarray, where: str, what: str) -> None:
+    w = _scaled_eigenvalues(A, where, what)
+    if w[0] <= PHYSICS_RTOL * w[-1]:
+        raise ModelError(f"check '{what} positive definite' failed: smallest eigenvalue of the "
+                         f"unit-diagonal scaled matrix {w[0]:.3g}, largest {w[-1]:.3g}", where)
+
+
+def _semi_definite(A: np.ndarray, where: str) -> int:
+    """Number of zero eigenvalues; `ModelError` when the matrix is indefinite."""
+    w = _scaled_eigenvalues(A, where, "stiffness matrix")
+    if w[0] < -PHYSICS_RTOL * w[-1]:
+        raise ModelError(f"check 'stiffness matrix positive semi-definite' failed: eigenvalue "
+                         f"{w[0]:.3g} of the unit-diagonal scaled matrix (largest {w[-1]:.3g}) "
+                         "is negative", where)
+    return int(np.sum(w <= PHYSICS_RTOL * w[-1]))
