@@ -16,9 +16,10 @@ files; leftover temporary files are removed when a run starts. Files are read
 with ``allow_pickle=False``. A case file counts as done only when it reads
 back whole: every zip member's CRC-32 checks and the metadata and arrays
 decode (`ResultStore.status` says ``"damaged"`` otherwise); a run moves a
-damaged file to ``damaged/`` and computes the case again. A case's key hashes the analysis, the overridden
-model and the arguments, so the store is content-addressed: a changed study
-reuses every case it shares with the old one.
+damaged file to ``damaged/`` and computes the case again. A case's key
+hashes the analysis, the overridden model and the arguments, so the store is
+content-addressed: a changed study reuses every case it shares with the old
+one.
 """
 
 from __future__ import annotations
