@@ -23,7 +23,6 @@ respected and the run refused.
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import json
 import logging
 import os
@@ -32,6 +31,12 @@ import time
 from pathlib import Path
 
 from ..errors import ModelError
+
+try:
+    import fcntl
+except ImportError:  # pragma: no cover  (Windows: a byte-range lock, also dropped at exit)
+    fcntl = None
+    import msvcrt
 
 LOCK_NAME = "run.lock"
 """File name of the lock inside the store folder."""
@@ -64,7 +69,8 @@ def _alive(pid: int) -> bool:
 def _record(fd: int) -> dict | None:
     """The owner record in an open lock file; None when empty or unreadable."""
     try:
-        data = os.pread(fd, 4096, 0)
+        os.lseek(fd, 0, os.SEEK_SET)
+        data = os.read(fd, 4096)
         record = json.loads(data.decode("utf-8"))
     except (OSError, ValueError):
         return None
@@ -106,18 +112,33 @@ def _open(lock: Path) -> tuple[int, bool]:
             continue
 
 
+def _try_lock(fd: int) -> bool:
+    """Take the exclusive kernel lock of an open file without waiting; False when held."""
+    if fcntl is None:  # pragma: no cover
+        try:
+            msvcrt.locking(fd, msvcrt.LK_NBLCK, 1)
+        except OSError:
+            return False
+        return True
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return False
+    return True
+
+
 def _lock_open(lock: Path) -> tuple[int, bool] | None:
     """(fd, found) of the file at ``lock`` holding its kernel lock; None when another holds it."""
     while True:
         fd, found = _open(lock)
         try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            os.close(fd)
-            return None
+            held = _try_lock(fd)
         except BaseException:
             os.close(fd)
             raise
+        if not held:
+            os.close(fd)
+            return None
         try:
             same = os.stat(lock).st_ino == os.fstat(fd).st_ino
         except FileNotFoundError:
@@ -144,7 +165,8 @@ def _acquire(lock: Path, record: str) -> int:
             _LOG.warning("taking over the lock %s left by %s, which ended without releasing it",
                          lock, who)
         os.ftruncate(fd, 0)
-        os.pwrite(fd, record.encode("utf-8"), 0)
+        os.lseek(fd, 0, os.SEEK_SET)
+        os.write(fd, record.encode("utf-8"))
         os.fsync(fd)
     except BaseException:
         os.close(fd)
@@ -176,7 +198,7 @@ def run_lock(root):
         yield lock
     finally:
         try:  # delete while still holding the kernel lock, then release it
-            with contextlib.suppress(FileNotFoundError):
+            with contextlib.suppress(FileNotFoundError, PermissionError):  # Windows: kept
                 if os.stat(lock).st_ino == os.fstat(fd).st_ino:
                     lock.unlink()
         finally:
