@@ -57,7 +57,7 @@ def load_housing(box, options):
     Returns
     -------
     ReducedHousing
-        The housing (files are read once per path and modification time).
+        The housing (files are read once per path, modification time, size and inode).
     """
     if box.housing_model is None:
         raise ModelError("the series and flexible couplings need a housing_model "
@@ -65,7 +65,8 @@ def load_housing(box, options):
     from housing_models import ReducedHousing
     from housing_models.catalog import resolve
     path = Path(resolve(box.housing_model))
-    key = (str(path.resolve()), path.stat().st_mtime_ns)
+    st = path.stat()  # a file replaced (atomically: a new inode) within one mtime tick differs
+    key = (str(path.resolve()), st.st_mtime_ns, st.st_size, st.st_ino)
     if key not in _CACHE:
         _CACHE.clear()
         _CACHE[key] = ReducedHousing.load(path)
