@@ -74,3 +74,11 @@ class SolverError(RuntimeError):
         self.cause = cause
         where = f" at t = {time:.6g} s" if time is not None else ""
         super().__init__(f"{message}{where}")
+
+
+class ResolutionWarning(UserWarning):
+    """A discretization (e.g. a time step) too coarse for the content it must resolve.
+
+    The message names the value given, the frequency it under-resolves and the
+    value that would resolve it.
+    """

@@ -43,8 +43,10 @@ class TimeResponse:
     input_angle : numpy.ndarray
         Nominal input shaft angle at each sample (rad).
     info : dict
-        Run metadata (model, housing, step, steady-state time, cost per step, mesh
-        frequencies, engine orders), plain JSON-able values.
+        Run metadata (model, housing, step and how it was chosen, step-convergence
+        estimate, bearing-law forms, boundaries, steady-state time, cost per step,
+        mesh frequencies, engine orders), plain JSON-able values; `describe` puts
+        it in words.
     housing_velocity : numpy.ndarray or None
         With a flexible housing: (n, m) velocities of its own coordinates
         (bore-centre motions in the housing frame, modal), the input of
@@ -247,6 +249,30 @@ class TimeResponse:
                  f"{self.rms(n):.4g}", f"{self.peak_to_peak(n):.4g}"]
                 for n, x in self.signals.items()]
         return table(["signal", "unit", "mean", "max |x|", "RMS (dynamic)", "p2p"], rows)
+
+    def step_convergence(self):
+        """The step-convergence estimate of the run (``simulate(check_step=True)``).
+
+        Returns
+        -------
+        StepConvergence or None
+            Acceleration RMS at the run's step and at half of it; None if not computed.
+        """
+        from .time_step import StepConvergence
+        data = self.info.get("step_convergence")
+        return None if data is None else StepConvergence.from_info(data)
+
+    def describe(self) -> str:
+        """How the run was computed: step and what it resolves, its convergence,
+        bearing-law forms, boundaries, housing and duration.
+
+        Returns
+        -------
+        str
+            Plain text, one item per line.
+        """
+        from .time_step import describe_run
+        return describe_run(self.info, self.step_convergence())
 
     def plot(self, names=None, spectrum: bool = False, axes=None):
         """Time histories (or spectra) of some signals, one panel each.

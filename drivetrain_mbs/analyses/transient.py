@@ -2,21 +2,25 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 import time as _time
+import warnings
 
 import numpy as np
 
 from .._validation import check_instance, check_real
-from ..errors import ModelError
+from ..errors import ModelError, ResolutionWarning
 from .signals import steady_state_time
 from .time_response import TimeResponse
+from .time_step import CHECK_WINDOW, choose_step, compare_steps
 
 
-def simulate(box, operating=None, duration: float = 0.1, step: float = 2e-5, housing=None,
+def simulate(box, operating=None, duration: float = 0.1, step: float | None = None, housing=None,
              probes=(), discard=0.0, ramp_to: float | None = None, options=None, progress=None,
-             spectral_radius: float = 0.9, damping=None) -> TimeResponse:
+             spectral_radius: float = 0.9, damping=None, *, band: float | None = None,
+             check_step: bool | float = False) -> TimeResponse:
     """Time-domain run of the gearbox model from its static equilibrium.
 
     The nonlinear mesh laws (time-varying stiffness, transmission-error excitation,
@@ -32,7 +36,10 @@ def simulate(box, operating=None, duration: float = 0.1, step: float = 2e-5, hou
     duration : float, optional
         Simulated time (s).
     step : float, optional
-        Time step (s).
+        Time step (s); default chosen from the content the run must resolve (the
+        highest significant mesh harmonic, engine order at the highest speed, the
+        ``band``; see `drivetrain_mbs.analyses.time_step`). A step that
+        under-resolves that content warns (`ResolutionWarning`).
     housing : {"rigid", "series", "flexible"} or None, optional
         Housing coupling (see `BuildOptions.housing`); default the gearbox's. The
         flexible coupling adds the housing's measuring-point accelerations.
@@ -55,6 +62,13 @@ def simulate(box, operating=None, duration: float = 0.1, step: float = 2e-5, hou
         Shaft, mesh and bearing damping; default ``DampingSpec()``, the default of
         the frequency-domain forced response, so both domains describe one model.
         Its ``modal_ratio`` must be 0 (no time-domain equivalent).
+    band : float, optional
+        Highest frequency of the output the step must resolve (Hz), with the modes
+        below it; default the excitation's content only.
+    check_step : bool or float, optional
+        Rerun the first ``CHECK_WINDOW`` (0.02 s; a float: this many seconds) at
+        half the step and record the acceleration RMS at both steps
+        (`TimeResponse.step_convergence`).
 
     Returns
     -------
@@ -67,11 +81,19 @@ def simulate(box, operating=None, duration: float = 0.1, step: float = 2e-5, hou
         raise ModelError("no operating point given and the model has none", "operating")
     duration = check_real(duration, "duration", unit="s", minimum=0.0, strict_minimum=True,
                           plausible=(1e-4, 1e3))
-    step = check_real(step, "step", unit="s", minimum=0.0, strict_minimum=True, maximum=duration)
+    if step is not None:
+        step = check_real(step, "step", unit="s", minimum=0.0, strict_minimum=True,
+                          maximum=duration)
+    if band is not None:
+        band = check_real(band, "band", unit="Hz", minimum=0.0, strict_minimum=True)
+    window = _check_window(check_step, duration)
     options = _options(op, options, housing)
     model = build(box, op, options)
     ramp = 0.0 if ramp_to is None else (check_real(ramp_to, "ramp_to", unit="rad/s")
                                         - op.input_speed) / duration
+    choice = choose_step(model, step, speed_factor=_speed_factor(op, ramp, duration),
+                         band=band, spectral_radius=spectral_radius, max_step=duration / 100)
+    step = choice.step
     from .damping_spec import DampingSpec
     damping = DampingSpec() if damping is None else check_instance(
         damping, "damping", DampingSpec, "a DampingSpec")
@@ -80,8 +102,39 @@ def simulate(box, operating=None, duration: float = 0.1, step: float = 2e-5, hou
                           ramp=ramp, progress=bar, damping=damping)
     if bar is not None:
         bar.close()
-    run = _response(model, raw, op, ramp, step, duration)
+    run = _response(model, raw, op, ramp, choice, duration)
+    if window is not None:
+        half = _half_step_run(box, op, window, step, options, spectral_radius, damping, ramp)
+        run = dataclasses.replace(run, info=dict(
+            run.info, step_convergence=compare_steps(run, half, window).as_info()))
     return _discarded(run, discard)
+
+
+def _check_window(check_step, duration: float) -> float | None:
+    """Simulated time of the half-step rerun, None without one (s)."""
+    if check_step is False or check_step is None:
+        return None
+    if check_step is True:
+        return min(CHECK_WINDOW, duration)
+    return check_real(check_step, "check_step", unit="s", minimum=0.0, strict_minimum=True,
+                      maximum=duration)
+
+
+def _speed_factor(op, ramp: float, duration: float) -> float:
+    """Highest input speed of the run over the operating point's (-)."""
+    start = abs(op.input_speed)
+    end = abs(op.input_speed + ramp * duration)
+    return max(1.0, end / start) if start > 0.0 else 1.0
+
+
+def _half_step_run(box, op, window: float, step: float, options, spectral_radius: float,
+                   damping, ramp: float) -> TimeResponse:
+    """The run's first ``window`` seconds again at half its step (same model, same ramp)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ResolutionWarning)
+        return simulate(box, op, duration=window, step=step / 2, options=options,
+                        progress=False, spectral_radius=spectral_radius, damping=damping,
+                        ramp_to=None if ramp == 0.0 else op.input_speed + ramp * window)
 
 
 def default_options(operating):
@@ -113,7 +166,6 @@ def _options(op, options, housing):
     if not hasattr(options, "mesh_model"):
         raise ModelError("must be a BuildOptions", "options")
     if housing is not None:
-        import dataclasses
         options = dataclasses.replace(options, housing=housing)
     if op.excitation is not None and options.input_boundary != "torque":
         raise ModelError("engine orders act on a torque-driven input: use "
@@ -147,7 +199,7 @@ class _Progress:
             sys.stderr.write("\n")
 
 
-def _response(model, raw, op, ramp: float, step: float, duration: float) -> TimeResponse:
+def _response(model, raw, op, ramp: float, choice, duration: float) -> TimeResponse:
     """Named housing-frame signals from the raw model-frame histories."""
     from .run_signals import named_signals
     box, t = model.box, raw.time
@@ -155,7 +207,11 @@ def _response(model, raw, op, ramp: float, step: float, duration: float) -> Time
     speed = op.input_speed + ramp * t
     angle = op.input_speed * t + 0.5 * ramp * t * t
     info = {"model": box.name, "housing": model.options.housing or box.housing,
-            "housing_model": box.housing_model, "step": step,
+            "housing_model": box.housing_model, **choice.as_info(),
+            "input_boundary": model.options.input_boundary,
+            "output_boundary": model.options.output_boundary,
+            "mesh_model": model.options.mesh_model, "bearing_laws": model.options.bearing_laws,
+            "bearing_law_choice": _bearing_choice(model),
             "housing_mounts": bool(raw.mount_loads),
             "duration": duration, "input_torque": op.input_torque,
             "input_speed_start": op.input_speed, "ramp": ramp,
@@ -170,6 +226,14 @@ def _response(model, raw, op, ramp: float, step: float, duration: float) -> Time
     if first_mesh is not None and ramp == 0.0:
         info["steady_from"] = steady_state_time(t, raw.mesh_forces[first_mesh])
     return TimeResponse(t, signals, units, speed, angle, info, raw.housing_velocity)
+
+
+def _bearing_choice(model) -> dict:
+    """Per bearing the native form chosen (``"auto"``) and both forms' stiffness errors;
+    a form that could not carry the loads has error None (JSON-able)."""
+    return {name: {k: (v if isinstance(v, str) or math.isfinite(v) else None)
+                   for k, v in choice.items()}
+            for name, choice in getattr(model, "bearing_law_choice", {}).items()}
 
 
 def _discarded(run: TimeResponse, discard) -> TimeResponse:
