@@ -25,7 +25,7 @@ from .components import (ISO6336Result, ISO6336Stiffness, MeshDamping, MeshDampi
                          mesh_damping, mesh_stiffness, tooth_pair_stiffness,
                          transmission_error)
 from .components import HousingMounts, Mount
-from .errors import ModelError, SolverError
+from .errors import ModelError, ResolutionWarning, SolverError
 from .gearbox import Gearbox
 from .namemap import NameMap
 from .operating_state import MeshState, OperatingState
@@ -36,6 +36,7 @@ from .analyses import (CampbellResult, DampingSpec, DampingStudy, ForcedResponse
 from .analyses import (ErpField, ErpHistory, ErpSpectrum, HousingResponse, Region,  # noqa: E402
                        erp, erp_db, erp_history, erp_spectrum, housing_response,
                        surface_erp)
+from .analyses.time_step import StepChoice, StepConvergence  # noqa: E402
 from .components.series_stiffness import SeriesStiffness  # noqa: E402
 from .exudyn_model import BuildOptions  # noqa: E402
 from .studies import Study, StudyInterrupted, load_study, register_analysis  # noqa: E402
@@ -43,6 +44,8 @@ from .studies import Study, StudyInterrupted, load_study, register_analysis  # n
 __all__ = [
     "DampingSpec", "DampingStudy", "ForcedResponse", "damping_study", "forced_response",
     "TimeResponse", "compare", "simulate", "SeriesStiffness",
+    # the time step of time-domain runs (issue 15)
+    "ResolutionWarning", "StepChoice", "StepConvergence",
     # housing noise (issue 9)
     "ErpField", "ErpHistory", "ErpSpectrum", "HousingResponse", "Region", "erp", "erp_db",
     "erp_history", "erp_spectrum", "housing_response", "surface_erp",

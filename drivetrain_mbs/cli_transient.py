@@ -26,7 +26,13 @@ def add_transient_arguments(p) -> None:
                    help="also run this coupling first and tabulate the changes from it to "
                         "--housing (the housing-coupling paper's Tables 5-7 style)")
     p.add_argument("--duration", type=float, default=0.2, help="simulated time in s")
-    p.add_argument("--step", type=float, default=2e-5, help="time step in s")
+    p.add_argument("--step", type=float, default=None,
+                   help="time step in s (default chosen from the mesh harmonics and --band)")
+    p.add_argument("--band", type=float, default=None,
+                   help="highest output frequency in Hz the step must resolve")
+    p.add_argument("--check-step", action="store_true",
+                   help="rerun the first 0.02 s at half the step and report the change of "
+                        "the acceleration RMS")
     p.add_argument("--discard", default="0.1",
                    help="start-up time removed, in s, or 'auto' (detected steady state)")
     p.add_argument("--ramp-to", type=float, default=None, help="run-up end speed in rpm")
@@ -71,12 +77,15 @@ def run_transient(args) -> int:
         options = dataclasses.replace(default_options(op), housing=housing,
                                       housing_modes=args.modes if housing == "flexible" else None,
                                       housing_series=series)
-        print(f"{label} housing: {args.duration:g} s in steps of {args.step:g} s", flush=True)
+        step = "auto" if args.step is None else f"{args.step:g} s"
+        print(f"{label} housing: {args.duration:g} s, step {step}", flush=True)
         runs[label] = simulate(box, op, duration=args.duration, step=args.step,
                                discard=discard, options=options,
                                progress=False if args.quiet else None,
-                               ramp_to=None if args.ramp_to is None else args.ramp_to * _RPM)
+                               ramp_to=None if args.ramp_to is None else args.ramp_to * _RPM,
+                               band=args.band, check_step=args.check_step)
         print(f"  {runs[label].info['seconds_per_step'] * 1e6:.0f} us per step")
+        print("  " + runs[label].describe().replace("\n", "\n  "))
     first = next(iter(runs.values()))
     names = [n for n in _headline_signals(runs[list(runs)[-1]]) if n in first.signals]
     if len(runs) == 1:
@@ -134,8 +143,26 @@ def _headline_signals(run) -> list[str]:
     return keep
 
 
+def _write_computation(out: Path, runs: dict) -> None:
+    """``computation.md``: how each run was computed (`TimeResponse.describe`), with its
+    step-convergence table if estimated."""
+    parts = []
+    for label, run in runs.items():
+        check = run.step_convergence()
+        table = "" if check is None else "\n\n```\n" + check.summary() + "\n```"
+        items = "\n".join(f"- {line}" for line in run.describe().splitlines())
+        parts.append(f"## {label}\n\n{items}{table}\n")
+    out.mkdir(parents=True, exist_ok=True)
+    target = out / "computation.md"
+    temporary = target.with_suffix(".md.tmp")
+    temporary.write_text("# How the runs were computed\n\n" + "\n".join(parts), encoding="utf-8")
+    temporary.replace(target)
+    print(f"wrote {target}")
+
+
 def _write_outputs(out: Path, runs: dict, names, save, save_runs: bool) -> None:
     from .analyses import compare
+    _write_computation(out, runs)
     for label, run in runs.items() if save_runs else ():
         name = f"transient_{_tag(label)}"
         run.save(out / name)

@@ -79,6 +79,12 @@ class SolverError(RuntimeError):
 class ResolutionWarning(UserWarning):
     """A discretization (e.g. a time step) too coarse for the content it must resolve.
 
-    The message names the value given, the frequency it under-resolves and the
-    value that would resolve it.
+    Parameters
+    ----------
+    message : str
+        The value given, the frequency it under-resolves and the value that would
+        resolve it.
     """
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)

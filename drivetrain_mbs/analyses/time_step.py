@@ -17,7 +17,7 @@ vibration is damped. So the step resolves
 - the engine orders at the highest speed;
 - the requested output band (``band``), and with it every retained mode below it;
 
-at a frequency error of `PERIOD_ERROR` (0.5 %: about 25.6 samples per period).
+at a frequency error of `PERIOD_ERROR` (0.5 %: 25.9 samples per period at rho_inf = 0.9).
 An acceleration amplitude moves by its FRF's log-slope s times eps (s = 2 on a
 stiffness line, larger near a resonance); measured on vehicle_3axis the
 accelerations move by s ~ 0.9 (gear bending) to 2.5 (housing points) times eps
@@ -118,7 +118,10 @@ def frequency_error(omega_h, spectral_radius: float = 0.9):
     Returns
     -------
     float or numpy.ndarray
-        eps: the discrete steady state is the continuous one at f (1 + eps) (-).
+        |eps|: the discrete steady state is the continuous one at f (1 + eps),
+        eps = sqrt(-S2 h^2) / Omega - 1 complex (its imaginary part the numerical
+        damping, below 1 % of eps at rho_inf = 0.9 and 6 samples per period or more)
+        (-); infinite at two samples per period or fewer (Omega >= pi).
     """
     rho = float(spectral_radius)
     am, af = (2 * rho - 1) / (rho + 1), rho / (rho + 1)
@@ -128,7 +131,9 @@ def frequency_error(omega_h, spectral_radius: float = 0.9):
     z = np.exp(1j * w)
     d = ((1 - gamma) + gamma * z) + ((0.5 - beta) + beta * z) * (z - 1)
     s2 = (z - 1) ** 2 / d * ((1 - am) * z + am) / ((1 - af) * z + af)   # acceleration / x, h^2
-    out = np.sqrt(np.abs(s2.real)) / w - 1.0
+    with np.errstate(all="ignore"):
+        out = np.abs(np.sqrt(-s2 + 0j) / w - 1.0)
+    out = np.where(w < math.pi, out, np.inf)      # two samples a period or fewer: aliased
     return float(out) if out.ndim == 0 else out
 
 
