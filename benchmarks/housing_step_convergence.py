@@ -1,6 +1,6 @@
 """Step convergence of the housing-coupling study (docs/housing_coupling.md).
 
-Run: python benchmarks/housing_step_convergence.py [--steps 2e-5 1e-5 5e-6] [--csv out.csv]
+Run: python benchmarks/housing_step_convergence.py [--steps auto | 2e-5 1e-5 5e-6] [--csv out.csv]
 Runs vehicle_3axis as the study's tables were made (``drivetrain-mbs run transient
 vehicle_3axis --housing ... --duration 0.3 --discard 0.15``: the model's operating point,
 the CLI's build options, all housing modes) at each step: rigid, coupled series, flexible,
@@ -10,7 +10,9 @@ accelerations, speed fluctuations, dynamic mesh forces, radial bearing forces, h
 points), the change of RMS and maximum from each step to the next, the largest per signal
 group, the study's effects (flexible against rigid, housing points against series;
 per-bore series and mounted against flexible) at each step, and the lines at the engine
-order and the two mesh frequencies (least-squares harmonics).
+order and the two mesh frequencies (least-squares harmonics). ``--steps auto`` (the
+default) runs the step `simulate` chooses (``step=None``) and half of it, and prints the
+choice and the errors of the auto step against half of it.
 """
 
 import argparse
@@ -24,7 +26,9 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import drivetrain_mbs as dm  # noqa: E402
+from drivetrain_mbs.analyses.time_step import choose_step  # noqa: E402
 from drivetrain_mbs.analyses.transient import default_options  # noqa: E402
+from drivetrain_mbs.exudyn_model import build  # noqa: E402
 from drivetrain_mbs.cli_transient import _headline_signals  # noqa: E402  (the CLI's table rows)
 
 warnings.simplefilter("ignore", DeprecationWarning)
@@ -67,6 +71,21 @@ def run(box, case: str, step: float, duration: float, discard: float):
     return result, time.perf_counter() - start
 
 
+def auto_step(box, duration: float):
+    """The step `simulate` chooses for the study's runs (one content: the mesh harmonics)."""
+    model = build(box, box.operating, default_options(box.operating))
+    return choose_step(model, None, max_step=duration / 100)
+
+
+def parse_steps(tokens, box, duration: float) -> list[float]:
+    """Steps in s, coarsest first; ``auto`` is the automatic step and half of it."""
+    if tokens == ["auto"]:
+        choice = auto_step(box, duration)
+        print("auto " + choice.describe(), flush=True)
+        return [choice.step, choice.step / 2]
+    return [float(t) for t in tokens]
+
+
 def change(a: float, b: float) -> float:
     """Percent change from a to b."""
     return 100.0 * (b - a) / a
@@ -74,19 +93,24 @@ def change(a: float, b: float) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=float, nargs="+", default=[2e-5, 1e-5],
-                        help="time steps in s, coarsest first")
+    parser.add_argument("--steps", nargs="+", default=["auto"],
+                        help="time steps in s, coarsest first, or 'auto' (the automatic step "
+                             "and half of it)")
     parser.add_argument("--duration", type=float, default=0.3, help="simulated time in s")
     parser.add_argument("--discard", type=float, default=0.15, help="start-up removed in s")
     parser.add_argument("--cases", nargs="+", choices=tuple(CASES), default=list(CASES))
     parser.add_argument("--csv", default=None, help="write the per-signal values here")
     args = parser.parse_args()
-    box, steps, cases = dm.examples.vehicle_3axis(), args.steps, args.cases
+    box, cases = dm.examples.vehicle_3axis(), args.cases
+    steps = parse_steps(args.steps, box, args.duration)
     runs = {}
     for step in steps:
         for case in cases:
-            runs[case, step], seconds = run(box, case, step, args.duration, args.discard)
-            print(f"{case:8s} step {step:g} s: {seconds:6.1f} s wall "
+            auto = args.steps == ["auto"] and step == steps[0]
+            runs[case, step], seconds = run(box, case, None if auto else step, args.duration,
+                                            args.discard)
+            print(f"{case:8s} step {step:.3g} s ({runs[case, step].info['step_source']}): "
+                  f"{seconds:6.1f} s wall "
                   f"({runs[case, step].info['seconds_per_step'] * 1e6:.0f} us per step)",
                   flush=True)
     pairs = list(zip(steps[:-1], steps[1:]))
@@ -103,7 +127,7 @@ def main() -> None:
         return change(value[base, s, n, stat], value[c, s, n, stat])
 
     print("\nChange from each step to the next (%):")
-    heads = [f"{c[:8]} {b:g}" for c in cases for _, b in pairs]
+    heads = [f"{c[:8]} {b:.3g}" for c in cases for _, b in pairs]
     print(f"{'signal':36s} {'stat':4s} " + " ".join(f"{h:>14s}" for h in heads))
     for n in names:
         for stat in ("rms", "max"):
@@ -111,6 +135,11 @@ def main() -> None:
                      else " " * 14 for c in cases for a, b in pairs]
             print(f"{n:36s} {stat:4s} " + " ".join(cells))
 
+    if args.steps == ["auto"]:
+        chosen = {runs[c, steps[0]].info["step"] for c in cases}
+        print(f"\nauto step of every case: {', '.join(f'{h:.4g} s' for h in chosen)}; the "
+              "changes below are its errors against half of it (Richardson: the auto step's "
+              "own error is about 4/3 of the change)")
     print("\nLargest |change| per signal group, all cases (%):")
     for group in GROUPS:
         for stat in ("rms", "max"):
@@ -120,12 +149,12 @@ def main() -> None:
                          if group_of(n) == group and (c, a, n, stat) in value]
                 if found:
                     top = max(found)
-                    tops.append(f"{a:g}->{b:g}: {top[0]:5.2f} ({top[1]}, {top[2]})")
+                    tops.append(f"{a:.3g}->{b:.3g}: {top[0]:5.2f} ({top[1]}, {top[2]})")
             if tops:
                 print(f"  {group:22s} {stat}: " + "; ".join(tops))
 
     print("\nEffects at each step (% change from the baseline):")
-    heads = [f"{c[:5]}/{base[:5]} {s:g}" for base, c in effects for s in steps]
+    heads = [f"{c[:5]}/{base[:5]} {s:.3g}" for base, c in effects for s in steps]
     print(f"{'signal':36s} {'stat':4s} " + " ".join(f"{h:>18s}" for h in heads))
     for n in names:
         for stat in ("rms", "max"):
