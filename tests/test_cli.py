@@ -107,8 +107,21 @@ def test_run_transient_compares_two_couplings(tmp_path, capsys):
 def test_run_transient_single_run_summary(tmp_path, capsys):
     assert main(["run", "transient", "--duration", "0.005", "--discard", "0", "--quiet",
                  "--out", str(tmp_path)]) == 0
-    assert "G1-G2.force" in capsys.readouterr().out
+    text = capsys.readouterr().out
+    assert "G1-G2.force" in text and "step auto" in text
     assert (tmp_path / "mesh_force_spectra.png").exists()
+    # how the run was computed: printed and written (the chosen step and what it resolves)
+    written = (tmp_path / "computation.md").read_text()
+    assert "(auto) for" in written and "samples per period" in written and "(auto) for" in text
+
+
+def test_run_transient_check_step_reports_the_half_step_change(tmp_path, capsys):
+    with pytest.warns(dm.ResolutionWarning, match="under-resolves"):
+        assert main(["run", "transient", "--duration", "0.004", "--discard", "0", "--quiet",
+                     "--step", "2e-5", "--check-step", "--out", str(tmp_path)]) == 0
+    assert "largest estimated acceleration-RMS error" in capsys.readouterr().out
+    written = (tmp_path / "computation.md").read_text()
+    assert "error % (Richardson)" in written and "G1.bending_acceleration" in written
 
 
 def test_run_erp_writes_curves_and_contours(tmp_path, capsys):

@@ -82,6 +82,9 @@ class StepChoice:
         str
             The text.
         """
+        if self.frequency <= 0.0:
+            return (f"step {self.step:.3g} s ({self.source}); the run has no mesh, engine-order "
+                    "or band frequency to check it against")
         mode = ("" if self.highest_mode is None else
                 f"; highest housing mode {self.highest_mode:.0f} Hz "
                 + ("resolved" if self.highest_mode <= self.frequency else "not resolved "
@@ -102,7 +105,9 @@ class StepChoice:
         return {"step": self.step, "step_source": self.source,
                 "step_frequency": self.frequency, "step_content": self.content,
                 "step_frequency_error": self.frequency_error,
-                "step_resolving": self.resolving_step, "highest_housing_mode": self.highest_mode}
+                "step_resolving": (self.resolving_step if math.isfinite(self.resolving_step)
+                                   else None),
+                "highest_housing_mode": self.highest_mode}
 
 
 def frequency_error(omega_h, spectral_radius: float = 0.9):
@@ -423,10 +428,11 @@ def describe_run(info: dict, convergence: StepConvergence | None = None) -> str:
              f"{info.get('duration', 0.0):g} s simulated, first {info.get('discarded', 0.0):g} s "
              "discarded"]
     if "step_source" in info:
+        resolving = info["step_resolving"]
         lines.append(StepChoice(info["step"], info["step_source"], info["step_frequency"],
                                 info["step_content"], info["step_frequency_error"],
-                                info["step_resolving"], info.get("highest_housing_mode"))
-                     .describe())
+                                math.inf if resolving is None else resolving,
+                                info.get("highest_housing_mode")).describe())
     else:
         lines.append(f"step {info.get('step', float('nan')):.3g} s")
     if convergence is not None:
