@@ -116,8 +116,9 @@ def _accelerations(run):
 @pytest.mark.parametrize("housing", [None, "flexible"])
 def test_auto_step_of_the_vehicle_is_within_2_percent_of_half_of_it(vehicle, housing):
     """Issue 15's acceptance: every gear's bending and (flexible housing) every housing
-    point's acceleration RMS within 2 % of a run at half the step (measured: 0.3 % and
-    0.9 %; at the old default 2e-5 s up to 7 % and 17 %)."""
+    point's acceleration RMS within 2 % of a run at half the step (measured: bending 0.2 %
+    rigid, 0.3 % flexible, housing points 0.8 % (rib_right); at the old default 2e-5 s up
+    to 7 % and 17 %)."""
     run = dm.simulate(vehicle, duration=0.05, housing=housing, progress=False)
     assert run.info["step_source"] == "auto"
     half = dm.simulate(vehicle, duration=0.05, step=run.info["step"] / 2, housing=housing,
