@@ -19,9 +19,9 @@ vibration is damped. So the step resolves
 
 at a frequency error of `PERIOD_ERROR` (0.5 %: 25.9 samples per period at rho_inf = 0.9).
 An acceleration amplitude moves by its FRF's log-slope s times eps (s = 2 on a
-stiffness line, larger near a resonance); measured on vehicle_3axis the
-accelerations move by s ~ 0.9 (gear bending) to 2.5 (housing points) times eps
-per halving (docs/housing_coupling.md, "Choice of the step").
+stiffness line, larger near a resonance); measured on vehicle_3axis the change per
+halving is 3/4 s eps with s = 0.6-0.8 (gear bending) and 1.8-2.3 (housing points)
+(docs/housing_coupling.md, "Choice of the step").
 """
 
 from __future__ import annotations
