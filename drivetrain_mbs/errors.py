@@ -74,3 +74,17 @@ class SolverError(RuntimeError):
         self.cause = cause
         where = f" at t = {time:.6g} s" if time is not None else ""
         super().__init__(f"{message}{where}")
+
+
+class ResolutionWarning(UserWarning):
+    """A discretization (e.g. a time step) too coarse for the content it must resolve.
+
+    Parameters
+    ----------
+    message : str
+        The value given, the frequency it under-resolves and the value that would
+        resolve it.
+    """
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
