@@ -25,7 +25,8 @@ def add_erp_arguments(p) -> None:
     p.add_argument("--time", action="store_true",
                    help="also a time-domain run at the contour speed: ERP(t), contour at T_max")
     p.add_argument("--duration", type=float, default=0.08, help="time-domain run in s")
-    p.add_argument("--step", type=float, default=2e-5, help="time step in s")
+    p.add_argument("--step", type=float, default=None,
+                   help="time step in s (default chosen from the mesh harmonics)")
 
 
 def run_erp(args) -> int:
