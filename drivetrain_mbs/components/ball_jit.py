@@ -66,6 +66,8 @@ def _rope(vec, length, constant):
 def _predict(a, kin):
     """Start for one ball centre (as `ball_kernel._predictor`)."""
     dist = abs(a)
+    if not dist > 0.0:  # coincident groove centres: the ball rests on its outer seat
+        return kin[REST_OUTER] + 0.0j
     normal = a / dist
     approach = max(dist - kin[GROOVE], 0.0)
     load = kin[SERIES_K] * approach * math.sqrt(approach)
@@ -98,10 +100,12 @@ def _solve_ball(a, x, kin, safe, out, j):
         res = q_o * n_o - q_i * n_i - fc - 1j * gyro * n_o.imag * n_o
         if tol < 0.0:
             tol = 1e-6 * (fc + gyro + 1.0 + q_i)
-        friction = (0.5 * gyro / d_o) * n_o
+        friction = (0.5 * gyro / d_o) * n_o if d_o > 0.0 else 0.0j
         p = hc_o + hc_i - friction
         s = hd_o + hd_i + friction * n_o * n_o
         det = p.real * p.real + p.imag * p.imag - abs(s) ** 2
+        if not (det > 0.0 or det < 0.0) and not safe:
+            break  # singular: an unloaded ball at a crawling speed (see ball_kernel._newton)
         if safe and not det > 0.0:
             det = np.inf
         step = (p.conjugate() * res - s * res.conjugate()) / det
@@ -127,7 +131,7 @@ def _solve_ball(a, x, kin, safe, out, j):
         if safe:  # a ball off its outer raceway (both contacts open) is put back on it
             reach = abs(x)
             if not reach > kin[OUTER_LENGTH]:
-                x = x * (seat / reach)
+                x = x * (seat / reach) if reach > 0.0 else seat + 0.0j
     return False, 0.0, 0.0, 0.0, 0.0
 
 

@@ -180,6 +180,10 @@ def _newton(balls, x, tangent, safe):
     for _ in range(_MAX_ITERATIONS if safe else 8):
         p, s = balls.jacobian()
         det = p.real ** 2 + p.imag ** 2 - np.abs(s) ** 2
+        if not safe and not np.all((det > 0.0) | (det < 0.0)):
+            # singular: an unloaded ball at a crawling speed, whose outer friction terms
+            # cancel (|p| = |s|); the safe pass below takes no step for it
+            return None
         if safe:
             det = np.where(det > 0.0, det, np.inf)
         step = (np.conj(p) * res - s * np.conj(res)) / det
