@@ -117,10 +117,7 @@ def campbell(box, speeds, torque: float | None = None, options=None, n_modes: in
         Tracked branches, order lines and crossings.
     """
     from ..components.excitation import OperatingPoint
-    speeds = np.array([float(s) for s in check_sequence(speeds, "speeds")])
-    if len(speeds) < 2 or np.any(np.diff(speeds) <= 0) or not np.all(np.isfinite(speeds)):
-        raise ModelError("needs at least two finite, ascending speeds (rad/s)", "speeds")
-    n_modes = check_int(n_modes, "n_modes", minimum=1)
+    speeds, torque, n_modes = _checked(speeds, torque, n_modes, harmonics, basis_size)
     op0 = box.operating
     t = (op0.input_torque if op0 else 0.0) if torque is None else float(torque)
     lin = linearize(box, OperatingPoint(speeds[0], t), options)
@@ -132,6 +129,18 @@ def campbell(box, speeds, torque: float | None = None, options=None, n_modes: in
     orders = _order_lines(box, harmonics)
     return CampbellResult(speeds, freqs, labels, whirl, orders,
                           _crossings(speeds, freqs, orders), mac_min)
+
+
+def _checked(speeds, torque, n_modes, harmonics, basis_size):
+    """The arguments of `campbell`, checked before any work (see `arguments`)."""
+    from . import arguments as a
+    speeds = a.check_speeds(speeds, at_least=2, ascending=True)
+    n_modes = check_int(n_modes, "n_modes", minimum=1)
+    for i, h in enumerate(check_sequence(harmonics, "harmonics")):
+        check_int(h, f"harmonics[{i}]", minimum=1, maximum=20)
+    if basis_size is not None:
+        check_int(basis_size, "basis_size", minimum=n_modes)
+    return speeds, a.check_torque(torque), n_modes
 
 
 def _basis(lin: Linearization, size: int) -> np.ndarray:

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from .._threads import single_blas
-from .._validation import check_sequence
+from .._validation import check_int
 from ..components.bearing import BearingDamping
 from ..errors import ModelError
 from .damping_spec import DampingSpec
@@ -240,14 +240,17 @@ def damping_study(box, torques=None, speeds=None, cases: dict | None = None, har
     from .harmonic_solver import ModalSolver, mesh_sources
     from .linearization import linearize
 
+    from . import arguments as a
     start = time.perf_counter()
-    torques = np.array([float(t) for t in check_sequence(
-        torques if torques is not None else np.arange(40.0, 321.0, 40.0), "torques")])
-    speeds = np.array([float(s) for s in check_sequence(
-        speeds if speeds is not None else np.linspace(100, 10_000, 200) * math.pi / 30, "speeds")])
-    cases = article_cases() if cases is None else dict(cases)
-    if not cases:
-        raise ModelError("give at least the undamped case", "cases")
+    torques = a.check_torques(torques if torques is not None else np.arange(40.0, 321.0, 40.0),
+                              loaded=True)
+    speeds = a.check_speeds(
+        speeds if speeds is not None else np.linspace(100, 10_000, 200) * math.pi / 30)
+    cases = a.check_cases(cases)
+    check_int(harmonics, "harmonics", minimum=1, maximum=20)
+    a.check_modes(n_modes)
+    if progress is not None and not callable(progress):
+        raise ModelError(f"must be callable as progress(done, total), got {progress!r}", "progress")
     meshes = list(box.meshes)
     out = np.zeros((len(torques), len(cases), len(meshes), len(speeds)))
     for i, torque in enumerate(torques):

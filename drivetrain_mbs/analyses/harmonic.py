@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._threads import single_blas
-from .._validation import check_int, check_sequence
+from .._validation import check_instance, check_int, check_sequence
 from ..errors import ModelError
 from ..namemap import NameMap
 from .damping_spec import DampingSpec, _mesh_coefficient
@@ -217,10 +217,10 @@ def forced_response(box, torque: float | None = None, speeds=None, harmonics: in
     ForcedResponse
         Mesh and bearing forces, dynamic factors, point responses.
     """
-    lin = linearization if linearization is not None else _linearize(box, torque, speeds, options)
-    speeds = _speeds(speeds)
+    speeds, damping, points, unbalance = _checked(box, torque, speeds, damping, points, unbalance,
+                                                  n_modes, method, linearization)
     harmonics = check_int(harmonics, "harmonics", minimum=1, maximum=20)
-    damping = DampingSpec() if damping is None else damping
+    lin = linearization if linearization is not None else _linearize(box, torque, speeds, options)
     sources = mesh_sources(lin, harmonics) + engine_sources(lin) + unbalance_sources(lin, unbalance)
     if not sources:
         raise ModelError("nothing excites this gearbox (no loaded mesh, engine order or "
@@ -294,6 +294,23 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
     return ForcedResponse(speeds, sources, NameMap(static.items()), NameMap(meshes.items()),
                           NameMap(bearings.items()), response, damping, lin, housing,
                           NameMap(moments.items()))
+
+
+def _checked(box, torque, speeds, damping, points, unbalance, n_modes, method, linearization):
+    """The arguments of `forced_response`, checked before any work (see `arguments`)."""
+    from . import arguments as a
+    torque = a.check_torque(torque)
+    if linearization is not None:
+        from .linearization import Linearization
+        check_instance(linearization, "linearization", Linearization, "a Linearization")
+        op, torque = linearization.model.operating, linearization.model.operating.input_torque
+    else:
+        op = box.operating
+    a.check_engine_orders(op, torque)
+    a.check_modes(n_modes)
+    a.check_method(method)
+    return (a.check_speeds(speeds), a.check_damping(damping), a.check_stations(box, points),
+            a.check_unbalance(box, unbalance))
 
 
 def _linearize(box, torque, speeds, options):

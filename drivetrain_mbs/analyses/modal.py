@@ -156,7 +156,9 @@ def modal(box, operating=None, options=None, max_frequency: float = 10_000.0,
         Modes up to ``max_frequency``.
     """
     from .._validation import check_real
+    from .arguments import check_flag
     check_real(max_frequency, "max_frequency", unit="Hz", minimum=0.0, strict_minimum=True)
+    check_flag(gyroscopic, "gyroscopic")
     return modes_of(linearize(box, operating, options), max_frequency, gyroscopic)
 
 

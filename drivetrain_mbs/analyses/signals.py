@@ -129,8 +129,10 @@ def steady_state_time(time: np.ndarray, values: np.ndarray, windows: int = 10,
     -------
     float or None
         Start time of the first window from which the signal is steady (s); None if
-        even the last two windows differ.
+        even the last two windows differ or the run has fewer than two samples per window.
     """
+    if len(values) < 2 * windows:  # too short a run to judge
+        return None
     chunks = np.array_split(np.asarray(values, dtype=float), windows)
     starts = [time[0]] + [time[sum(len(c) for c in chunks[:i])] for i in range(1, windows)]
     rms = np.array([np.sqrt(np.mean((c - c.mean()) ** 2)) for c in chunks])

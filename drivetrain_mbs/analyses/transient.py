@@ -8,7 +8,7 @@ import time as _time
 
 import numpy as np
 
-from .._validation import check_instance, check_real
+from .._validation import check_real
 from ..errors import ModelError
 from .signals import steady_state_time
 from .time_response import TimeResponse
@@ -65,16 +65,12 @@ def simulate(box, operating=None, duration: float = 0.1, step: float = 2e-5, hou
     op = operating or box.operating
     if op is None:
         raise ModelError("no operating point given and the model has none", "operating")
-    duration = check_real(duration, "duration", unit="s", minimum=0.0, strict_minimum=True,
-                          plausible=(1e-4, 1e3))
-    step = check_real(step, "step", unit="s", minimum=0.0, strict_minimum=True, maximum=duration)
+    duration, probes, damping = _checked(box, op, duration, step, probes, discard, ramp_to,
+                                         spectral_radius, progress, damping)
     options = _options(op, options, housing)
     model = build(box, op, options)
     ramp = 0.0 if ramp_to is None else (check_real(ramp_to, "ramp_to", unit="rad/s")
                                         - op.input_speed) / duration
-    from .damping_spec import DampingSpec
-    damping = DampingSpec() if damping is None else check_instance(
-        damping, "damping", DampingSpec, "a DampingSpec")
     bar = _Progress(duration) if (progress if progress is not None else sys.stderr.isatty()) else None
     raw = model.integrate(duration, step, stations=probes, spectral_radius=spectral_radius,
                           ramp=ramp, progress=bar, damping=damping)
@@ -82,6 +78,19 @@ def simulate(box, operating=None, duration: float = 0.1, step: float = 2e-5, hou
         bar.close()
     run = _response(model, raw, op, ramp, step, duration)
     return _discarded(run, discard)
+
+
+def _checked(box, op, duration, step, probes, discard, ramp_to, spectral_radius, progress,
+             damping):
+    """The arguments of `simulate`, checked before any work (see `arguments`); a given step
+    also against the memory its step count needs."""
+    from . import arguments as a
+    duration, probes = a.check_run(box, duration, probes, discard, ramp_to, spectral_radius,
+                                   progress)
+    a.check_engine_orders(op)
+    if step is not None:
+        a.check_step_count(duration, a.check_step(step, duration), a.stored_values(box, probes))
+    return duration, probes, a.check_damping(damping)
 
 
 def default_options(operating):

@@ -1,0 +1,474 @@
+"""Checks of analysis arguments, called at the top of each analysis before any work.
+
+Each check takes the argument and its name (the key path of the error) and
+returns it normalised, or raises `~drivetrain_mbs.errors.ModelError` naming the
+argument and the reason: no KeyError, IndexError or NaN result comes out of an
+analysis for bad arguments. The study-file words for damping (``"default"``,
+``"none"``) and damping-study cases (``"article"``) are accepted here too, so a
+call reads like its study file.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+from collections.abc import Mapping
+
+import numpy as np
+
+from .._validation import check_choice, check_int, check_real, check_sequence
+from ..errors import ModelError
+
+MAX_SPEED = 1e5
+"""Largest input speed magnitude (rad/s), as `OperatingPoint` (about 955,000 rpm)."""
+
+MAX_TORQUE = 1e8
+"""Largest input torque magnitude (N m), as `OperatingPoint`."""
+
+ORDER_TO_MEAN = 10.0
+"""Largest engine-order amplitude per mean input torque (-)."""
+
+BYTES_PER_VALUE = 64
+"""Memory per stored sensor value and step (B): the sensor's own double, the arrays
+it is collected into and the named, housing-frame signals derived from them."""
+
+
+def check_speeds(speeds, path: str = "speeds", *, at_least: int = 1,
+                 ascending: bool = False) -> np.ndarray:
+    """Input speeds of a sweep: finite, 0 to `MAX_SPEED` rad/s.
+
+    A sweep is linearized at one static state and takes the speed's magnitude
+    for the excitation frequencies; negative speeds (reverse rotation) are
+    refused rather than silently mirrored. Single operating points
+    (`OperatingPoint`) may have a negative speed.
+
+    Parameters
+    ----------
+    speeds : sequence of float
+        Candidate speeds (rad/s).
+    path : str, optional
+        Argument name for errors.
+    at_least : int, optional
+        Smallest number of speeds (-).
+    ascending : bool, optional
+        Require strictly ascending speeds.
+
+    Returns
+    -------
+    numpy.ndarray
+        The speeds (rad/s).
+    """
+    if speeds is None:
+        raise ModelError("give the input speeds (rad/s)", path)
+    values = np.array([check_real(s, f"{path}[{i}]", unit="rad/s", minimum=-MAX_SPEED,
+                                  maximum=MAX_SPEED)
+                       for i, s in enumerate(check_sequence(speeds, path))], dtype=float)
+    if np.any(values < 0.0):
+        i = int(np.flatnonzero(values < 0.0)[0])
+        raise ModelError(f"must be >= 0 rad/s, got {values[i]:g}: a speed sweep runs forward "
+                         "(reverse rotation: an OperatingPoint with a negative speed in static, "
+                         "modal or simulate)", f"{path}[{i}]")
+    if len(values) < at_least:
+        raise ModelError(f"needs at least {at_least} input speed{'s' * (at_least > 1)} (rad/s), "
+                         f"got {len(values)}", path)
+    if ascending and np.any(np.diff(values) <= 0.0):
+        raise ModelError("must be strictly ascending", path)
+    return values
+
+
+def check_torque(torque, path: str = "torque") -> float | None:
+    """An input torque (N m), or None for the model's operating one.
+
+    Parameters
+    ----------
+    torque : float or None
+        Candidate torque (N m).
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    float or None
+        The torque.
+    """
+    if torque is None:
+        return None
+    return check_real(torque, path, unit="N m", minimum=-MAX_TORQUE, maximum=MAX_TORQUE)
+
+
+def check_torques(torques, path: str = "torques", *, loaded: bool = False) -> np.ndarray:
+    """Input torques of a study: at least one, each as `check_torque`.
+
+    Parameters
+    ----------
+    torques : sequence of float
+        Candidate torques (N m).
+    path : str, optional
+        Argument name for errors.
+    loaded : bool, optional
+        Refuse a zero torque (it loads no mesh, so no mesh excitation exists).
+
+    Returns
+    -------
+    numpy.ndarray
+        The torques (N m).
+    """
+    values = [check_torque(t, f"{path}[{i}]") for i, t in enumerate(check_sequence(torques, path))]
+    if not values:
+        raise ModelError("needs at least one input torque (N m)", path)
+    if loaded and 0.0 in values:
+        raise ModelError("a zero torque loads no mesh: there is no mesh excitation to damp",
+                         f"{path}[{values.index(0.0)}]")
+    return np.array(values, dtype=float)
+
+
+def check_modes(n_modes, path: str = "n_modes") -> int | None:
+    """A number of modes: None (automatic) or at least 1.
+
+    Parameters
+    ----------
+    n_modes : int or None
+        Candidate number (-).
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    int or None
+        The number.
+    """
+    return None if n_modes is None else check_int(n_modes, path, minimum=1)
+
+
+def check_damping(damping, path: str = "damping"):
+    """A `DampingSpec`, or a study-file word: ``"default"`` (or None) or ``"none"``.
+
+    Parameters
+    ----------
+    damping : DampingSpec or str or None
+        Candidate damping.
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    DampingSpec
+        The damping.
+    """
+    from .damping_spec import DampingSpec
+    if damping is None or damping == "default":
+        return DampingSpec()
+    if damping == "none":
+        return DampingSpec.none()
+    if not isinstance(damping, DampingSpec):
+        raise ModelError(f"must be a DampingSpec, 'default' or 'none', got {damping!r}", path)
+    return damping
+
+
+def check_cases(cases, path: str = "cases") -> dict:
+    """Damping-study cases: None or ``"article"`` (`article_cases`), or a table
+    case name -> damping (as `check_damping`), the undamped reference first.
+
+    Parameters
+    ----------
+    cases : mapping or str or None
+        Candidate cases.
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    dict
+        Case name -> DampingSpec.
+    """
+    from .damping_study import article_cases
+    if cases is None or cases == "article":
+        return article_cases()
+    if not isinstance(cases, Mapping):
+        raise ModelError(f"must be 'article' or a table case name -> DampingSpec, got {cases!r}",
+                         path)
+    if not cases:
+        raise ModelError("give at least the undamped case", path)
+    out = {}
+    for name, spec in cases.items():
+        if not isinstance(name, str) or not name:
+            raise ModelError(f"case names must be text, got {name!r}", path)
+        out[name] = check_damping(spec, f"{path}.{name}")
+    return out
+
+
+def check_method(method, path: str = "method") -> str:
+    """Solution method of a forced response: ``"modal"`` or ``"direct"``.
+
+    Parameters
+    ----------
+    method : str
+        Candidate method.
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    str
+        The method.
+    """
+    return check_choice(method, path, ("modal", "direct"))
+
+
+def check_stations(box, points, path: str = "points") -> tuple:
+    """(shaft, position) stations: a known shaft and a position on it (m).
+
+    Parameters
+    ----------
+    box : Gearbox
+        The gearbox.
+    points : sequence of (str, float)
+        Candidate stations.
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    tuple of (str, float)
+        The stations.
+    """
+    out = []
+    for i, item in enumerate(check_sequence(points, path)):
+        where = f"{path}[{i}]"
+        if isinstance(item, (str, bytes)) or len(check_sequence(item, where)) != 2:
+            raise ModelError(f"must be a (shaft, position (m)) pair, got {item!r}", where)
+        shaft, position = item
+        known_name(shaft, box.shafts, f"{where}[0]", "shaft")
+        length = box.shafts[shaft].length
+        out.append((shaft, check_real(position, f"{where}[1]", unit="m", minimum=0.0,
+                                      maximum=length)))
+    return tuple(out)
+
+
+def check_unbalance(box, unbalance, path: str = "unbalance") -> dict:
+    """Unbalances U = m e (kg m) of named gears or disks: finite, >= 0.
+
+    Parameters
+    ----------
+    box : Gearbox
+        The gearbox.
+    unbalance : mapping of str to float or None
+        Candidate unbalances.
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    dict
+        Name -> unbalance (kg m).
+    """
+    if unbalance is None:
+        return {}
+    if not isinstance(unbalance, Mapping):
+        raise ModelError(f"must be a table gear or disk name -> unbalance (kg m), got "
+                         f"{unbalance!r}", path)
+    bodies = list(box.gears) + list(getattr(box, "disks", {}))
+    return {known_name(name, bodies, f"{path}.{name}", "gear or disk"):
+            check_real(u, f"{path}.{name}", unit="kg m", minimum=0.0, maximum=1e3)
+            for name, u in unbalance.items()}
+
+
+def known_name(name, names, path: str, what: str) -> str:
+    """A name among ``names``, with the closest ones suggested otherwise.
+
+    Parameters
+    ----------
+    name : Any
+        Candidate name.
+    names : iterable of str
+        Known names.
+    path : str
+        Key path for errors.
+    what : str
+        Kind of the named thing, e.g. ``"shaft"``.
+
+    Returns
+    -------
+    str
+        The name.
+    """
+    known = list(names)
+    if isinstance(name, str) and name in known:
+        return name
+    close = difflib.get_close_matches(str(name), known, n=1)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    raise ModelError(f"unknown {what} {name!r} (known: {', '.join(known)}){hint}", path)
+
+
+def check_engine_orders(operating, mean_torque: float | None = None,
+                        path: str = "operating.excitation") -> None:
+    """Engine-order amplitudes plausible against the mean input torque.
+
+    An order above `ORDER_TO_MEAN` times the mean torque is refused (a typing
+    slip such as 1e12 N m otherwise runs for minutes); with a zero mean torque
+    (a rattle case) the orders are bounded by `MAX_TORQUE` only.
+
+    Parameters
+    ----------
+    operating : OperatingPoint or None
+        The operating point (nothing to check without engine orders).
+    mean_torque : float, optional
+        Mean input torque of the analysis (N m); default the operating point's.
+    path : str, optional
+        Key path for errors.
+    """
+    excitation = getattr(operating, "excitation", None)
+    if excitation is None:
+        return
+    mean = abs(operating.input_torque if mean_torque is None else mean_torque)
+    limit = ORDER_TO_MEAN * mean if mean > 0.0 else MAX_TORQUE
+    for i, a in enumerate(excitation.amplitudes):
+        if a > limit:
+            raise ModelError(f"engine order amplitude {a:g} N m exceeds {ORDER_TO_MEAN:g} times "
+                             f"the mean input torque ({mean:g} N m); amplitudes are N m",
+                             f"{path}.amplitudes[{i}]")
+
+
+def check_flag(value, path: str) -> bool:
+    """A true/false switch (numbers and text are refused).
+
+    Parameters
+    ----------
+    value : Any
+        Candidate value.
+    path : str
+        Argument name for errors.
+
+    Returns
+    -------
+    bool
+        The value.
+    """
+    if not isinstance(value, (bool, np.bool_)):
+        raise ModelError(f"must be True or False, got {value!r}", path)
+    return bool(value)
+
+
+def check_run(box, duration, probes=(), discard=0.0, ramp_to=None, spectral_radius=0.9,
+              progress=None) -> tuple[float, tuple]:
+    """Arguments of a time-domain run other than the step (`check_step`, `check_step_count`).
+
+    Parameters
+    ----------
+    box : Gearbox
+        The gearbox.
+    duration : float
+        Simulated time (s), 1e-4 to 1e3 s plausible.
+    probes : sequence of (str, float), optional
+        Stations to record (`check_stations`).
+    discard : float or "auto", optional
+        Start-up time removed, less than the duration (s).
+    ramp_to : float, optional
+        Final input speed of a run-up (rad/s).
+    spectral_radius : float, optional
+        Generalized-alpha spectral radius, 0 to 1 (-).
+    progress : bool or None, optional
+        Progress bar switch.
+
+    Returns
+    -------
+    tuple
+        The duration (s) and the probes.
+    """
+    duration = check_real(duration, "duration", unit="s", minimum=0.0, strict_minimum=True,
+                          plausible=(1e-4, 1e3))
+    if discard != "auto":
+        check_real(discard, "discard", unit="s", minimum=0.0, maximum=duration,
+                   strict_maximum=True)
+    if ramp_to is not None:
+        check_real(ramp_to, "ramp_to", unit="rad/s", minimum=-MAX_SPEED, maximum=MAX_SPEED)
+    check_real(spectral_radius, "spectral_radius", unit="-", minimum=0.0, maximum=1.0)
+    if progress is not None:
+        check_flag(progress, "progress")
+    return duration, check_stations(box, probes, "probes")
+
+
+def check_step(step, duration: float, path: str = "step") -> float:
+    """A time step: > 0 and at most the duration (s).
+
+    Parameters
+    ----------
+    step : float
+        Candidate step (s).
+    duration : float
+        Simulated time (s).
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    float
+        The step (s).
+    """
+    return check_real(step, path, unit="s", minimum=0.0, strict_minimum=True, maximum=duration)
+
+
+def check_step_count(duration: float, step: float, values_per_step: int = 200,
+                     path: str = "step") -> int:
+    """Number of time steps of a run, refused when its stored signals cannot fit in memory.
+
+    Every step stores the sensors' values (bearing loads, mesh forces, gear
+    motions, probes, housing coordinates); at `BYTES_PER_VALUE` each they must
+    fit in half of the machine's physical memory.
+
+    Parameters
+    ----------
+    duration : float
+        Simulated time (s).
+    step : float
+        Time step (s), given or chosen automatically.
+    values_per_step : int, optional
+        Stored values per step (-), see `stored_values`.
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    int
+        The number of steps (-).
+    """
+    steps = int(math.ceil(duration / step - 1e-9))
+    need = float(steps + 1) * values_per_step * BYTES_PER_VALUE
+    have = 0.5 * _physical_memory()
+    if need > have:
+        raise ModelError(
+            f"{steps:.3g} steps of {values_per_step} stored values need about {need / 1e9:.3g} GB, "
+            f"more than half the machine's memory ({have / 1e9:.3g} GB): use a larger step or a "
+            "shorter duration", path)
+    return steps
+
+
+def stored_values(box, probes=(), housing_coordinates: int = 0) -> int:
+    """Values a time-domain run stores per step (estimate for `check_step_count`).
+
+    Parameters
+    ----------
+    box : Gearbox
+        The gearbox.
+    probes : sequence, optional
+        Probed stations.
+    housing_coordinates : int, optional
+        Coordinates of a flexible housing (its velocities are stored) (-).
+
+    Returns
+    -------
+    int
+        Time plus 6 per bearing, 6 per gear, 6 per mesh, 6 per probe and the
+        housing coordinates (-).
+    """
+    return 1 + 6 * (len(box.bearings) + len(box.gears) + len(box.meshes) + len(probes)) + (
+        housing_coordinates)
+
+
+def _physical_memory() -> float:
+    """Physical memory of the machine (B); 16 GB when the system does not tell."""
+    try:
+        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):  # pragma: no cover (not POSIX)
+        return 16e9
