@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import signal
+import sys
 from pathlib import Path
 
 
@@ -38,8 +39,16 @@ def add_study_parser(sub) -> None:
     p.set_defaults(func=run_study_command)
 
 
+EXIT_INTERRUPTED = 5
+"""Exit status of an interrupted study (SIGTERM, Ctrl-C, lost workers): run again to resume."""
+
+
+class _Terminated(BaseException):
+    """SIGTERM arrived (a BaseException, so no case records it as its own failure)."""
+
+
 def _terminate(signum, frame):  # noqa: ARG001  (signal handler signature)
-    raise SystemExit(128 + signum)
+    raise _Terminated(signal.Signals(signum).name)
 
 
 def run_study_command(args) -> int:
@@ -77,7 +86,11 @@ def run_study_command(args) -> int:
             report = study.run(executor, retry_failed=args.retry_failed, progress=args.progress)
         except StudyInterrupted as exc:
             print(f"drivetrain-mbs: {exc}")
-            return 5
+            return EXIT_INTERRUPTED
+        except (_Terminated, KeyboardInterrupt) as exc:
+            print(f"drivetrain-mbs: interrupted ({str(exc) or 'Ctrl-C'}); finished cases are "
+                  "stored, run again to compute the rest", file=sys.stderr)
+            return EXIT_INTERRUPTED
     finally:
         signal.signal(signal.SIGTERM, previous)
         if client is not None:

@@ -173,7 +173,7 @@ def test_cli_study_killed_by_sigterm_resumes_with_the_missing_cases(tmp_path, ca
     while time.monotonic() < deadline and len(list(cases.glob("*.npz"))) < 2:
         time.sleep(0.05)
     proc.send_signal(signal.SIGTERM)
-    assert proc.wait(timeout=60) == 128 + signal.SIGTERM, proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 5, proc.stderr.read().decode()  # documented: interrupted
     proc.stderr.close()
     finished = len(list(cases.glob("*.npz")))
     assert 2 <= finished < 10, "stopped mid-study"

@@ -24,7 +24,8 @@ class EngineExcitation:
     orders : sequence of float
         Orders n_k (-) of the input shaft rotation, > 0.
     amplitudes : sequence of float
-        Torque amplitudes A_k (N m), >= 0.
+        Torque amplitudes A_k (N m), 0 to 1e8 (the bound of an input torque); the
+        analyses also refuse amplitudes above 10 times their mean input torque.
     phases : sequence of float or None, optional
         Phase angles phase_k (rad); zeros when None.
 
@@ -53,7 +54,8 @@ class EngineExcitation:
             check_real(v, f"orders[{i}]", unit="-", minimum=0.0, strict_minimum=True, maximum=1e3)
             for i, v in enumerate(orders)))
         object.__setattr__(self, "amplitudes", tuple(
-            check_real(v, f"amplitudes[{i}]", unit="N m", minimum=0.0) for i, v in enumerate(amplitudes)))
+            check_real(v, f"amplitudes[{i}]", unit="N m", minimum=0.0, maximum=1e8)
+            for i, v in enumerate(amplitudes)))
         object.__setattr__(self, "phases", tuple(
             check_real(v, f"phases[{i}]", unit="rad") for i, v in enumerate(phases)))
 

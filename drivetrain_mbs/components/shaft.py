@@ -220,7 +220,7 @@ class Disk:
     mass : float
         Mass (kg).
     polar_inertia : float
-        Moment of inertia about the shaft axis (kg m^2).
+        Moment of inertia about the shaft axis (kg m^2), > 0.
     diametral_inertia : float
         Moment of inertia about a diameter through the centre of mass (kg m^2).
     """
@@ -241,8 +241,10 @@ class Disk:
                                    plausible=(1e-5, 100.0)),
             "mass": check_real(self.mass, f"{base}.mass", unit="kg", minimum=0.0,
                                strict_minimum=True, plausible=(1e-4, 1e5)),
+            # a body with mass has inertia; zero leaves its spin to the shaft alone
             "polar_inertia": check_real(self.polar_inertia, f"{base}.polar_inertia",
-                                        unit="kg m^2", minimum=0.0, plausible=(1e-9, 1e5)),
+                                        unit="kg m^2", minimum=0.0, strict_minimum=True,
+                                        plausible=(1e-9, 1e5)),
             "diametral_inertia": check_real(self.diametral_inertia, f"{base}.diametral_inertia",
                                             unit="kg m^2", minimum=0.0, plausible=(1e-9, 1e5)),
         }

@@ -308,10 +308,28 @@ class Study:
         Study
             The same study on the same store.
         """
-        m = ResultStore(store).read_manifest()
+        m = _manifest(store)
         analysis_entry(m["analysis"], m.get("module"))
         return cls(m["analysis"], m["base_model"], grid=m["grid"], cases=m["cases"] or None,
                    store=store, name=m["name"], arguments=m["arguments"])
+
+
+_MANIFEST_KEYS = ("analysis", "base_model", "grid", "cases", "name", "arguments")
+
+
+def _manifest(store) -> dict:
+    """The store's ``study.json``; a corrupt or incomplete one is a ModelError naming it."""
+    path = str(Path(store) / "study.json")
+    try:
+        m = ResultStore(store).read_manifest()
+    except (json.JSONDecodeError, UnicodeDecodeError, AttributeError) as exc:
+        raise ModelError(f"not a readable study description ({type(exc).__name__}: {exc}); "
+                         "run the study from its study file to rewrite it (finished cases "
+                         "are kept)", path) from None
+    missing = [k for k in _MANIFEST_KEYS if k not in m]
+    if missing:
+        raise ModelError(f"incomplete study description: no {', '.join(missing)}", path)
+    return m
 
 
 def _model_dict(model) -> dict:
