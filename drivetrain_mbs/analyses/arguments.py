@@ -296,7 +296,9 @@ def known_name(name, names, path: str, what: str) -> str:
     known = list(names)
     if isinstance(name, str) and name in known:
         return name
-    close = difflib.get_close_matches(str(name), known, n=1)
+    folded = {k.casefold(): k for k in known}
+    close = ([folded[str(name).casefold()]] if str(name).casefold() in folded
+             else difflib.get_close_matches(str(name), known, n=1))
     hint = f"; did you mean {close[0]!r}?" if close else ""
     raise ModelError(f"unknown {what} {name!r} (known: {', '.join(known)}){hint}", path)
 
