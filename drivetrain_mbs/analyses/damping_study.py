@@ -219,8 +219,9 @@ def damping_study(box, torques=None, speeds=None, cases: dict | None = None, har
         Input torques (N m); default 40 to 320 N m in steps of 40 (the article's).
     speeds : sequence of float, optional
         Input speeds (rad/s); default 200 speeds from 100 to 10,000 rpm.
-    cases : dict, optional
-        Case name -> DampingSpec, the undamped reference first; default `article_cases`.
+    cases : dict or "article", optional
+        Case name -> DampingSpec (or ``"default"``/``"none"``), the undamped
+        reference first; default (or ``"article"``) `article_cases`.
     harmonics : int, optional
         Mesh harmonics (-).
     options : BuildOptions, optional

@@ -193,11 +193,12 @@ def forced_response(box, torque: float | None = None, speeds=None, harmonics: in
     torque : float, optional
         Input torque of the static state (N m); default the model's operating one.
     speeds : sequence of float
-        Input speeds (rad/s).
+        Input speeds (rad/s), >= 0.
     harmonics : int, optional
         Mesh harmonics per mesh (-).
-    damping : DampingSpec, optional
-        Damping; default `DampingSpec()` (the damping article's typical values).
+    damping : DampingSpec or {"default", "none"}, optional
+        Damping; default `DampingSpec()` (the damping article's typical values),
+        ``"none"`` for `DampingSpec.none()` (the words of study files).
     options : BuildOptions, optional
         Model options.
     points : sequence of (str, float), optional

@@ -51,7 +51,7 @@ def simulate(box, operating=None, duration: float = 0.1, step: float = 2e-5, hou
         Show a progress bar; default when the standard error is a terminal.
     spectral_radius : float, optional
         Generalized-alpha spectral radius at infinite frequency (-).
-    damping : DampingSpec, optional
+    damping : DampingSpec or {"default", "none"}, optional
         Shaft, mesh and bearing damping; default ``DampingSpec()``, the default of
         the frequency-domain forced response, so both domains describe one model.
         Its ``modal_ratio`` must be 0 (no time-domain equivalent).
