@@ -35,6 +35,11 @@ def rolling():
     return dm.examples.ev_two_stage(rolling=True)
 
 
+@pytest.fixture(scope="module")
+def standstill(rolling):
+    return dm.static(rolling, dm.OperatingPoint(0.0, 320.0))
+
+
 # ------------------------------------------------------------------ reproducers
 def test_nan_unbalance_is_refused_before_work(box):
     with pytest.raises(ModelError) as err:
@@ -49,14 +54,13 @@ def test_unbalance_of_an_unknown_body_suggests_the_close_name(box):
 
 
 @pytest.mark.parametrize("speed_rpm", [0.0019, 0.02, 0.0326, 0.0843])
-def test_static_with_ball_bearings_at_crawling_speeds(rolling, speed_rpm):
+def test_static_with_ball_bearings_at_crawling_speeds(rolling, standstill, speed_rpm):
     """Was ZeroDivisionError in the compiled ball law: the static state at a crawling
     speed equals the standstill one within the centrifugal load's effect (< 1e-9 N
     relative to the bearing loads at these speeds: F_c ~ m r w^2 ~ 1e-9 N)."""
     slow = dm.static(rolling, dm.OperatingPoint(speed_rpm * rpm, 320.0))
-    still = dm.static(rolling, dm.OperatingPoint(0.0, 320.0))
     for name, load in slow.bearings.items():
-        ref = still.bearings[name]
+        ref = standstill.bearings[name]
         scale = max(np.abs(np.asarray(ref.force)).max(), 1.0)
         assert np.all(np.isfinite(load.force))
         assert np.abs(np.asarray(load.force) - np.asarray(ref.force)).max() <= 1e-6 * scale
@@ -298,6 +302,9 @@ def _refused(call: str, value) -> bool:
         return not (isinstance(value, float) and 0.0 < value < math.inf)
     if call == "simulate probes":
         return value != []
+    if call == "damping_study":   # torques: negative ones (coasting) are valid, zero is not
+        return not (isinstance(value, list) and value and all(
+            isinstance(t, float) and t != 0.0 and abs(t) <= 1e8 for t in value))
     if call == "campbell torque":
         return not (isinstance(value, float) and abs(value) <= 1e8)
     return True   # the lists above are all bad for sweeps, studies and probes
