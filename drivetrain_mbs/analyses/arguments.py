@@ -31,7 +31,9 @@ ORDER_TO_MEAN = 10.0
 
 BYTES_PER_VALUE = 64
 """Memory per stored sensor value and step (B): the sensor's own double, the arrays
-it is collected into and the named, housing-frame signals derived from them."""
+it is collected into and the named, housing-frame signals derived from them. Measured
+23 B (peak resident memory of EV runs of 8,001 and 30,001 steps, 85 values per step);
+the bound keeps a margin of about 3."""
 
 
 def check_speeds(speeds, path: str = "speeds", *, at_least: int = 1,
