@@ -334,6 +334,87 @@ def check_engine_orders(operating, mean_torque: float | None = None,
                              f"{path}.amplitudes[{i}]")
 
 
+def check_array(value, path: str, *, complex_values: bool = False) -> np.ndarray:
+    """A numeric array of finite values (real, or complex when allowed).
+
+    Parameters
+    ----------
+    value : array_like
+        Candidate values.
+    path : str
+        Argument name for errors.
+    complex_values : bool, optional
+        Accept complex values.
+
+    Returns
+    -------
+    numpy.ndarray
+        The values (float, or complex).
+    """
+    if isinstance(value, (str, bytes, Mapping)):
+        raise ModelError(f"must be numbers, got {value!r}", path)
+    try:
+        out = np.asarray(value, dtype=complex if complex_values else float)
+    except (TypeError, ValueError) as exc:
+        raise ModelError(f"must be {'numbers' if complex_values else 'real numbers'} ({exc})",
+                         path) from None
+    if not np.all(np.isfinite(out)):
+        raise ModelError("must be finite numbers (no NaN or infinity)", path)
+    return out
+
+
+def check_result(value, path: str, needs: tuple[str, ...], what: str, make: str):
+    """An analysis result passed on to another analysis (e.g. a `ForcedResponse`).
+
+    Duck-typed: any object with the attributes the analysis reads will do.
+
+    Parameters
+    ----------
+    value : Any
+        Candidate result.
+    path : str
+        Argument name for errors.
+    needs : tuple of str
+        Attributes the analysis reads.
+    what : str
+        Its name, e.g. ``"a ForcedResponse"``.
+    make : str
+        The analysis that makes it, e.g. ``"dm.forced_response"``.
+
+    Returns
+    -------
+    Any
+        ``value``.
+    """
+    missing = [name for name in needs if not hasattr(value, name)]
+    if missing:
+        raise ModelError(f"must be {what} (from {make}), got {type(value).__name__} without "
+                         f"{', '.join(missing)}", path)
+    return value
+
+
+def check_housing(housing, path: str = "housing"):
+    """A `ReducedHousing`, or None for the model's own.
+
+    Parameters
+    ----------
+    housing : ReducedHousing or None
+        Candidate housing.
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    ReducedHousing or None
+        The housing.
+    """
+    from housing_models import ReducedHousing
+    if housing is not None and not isinstance(housing, ReducedHousing):
+        raise ModelError(f"must be a ReducedHousing (housing_models.ReducedHousing.load), got "
+                         f"{type(housing).__name__}", path)
+    return housing
+
+
 def check_flag(value, path: str) -> bool:
     """A true/false switch (numbers and text are refused).
 

@@ -72,6 +72,12 @@ def housing_response(response, housing=None, damping: bool = True) -> HousingRes
     HousingResponse
         Housing coordinates per speed and source.
     """
+    from .arguments import check_flag, check_housing, check_result
+    check_result(response, "response", ("linearization", "bearing_force", "speeds", "sources",
+                                        "excitation_frequencies"),
+                 "a ForcedResponse", "dm.forced_response")
+    housing = check_housing(housing)
+    check_flag(damping, "damping")
     model = response.linearization.model
     box = model.box
     if housing is None:

@@ -22,8 +22,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._validation import check_real
+from .._validation import check_int, check_real
 from ..errors import ModelError
+from .arguments import check_array
 from .erp_region import Region, patch_mask
 
 RHO_AIR = 1.204
@@ -63,8 +64,8 @@ def erp(areas, normal_velocity, rho: float = RHO_AIR, c: float = C_AIR,
     >>> round(dm.erp([0.5, 0.5], [1e-3, 1e-3]), 9)   # 0.5 * 1.204 * 343 * 1 m^2 * 1e-6
     0.000206486
     """
-    a = np.asarray(areas, dtype=float)
-    v = np.asarray(normal_velocity)
+    a = check_array(areas, "areas")
+    v = check_array(normal_velocity, "normal_velocity", complex_values=True)
     if v.shape[-1:] != a.shape:
         raise ModelError(f"needs one velocity per patch ({a.shape[0]}), got shape {v.shape}",
                          "normal_velocity")
@@ -119,9 +120,11 @@ def surface_erp(areas, normals, velocity, rho: float = RHO_AIR, c: float = C_AIR
     numpy.ndarray, shape (..., p)
         f_RLF / 2 rho c A |n . v|^2 per patch (W): only the normal component radiates.
     """
-    a = np.asarray(areas, dtype=float)
-    n = np.asarray(normals, dtype=float)
-    v = np.asarray(velocity)
+    a = check_array(areas, "areas")
+    n = check_array(normals, "normals")
+    v = check_array(velocity, "velocity", complex_values=True)
+    if np.any(a < 0.0):
+        raise ModelError("patch areas must not be negative", "areas")
     if n.shape != a.shape + (3,) or v.shape[-2:] != n.shape:
         raise ModelError(f"needs (p,) areas, (p, 3) normals and (..., p, 3) velocities, got "
                          f"{a.shape}, {n.shape}, {v.shape}", "velocity")
@@ -151,7 +154,7 @@ def erp_db(power, reference: float = ERP_REFERENCE):
     90.0
     """
     ref = _positive(reference, "reference", "W")
-    p = np.asarray(power, dtype=float)
+    p = check_array(power, "power")
     if np.any(p < 0.0):
         raise ModelError("ERP must not be negative", "power")
     with np.errstate(divide="ignore"):
@@ -292,6 +295,8 @@ def erp_spectrum(response, region: Region | None = None, modes: int | None = Non
     ErpSpectrum
         ERP per speed, source and patch.
     """
+    if label is not None and not isinstance(label, str):
+        raise ModelError(f"must be text, got {label!r}", "label")
     housing, q = _housing_amplitudes(response)
     selected = patch_mask(housing, region)
     normal = housing.patches.normal_rows()[selected] @ _mode_mask(housing, modes)
@@ -322,6 +327,7 @@ def _mode_mask(housing, modes: int | None) -> np.ndarray:
     keep = np.ones(housing.n_coordinates)
     if modes is not None:
         n_bore = 6 * len(housing.bores) + (6 if housing.is_free else 0)
+        check_int(modes, "modes")
         if not 0 <= modes <= housing.n_modes:
             raise ModelError(f"must be between 0 and the housing's {housing.n_modes} modes",
                              "modes")

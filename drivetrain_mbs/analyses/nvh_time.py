@@ -144,6 +144,12 @@ def erp_history(run, housing=None, region: Region | None = None, modes: int | No
     ErpHistory
         Patch normal velocities and ERP over time.
     """
+    from .arguments import check_housing, check_result
+    check_result(run, "run", ("time", "housing_velocity", "info"), "a TimeResponse",
+                 "dm.simulate")
+    check_housing(housing)
+    if label is not None and not isinstance(label, str):
+        raise ModelError(f"must be text, got {label!r}", "label")
     if run.housing_velocity is None:
         raise ModelError("the run has no flexible housing: simulate with housing='flexible'",
                          "run")

@@ -218,7 +218,11 @@ def compare(run_a: TimeResponse, run_b: TimeResponse, labels=("a", "b"), signals
     Comparison
         The table (the housing-coupling paper's Tables 5-7 style), with spectra.
     """
+    from .arguments import check_result
     from .comparison import Comparison
+    for key, run in (("run_a", run_a), ("run_b", run_b)):
+        check_result(run, key, ("signals", "units", "max", "rms"), "a TimeResponse",
+                     "dm.simulate")
     names = list(signals) if signals is not None else [n for n in run_a.signals
                                                        if n in run_b.signals]
     rows = []
