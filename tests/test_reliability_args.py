@@ -157,6 +157,34 @@ def test_bad_arguments_are_model_errors_naming_them(box, call, path):
     assert err.value.path == path
 
 
+@pytest.mark.parametrize("call, path", [
+    (lambda: dm.erp("x", [1.0]), "areas"),
+    (lambda: dm.erp([1.0], [float("nan")]), "normal_velocity"),
+    (lambda: dm.surface_erp([1.0], [[0.0, 0.0, float("inf")]], [[1.0, 0.0, 0.0]]), "normals"),
+    (lambda: dm.surface_erp([-1.0], [[0.0, 0.0, 1.0]], [[1.0, 0.0, 0.0]]), "areas"),
+    (lambda: dm.erp_db("x"), "power"),
+    (lambda: dm.housing_response("x"), "response"),
+    (lambda: dm.erp_history("x"), "run"),
+    (lambda: dm.compare("a", "b"), "run_a"),
+])
+def test_bad_arguments_of_the_nvh_analyses(call, path):
+    with pytest.raises(ModelError) as err:
+        call()
+    assert err.value.path == path
+
+
+def test_erp_spectrum_modes_must_be_a_whole_number(box):
+    flexible = dm.forced_response(box, speeds=[300.0], options=dm.BuildOptions(housing="flexible"))
+    assert np.all(np.isfinite(dm.erp_spectrum(flexible, modes=0).total))
+    for bad in ("x", 2.5, True, -1):
+        with pytest.raises(ModelError) as err:
+            dm.erp_spectrum(flexible, modes=bad)
+        assert err.value.path == "modes"
+    with pytest.raises(ModelError) as err:
+        dm.housing_response(flexible, housing="ev_two_stage")
+    assert err.value.path == "housing"
+
+
 def test_points_with_a_typo_suggest_the_shaft(box):
     with pytest.raises(ModelError, match="did you mean 'input'"):
         dm.forced_response(box, 320.0, [100.0], points=[("inptu", 0.1)])
