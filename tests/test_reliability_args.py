@@ -150,6 +150,7 @@ def test_damping_words_of_study_files_work_in_the_api(box, lin):
     (lambda b: dm.simulate(b, duration=1e-3, step=1e-4, spectral_radius=2.0),
      "spectral_radius"),
     (lambda b: dm.simulate(b, duration=1e-3, step=1e-4, discard=1e-3), "discard"),
+    (lambda b: dm.simulate(b, "fast", duration=1e-3, step=1e-4), "operating"),
 ])
 def test_bad_arguments_are_model_errors_naming_them(box, call, path):
     with pytest.raises(ModelError) as err:
@@ -168,6 +169,7 @@ def test_bad_arguments_are_model_errors_naming_them(box, call, path):
     (lambda: dm.compare("a", "b"), "run_a"),
 ])
 def test_bad_arguments_of_the_nvh_analyses(call, path):
+    """Arrays with text or NaN, results of the wrong kind (was ValueError, AttributeError)."""
     with pytest.raises(ModelError) as err:
         call()
     assert err.value.path == path
@@ -183,6 +185,17 @@ def test_erp_spectrum_modes_must_be_a_whole_number(box):
     with pytest.raises(ModelError) as err:
         dm.housing_response(flexible, housing="ev_two_stage")
     assert err.value.path == "housing"
+
+
+@pytest.mark.parametrize("analysis", [dm.static, dm.modal, dm.linearize, dm.simulate,
+                                      lambda b: dm.forced_response(b, 320.0, [100.0]),
+                                      lambda b: dm.campbell(b, [0.0, 10.0]),
+                                      lambda b: dm.damping_study(b, [320.0], [100.0])])
+def test_the_gearbox_argument_is_checked(analysis):
+    """Was AttributeError ('str' object has no attribute 'operating')."""
+    with pytest.raises(ModelError) as err:
+        analysis("ev_two_stage")
+    assert err.value.path == "box"
 
 
 def test_points_with_a_typo_suggest_the_shaft(box):

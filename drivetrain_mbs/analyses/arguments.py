@@ -36,6 +36,49 @@ it is collected into and the named, housing-frame signals derived from them. Mea
 the bound keeps a margin of about 3."""
 
 
+def check_box(box, path: str = "box"):
+    """The gearbox of an analysis.
+
+    Parameters
+    ----------
+    box : Gearbox
+        Candidate gearbox.
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    Gearbox
+        ``box``.
+    """
+    from ..gearbox import Gearbox
+    if not isinstance(box, Gearbox):
+        raise ModelError(f"must be a Gearbox (dm.Gearbox.load(file) or dm.examples), got "
+                         f"{type(box).__name__}", path)
+    return box
+
+
+def check_operating(operating, path: str = "operating"):
+    """An `OperatingPoint`.
+
+    Parameters
+    ----------
+    operating : OperatingPoint
+        Candidate operating point.
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    OperatingPoint
+        ``operating``.
+    """
+    from ..components.excitation import OperatingPoint
+    if not isinstance(operating, OperatingPoint):
+        raise ModelError(f"must be an OperatingPoint, got {type(operating).__name__}", path)
+    return operating
+
+
 def check_speeds(speeds, path: str = "speeds", *, at_least: int = 1,
                  ascending: bool = False) -> np.ndarray:
     """Input speeds of a sweep: finite, 0 to `MAX_SPEED` rad/s.

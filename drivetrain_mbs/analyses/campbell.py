@@ -117,6 +117,8 @@ def campbell(box, speeds, torque: float | None = None, options=None, n_modes: in
         Tracked branches, order lines and crossings.
     """
     from ..components.excitation import OperatingPoint
+    from .arguments import check_box
+    check_box(box)
     speeds, torque, n_modes = _checked(speeds, torque, n_modes, harmonics, basis_size)
     op0 = box.operating
     t = (op0.input_torque if op0 else 0.0) if torque is None else float(torque)

@@ -243,6 +243,7 @@ def damping_study(box, torques=None, speeds=None, cases: dict | None = None, har
 
     from . import arguments as a
     start = time.perf_counter()
+    a.check_box(box)
     torques = a.check_torques(torques if torques is not None else np.arange(40.0, 321.0, 40.0),
                               loaded=True)
     speeds = a.check_speeds(

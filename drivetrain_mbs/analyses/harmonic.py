@@ -300,6 +300,7 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
 def _checked(box, torque, speeds, damping, points, unbalance, n_modes, method, linearization):
     """The arguments of `forced_response`, checked before any work (see `arguments`)."""
     from . import arguments as a
+    a.check_box(box)
     torque = a.check_torque(torque)
     if linearization is not None:
         from .linearization import Linearization

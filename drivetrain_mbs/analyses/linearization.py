@@ -186,7 +186,8 @@ def linearize(box, operating=None, options=None) -> Linearization:
         The linear model.
     """
     from ..exudyn_model import build
-    model = build(box, operating, options)
+    from .arguments import check_box
+    model = build(check_box(box), operating, options)
     return linearize_model(model)
 
 

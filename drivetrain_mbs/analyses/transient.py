@@ -62,7 +62,8 @@ def simulate(box, operating=None, duration: float = 0.1, step: float = 2e-5, hou
         Gear, mesh and bearing signals.
     """
     from ..exudyn_model import build
-    op = operating or box.operating
+    from .arguments import check_box
+    op = operating or check_box(box).operating
     if op is None:
         raise ModelError("no operating point given and the model has none", "operating")
     duration, probes, damping = _checked(box, op, duration, step, probes, discard, ramp_to,
@@ -85,6 +86,7 @@ def _checked(box, op, duration, step, probes, discard, ramp_to, spectral_radius,
     """The arguments of `simulate`, checked before any work (see `arguments`); a given step
     also against the memory its step count needs."""
     from . import arguments as a
+    a.check_operating(op)
     duration, probes = a.check_run(box, duration, probes, discard, ramp_to, spectral_radius,
                                    progress)
     a.check_engine_orders(op)
