@@ -63,7 +63,8 @@ def simulate(box, operating=None, duration: float = 0.1, step: float = 2e-5, hou
     """
     from ..exudyn_model import build
     from .arguments import check_box
-    op = operating or check_box(box).operating
+    check_box(box)
+    op = operating or box.operating
     if op is None:
         raise ModelError("no operating point given and the model has none", "operating")
     duration, probes, damping = _checked(box, op, duration, step, probes, discard, ramp_to,
