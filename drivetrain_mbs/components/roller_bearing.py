@@ -75,8 +75,12 @@ class _RollerModel:
 
         The compiled kernel (`roller_jit`) is used unless `drivetrain_mbs._jit`
         says otherwise; both warm-start the roller equilibrium as
-        `_speed_elements` describes.
+        `_speed_elements` describes. A speed so small that the centrifugal load
+        underflows to 0 (below about 1e-150 rad/s) is standstill: an unloaded
+        roller has no contact to solve its equilibrium on.
         """
+        if speed != 0.0 and self.centrifugal(speed) == 0.0:
+            speed = 0.0
         if _jit.enabled():
             forces, stiff, elements = self._compiled(u, speed)
         else:
