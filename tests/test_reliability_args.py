@@ -12,7 +12,7 @@ import signal
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
 import drivetrain_mbs as dm
@@ -275,8 +275,8 @@ _FLOATS = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
 _JUNK = st.one_of(st.none(), st.booleans(), st.text(max_size=4), _FLOATS,
                   st.dictionaries(st.text(max_size=3), st.integers(), max_size=2),
                   st.lists(st.text(max_size=3), max_size=2))
-_SPEEDS = st.one_of(st.lists(st.floats(0.0, 2000.0), min_size=1, max_size=3), _JUNK,
-                    st.lists(_FLOATS, max_size=3))
+_GOOD_SPEEDS = st.lists(st.floats(0.0, 2000.0), min_size=1, max_size=3)
+_SPEEDS = st.one_of(_GOOD_SPEEDS, _GOOD_SPEEDS, _JUNK, st.lists(_FLOATS, max_size=3))
 _VALID = {"torque": st.one_of(st.none(), st.floats(10.0, 400.0)),
           "harmonics": st.integers(1, 3),
           "damping": st.sampled_from([None, "default", "none", dm.DampingSpec()]),
@@ -322,10 +322,12 @@ def test_fuzzed_forced_response_arguments(box, lin, case):
     try:
         result = dm.forced_response(box, linearization=lin, **kwargs)
     except ModelError as exc:
+        event("refused")
         assert bad or not valid_speeds, f"valid arguments refused: {exc}"
         root = exc.path.split("[")[0].split(".")[0]
         assert root in set(_VALID) | {"speeds"}, exc.path
         return
+    event("solved")
     assert not bad and valid_speeds, f"accepted bad arguments {sorted(bad)}"
     for mesh, force in result.mesh_force.items():
         assert np.all(np.isfinite(force)), mesh
