@@ -383,7 +383,7 @@ def check_array(value, path: str, *, complex_values: bool = False) -> np.ndarray
     Parameters
     ----------
     value : array_like
-        Candidate values.
+        Candidate values (any unit).
     path : str
         Argument name for errors.
     complex_values : bool, optional
