@@ -202,9 +202,10 @@ def check_damping(damping, path: str = "damping"):
         The damping.
     """
     from .damping_spec import DampingSpec
-    if damping is None or damping == "default":
+    word = damping if isinstance(damping, str) else None
+    if damping is None or word == "default":
         return DampingSpec()
-    if damping == "none":
+    if word == "none":
         return DampingSpec.none()
     if not isinstance(damping, DampingSpec):
         raise ModelError(f"must be a DampingSpec, 'default' or 'none', got {damping!r}", path)
@@ -228,7 +229,7 @@ def check_cases(cases, path: str = "cases") -> dict:
         Case name -> DampingSpec.
     """
     from .damping_study import article_cases
-    if cases is None or cases == "article":
+    if cases is None or (isinstance(cases, str) and cases == "article"):
         return article_cases()
     if not isinstance(cases, Mapping):
         raise ModelError(f"must be 'article' or a table case name -> DampingSpec, got {cases!r}",
