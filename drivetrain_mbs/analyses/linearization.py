@@ -205,7 +205,8 @@ def linearize(box, operating=None, options=None, *,
         The linear model.
     """
     from ..exudyn_model import build
-    model = build(box, operating, options)
+    from .arguments import check_box
+    model = build(check_box(box), operating, options)
     return linearize_model(model, release=release)
 
 

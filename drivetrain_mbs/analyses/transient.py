@@ -10,7 +10,7 @@ import warnings
 
 import numpy as np
 
-from .._validation import check_instance, check_real
+from .._validation import check_real
 from ..errors import ModelError, ResolutionWarning
 from .signals import steady_state_time
 from .time_response import TimeResponse
@@ -58,7 +58,7 @@ def simulate(box, operating=None, duration: float = 0.1, step: float | None = No
         Show a progress bar; default when the standard error is a terminal.
     spectral_radius : float, optional
         Generalized-alpha spectral radius at infinite frequency (-).
-    damping : DampingSpec, optional
+    damping : DampingSpec or {"default", "none"}, optional
         Shaft, mesh and bearing damping; default ``DampingSpec()``, the default of
         the frequency-domain forced response, so both domains describe one model.
         Its ``modal_ratio`` must be 0 (no time-domain equivalent).
@@ -76,14 +76,13 @@ def simulate(box, operating=None, duration: float = 0.1, step: float | None = No
         Gear, mesh and bearing signals.
     """
     from ..exudyn_model import build
+    from .arguments import check_box
+    check_box(box)
     op = operating or box.operating
     if op is None:
         raise ModelError("no operating point given and the model has none", "operating")
-    duration = check_real(duration, "duration", unit="s", minimum=0.0, strict_minimum=True,
-                          plausible=(1e-4, 1e3))
-    if step is not None:
-        step = check_real(step, "step", unit="s", minimum=0.0, strict_minimum=True,
-                          maximum=duration)
+    duration, probes, damping = _checked(box, op, duration, step, probes, discard, ramp_to,
+                                         spectral_radius, progress, damping)
     if band is not None:
         band = check_real(band, "band", unit="Hz", minimum=0.0, strict_minimum=True)
     window = _check_window(check_step, duration)
@@ -94,9 +93,7 @@ def simulate(box, operating=None, duration: float = 0.1, step: float | None = No
     choice = choose_step(model, step, speed_factor=_speed_factor(op, ramp, duration),
                          band=band, spectral_radius=spectral_radius, max_step=duration / 100)
     step = choice.step
-    from .damping_spec import DampingSpec
-    damping = DampingSpec() if damping is None else check_instance(
-        damping, "damping", DampingSpec, "a DampingSpec")
+    _check_step_count(box, duration, step, probes)
     bar = _Progress(duration) if (progress if progress is not None else sys.stderr.isatty()) else None
     raw = model.integrate(duration, step, stations=probes, spectral_radius=spectral_radius,
                           ramp=ramp, progress=bar, damping=damping)
@@ -135,6 +132,26 @@ def _half_step_run(box, op, window: float, step: float, options, spectral_radius
         return simulate(box, op, duration=window, step=step / 2, options=options,
                         progress=False, spectral_radius=spectral_radius, damping=damping,
                         ramp_to=None if ramp == 0.0 else op.input_speed + ramp * window)
+
+
+def _checked(box, op, duration, step, probes, discard, ramp_to, spectral_radius, progress,
+             damping):
+    """The arguments of `simulate`, checked before any work (see `arguments`); a given step
+    also against the memory its step count needs."""
+    from . import arguments as a
+    a.check_operating(op)
+    duration, probes = a.check_run(box, duration, probes, discard, ramp_to, spectral_radius,
+                                   progress)
+    a.check_engine_orders(op)
+    if step is not None:
+        _check_step_count(box, duration, a.check_step(step, duration), probes)
+    return duration, probes, a.check_damping(damping)
+
+
+def _check_step_count(box, duration: float, step: float, probes) -> None:
+    """Refuse a run whose stored signals would not fit in memory (given or chosen step)."""
+    from . import arguments as a
+    a.check_step_count(duration, step, a.stored_values(box, probes))
 
 
 def default_options(operating):
@@ -273,7 +290,11 @@ def compare(run_a: TimeResponse, run_b: TimeResponse, labels=("a", "b"), signals
     Comparison
         The table (the housing-coupling paper's Tables 5-7 style), with spectra.
     """
+    from .arguments import check_result
     from .comparison import Comparison
+    for key, run in (("run_a", run_a), ("run_b", run_b)):
+        check_result(run, key, ("signals", "units", "max", "rms"), "a TimeResponse",
+                     "dm.simulate")
     names = list(signals) if signals is not None else [n for n in run_a.signals
                                                        if n in run_b.signals]
     rows = []
