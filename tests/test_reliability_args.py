@@ -223,7 +223,10 @@ def test_corrupt_study_json_is_a_model_error_naming_it(tmp_path):
     (tmp_path / "study.json").write_text('{"schema_version": 1, "analysis":', encoding="utf-8")
     with pytest.raises(ModelError) as err:
         dm.Study.open(tmp_path)
-    assert err.value.path.endswith("study.json") and "JSONDecodeError" in err.value.reason
+    assert err.value.path.endswith("study.json") and "unreadable study.json" in err.value.reason
+    (tmp_path / "study.json").write_text('[1, 2]', encoding="utf-8")
+    with pytest.raises(ModelError, match="no study description"):
+        dm.Study.open(tmp_path)
     (tmp_path / "study.json").write_text('{"schema_version": 1}', encoding="utf-8")
     with pytest.raises(ModelError, match="incomplete"):
         dm.Study.open(tmp_path)

@@ -28,6 +28,9 @@ from .rolling_bearing import (RollingBearing, check_orientation, element_azimuth
                               shared_parameters)
 from .rolling_geometry import RollerGeometry, roller_geometry
 
+STANDSTILL = 1e-15
+"""Centrifugal deflection of a roller lamina below which a speed counts as standstill (m)."""
+
 _DEG = math.pi / 180.0
 _NO_WARM = (np.zeros((0, 13)), np.zeros((0, 2)))
 
@@ -75,11 +78,13 @@ class _RollerModel:
 
         The compiled kernel (`roller_jit`) is used unless `drivetrain_mbs._jit`
         says otherwise; both warm-start the roller equilibrium as
-        `_speed_elements` describes. A speed so small that the centrifugal load
-        underflows to 0 (below about 1e-150 rad/s) is standstill: an unloaded
-        roller has no contact to solve its equilibrium on.
+        `_speed_elements` describes. A speed whose centrifugal load would press a
+        roller's lamina in by less than `STANDSTILL` is standstill
+        (about 0.01 rad/s for the EV's rollers): an all but unloaded roller has
+        no contact to solve its equilibrium on (at 2e-160 rad/s the Newton
+        iteration found none), and the load it neglects is far below rounding.
         """
-        if speed != 0.0 and self.centrifugal(speed) == 0.0:
+        if speed != 0.0 and self.centrifugal(speed) < self.k_one * STANDSTILL ** LINE_EXPONENT:
             speed = 0.0
         if _jit.enabled():
             forces, stiff, elements = self._compiled(u, speed)

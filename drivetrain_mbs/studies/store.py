@@ -358,10 +358,13 @@ class ResultStore:
         path = self.root / "study.json"
         if not path.exists():
             raise ModelError("no study.json: not a study folder", str(self.root))
+        hint = "run the study from its study file to rewrite it (finished cases are kept)"
         try:
             manifest = json.loads(path.read_text(encoding="utf-8"))
         except (UnicodeDecodeError, ValueError) as exc:
-            raise ModelError(f"unreadable study.json ({exc})", str(path)) from None
+            raise ModelError(f"unreadable study.json ({exc}); {hint}", str(path)) from None
+        if not isinstance(manifest, dict):
+            raise ModelError(f"study.json holds no study description; {hint}", str(path))
         _check_schema(manifest.get("schema_version"), str(path))
         return manifest
 

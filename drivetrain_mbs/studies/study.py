@@ -332,12 +332,7 @@ _MANIFEST_KEYS = ("analysis", "base_model", "grid", "cases", "name", "arguments"
 def _manifest(store) -> dict:
     """The store's ``study.json``; a corrupt or incomplete one is a ModelError naming it."""
     path = str(Path(store) / "study.json")
-    try:
-        m = ResultStore(store).read_manifest()
-    except (json.JSONDecodeError, UnicodeDecodeError, AttributeError) as exc:
-        raise ModelError(f"not a readable study description ({type(exc).__name__}: {exc}); "
-                         "run the study from its study file to rewrite it (finished cases "
-                         "are kept)", path) from None
+    m = ResultStore(store).read_manifest()
     missing = [k for k in _MANIFEST_KEYS if k not in m]
     if missing:
         raise ModelError(f"incomplete study description: no {', '.join(missing)}", path)
