@@ -14,6 +14,7 @@ from ..namemap import NameMap
 from .damping_spec import DampingSpec, _mesh_coefficient
 from .harmonic_solver import (ModalSolver, Source, direct_solve, engine_sources, mesh_sources,
                               unbalance_sources)
+from .peaks import TOLERANCE, Refinement, ResolvedPeak, local_maxima, refine_maxima
 
 
 @dataclass(frozen=True)
@@ -77,6 +78,21 @@ class ForcedResponse:
     bearing_moment : NameMap of numpy.ndarray or None
         Complex moment on each bearing about its centre (tilting stiffness),
         (n_speeds, n_sources, 3), housing frame (N m).
+    refinement : Refinement or None
+        Resolved maxima between the grid speeds of the dynamic factor of every
+        mesh, then the peak-to-peak force of every bearing (`peaks.refine_maxima`);
+        None when computed with ``resolve=False`` or without damping.
+    bounded : bool
+        False without any damping: every excited resonance is unbounded and
+        the resolved maxima are ``inf``.
+    n_modes : int or None
+        Basis size of the modal solution (modes and Ritz vectors; None: direct).
+    zero_sources : tuple of str
+        Excitations whose load is zero at this operating point (unloaded meshes,
+        zero harmonics or orders): listed, not hidden.
+    critical_speeds : numpy.ndarray
+        Speeds in the grid's range where a source's frequency meets an undamped
+        eigenfrequency (the refinement's seeds) (rad/s).
     """
 
     speeds: np.ndarray
@@ -89,6 +105,11 @@ class ForcedResponse:
     linearization: object = field(repr=False)
     housing_response: np.ndarray | None = field(default=None, repr=False)
     bearing_moment: NameMap | None = field(default=None, repr=False)
+    refinement: Refinement | None = field(default=None, repr=False)
+    bounded: bool = True
+    n_modes: int | None = None
+    zero_sources: tuple = ()
+    critical_speeds: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
 
     @property
     def dynamic_factor(self) -> NameMap:
@@ -139,6 +160,120 @@ class ForcedResponse:
                             float(modes.frequencies[j]), modes.labels[j]))
         return out
 
+    @property
+    def maximum_grid(self) -> NameMap:
+        """Largest dynamic factor of each mesh on the speed grid alone (-): depends on the grid."""
+        return NameMap((name, float(np.max(df))) for name, df in self.dynamic_factor.items())
+
+    @property
+    def maximum(self) -> NameMap:
+        """Resolved maximum dynamic factor of each mesh, the converged peak (-); ``inf`` undamped.
+
+        Raises
+        ------
+        ModelError
+            When the response was computed with ``resolve=False``.
+        """
+        return NameMap(zip(self.mesh_force, self._resolved(0, len(self.mesh_force))))
+
+    @property
+    def bearing_maximum_grid(self) -> NameMap:
+        """Largest peak-to-peak force of each bearing on the speed grid alone (N)."""
+        return NameMap((name, float(np.max(f))) for name, f in self.bearing_force_p2p.items())
+
+    @property
+    def bearing_maximum(self) -> NameMap:
+        """Resolved maximum peak-to-peak force of each bearing (N); ``inf`` undamped.
+
+        Raises
+        ------
+        ModelError
+            When the response was computed with ``resolve=False``.
+        """
+        start = len(self.mesh_force)
+        return NameMap(zip(self.bearing_force, self._resolved(start, start + len(
+            self.bearing_force))))
+
+    def _resolved(self, start: int, stop: int) -> list[float]:
+        if not self.bounded:
+            return [math.inf] * (stop - start)
+        if self.refinement is None:
+            raise ModelError("computed without peak refinement; use resolve=True", "resolve")
+        return [float(v) for v in self.refinement.maximum[start:stop]]
+
+    def resolved_peaks(self, mesh: str | None = None, count: int = 5,
+                       bearing: str | None = None) -> list[ResolvedPeak]:
+        """Peaks of a mesh's dynamic factor (or a bearing's force) resolved between grid speeds.
+
+        Parameters
+        ----------
+        mesh : str, optional
+            Mesh name; default the first.
+        count : int, optional
+            Number of peaks (-).
+        bearing : str, optional
+            A bearing instead: peaks of its peak-to-peak force.
+
+        Returns
+        -------
+        list of ResolvedPeak
+            Descending by value; without damping the resonances next to the
+            largest grid maxima, at the critical speeds, with value ``inf``.
+        """
+        from .modal import modes_of
+        names = list(self.mesh_force) + list(self.bearing_force)
+        q = names.index(bearing if bearing is not None else (mesh or names[0]))
+        modes = modes_of(self.linearization)
+        if not self.bounded:
+            return self._unbounded_peaks(q, count, modes)
+        if self.refinement is None:
+            raise ModelError("computed without peak refinement; use resolve=True", "resolve")
+        return [self._peak(p.speed, p.value, p.grid_value, p.converged, p.change, p.evaluations,
+                           modes) for p in self.refinement.peaks[q][:count]]
+
+    def _unbounded_peaks(self, q: int, count: int, modes) -> list[ResolvedPeak]:
+        quantity = (list(self.dynamic_factor.values()) + list(self.bearing_force_p2p.values()))[q]
+        critical = self.critical_speeds
+        out = []
+        for i in local_maxima(quantity, count):
+            speed = float(critical[np.argmin(np.abs(critical - self.speeds[i]))]) \
+                if len(critical) else float(self.speeds[i])
+            out.append(self._peak(speed, math.inf, float(quantity[i]), False, math.inf, 0, modes))
+        return out
+
+    def _peak(self, speed, value, grid_value, converged, change, evaluations, modes):
+        freqs = np.array([s.factor for s in self.sources]) * abs(speed) / (2 * math.pi)
+        gap = np.abs(freqs[:, None] - modes.frequencies[None, :]) / np.maximum(freqs[:, None], 1e-9)
+        s, j = np.unravel_index(np.argmin(gap), gap.shape)
+        return ResolvedPeak(float(speed), float(value), float(grid_value), self.sources[s].name,
+                            float(freqs[s]), int(j), float(modes.frequencies[j]), modes.labels[j],
+                            bool(converged), float(change), int(evaluations), self.bounded)
+
+    def describe(self) -> str:
+        """How the response was computed: grid, refinement, basis, boundary, zero sources.
+
+        Returns
+        -------
+        str
+            A few lines of text.
+        """
+        lines = [_grid_line(self.speeds)]
+        if not self.bounded:
+            lines.append("no damping: every excited resonance is unbounded, resolved maxima are "
+                         "inf; a grid maximum only says where the grid points fell")
+        elif self.refinement is not None:
+            r = self.refinement
+            lines.append(f"maxima resolved between the grid speeds: {r.evaluations} extra speeds, "
+                         f"last change {r.reached:.1e} (tolerance {r.tolerance:g}), "
+                         f"{'converged' if r.converged else 'NOT converged'}")
+        else:
+            lines.append("maxima not resolved (resolve=False): grid maxima only")
+        basis = f"modal, {self.n_modes} basis vectors" if self.n_modes else "direct solves"
+        lines.append(f"solution: {basis}; input boundary: "
+                     f"{self.linearization.model.options.input_boundary}")
+        lines += [f"source {name}: zero at this point" for name in self.zero_sources]
+        return "\n".join(lines)
+
     def plot(self, axes=None):
         """Dynamic factor of every mesh against input speed (the damping article's Figure 4).
 
@@ -176,7 +311,8 @@ class ForcedResponse:
 def forced_response(box, torque: float | None = None, speeds=None, harmonics: int = 2,
                     damping: DampingSpec | None = None, options=None, points=(),
                     unbalance=None, n_modes: int | None = None, method: str = "modal",
-                    linearization=None) -> ForcedResponse:
+                    linearization=None, resolve: bool = True,
+                    tolerance: float = TOLERANCE) -> ForcedResponse:
     """Forced response to the mesh excitations over a range of input speeds.
 
     Each loaded mesh is excited by k_m e_h along its line of action, e_h the
@@ -211,11 +347,16 @@ def forced_response(box, torque: float | None = None, speeds=None, harmonics: in
         Modal superposition with static correction, or full solves (reference).
     linearization : Linearization, optional
         A linearization to reuse (its torque wins over ``torque``).
+    resolve : bool, optional
+        Resolve the maxima of the dynamic factors and bearing forces between the
+        grid speeds (`ForcedResponse.maximum`); the curves keep the given speeds.
+    tolerance : float, optional
+        Relative change of a peak value at which its refinement stops (-).
 
     Returns
     -------
     ForcedResponse
-        Mesh and bearing forces, dynamic factors, point responses.
+        Mesh and bearing forces, dynamic factors, point responses, resolved maxima.
     """
     lin = linearization if linearization is not None else _linearize(box, torque, speeds, options)
     speeds = _speeds(speeds)
@@ -225,12 +366,15 @@ def forced_response(box, torque: float | None = None, speeds=None, harmonics: in
     if not sources:
         raise ModelError("nothing excites this gearbox (no loaded mesh, engine order or "
                          "unbalance)", "torque")
-    return response_of(lin, speeds, sources, damping, points, n_modes, method)
+    return response_of(lin, speeds, sources, damping, points, n_modes, method, resolve=resolve,
+                       tolerance=tolerance, zero=_zero_sources(lin, sources))
 
 
 def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: DampingSpec,
                 points=(), n_modes: int | None = None, method: str = "modal",
-                solver: ModalSolver | None = None, bearings: bool = True) -> ForcedResponse:
+                solver: ModalSolver | None = None, bearings: bool = True, *,
+                resolve: bool = False, tolerance: float = TOLERANCE,
+                zero: tuple = ()) -> ForcedResponse:
     """Forced response of a linearization to given sources (see `forced_response`).
 
     Parameters
@@ -254,6 +398,12 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
     bearings : bool, optional
         Compute the bearing forces (False leaves them out, for studies of the
         dynamic factor only).
+    resolve : bool, optional
+        Resolve the maxima between the grid speeds (`ForcedResponse.refinement`).
+    tolerance : float, optional
+        Relative change of a peak value at which its refinement stops (-).
+    zero : tuple of str, optional
+        Names of excitations that are zero at this point (reported, `ForcedResponse.describe`).
 
     Returns
     -------
@@ -263,9 +413,9 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
     model = lin.model
     rows, layout = _output_rows(lin, points, bearings)
     d = damping.matrix(lin)
+    if method == "modal" or resolve:
+        solver = solver or _solver(lin, speeds, sources, n_modes)
     if method == "modal":
-        max_f = max(s.factor for s in sources) * np.max(np.abs(speeds)) / (2 * math.pi)
-        solver = solver or ModalSolver(lin, n_modes, max_f, speed=float(np.max(np.abs(speeds))))
         amp = solver.solve(d, damping.modal_ratio, speeds, sources, rows)
     elif method == "direct":
         if damping.modal_ratio:
@@ -291,9 +441,84 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
                                      frame.to_housing(amp[:, :, sl][..., 3:])], axis=-1)
                 for key, sl in layout["points"].items()}
     housing = amp[:, :, layout["housing"]["q"]] if layout["housing"] else None
-    return ForcedResponse(speeds, sources, NameMap(static.items()), NameMap(meshes.items()),
-                          NameMap(bearings.items()), response, damping, lin, housing,
-                          NameMap(moments.items()))
+    result = ForcedResponse(speeds, sources, NameMap(static.items()), NameMap(meshes.items()),
+                            NameMap(bearings.items()), response, damping, lin, housing,
+                            NameMap(moments.items()), n_modes=len(solver.omega2)
+                            if method == "modal" else None, zero_sources=tuple(zero))
+    if not resolve:
+        return result
+    return _resolved(result, solver, method, bool(layout["bearings"]), tolerance,
+                     bounded=bool(np.any(d)) or damping.modal_ratio > 0.0)
+
+
+def _solver(lin, speeds, sources, n_modes) -> ModalSolver:
+    max_f = max(s.factor for s in sources) * np.max(np.abs(speeds)) / (2 * math.pi)
+    return ModalSolver(lin, n_modes, max_f, speed=float(np.max(np.abs(speeds))))
+
+
+def _resolved(result: ForcedResponse, solver: ModalSolver, method: str, bearings: bool,
+              tolerance: float, bounded: bool) -> ForcedResponse:
+    """The response with its maxima resolved between the grid speeds (or flagged unbounded)."""
+    import dataclasses
+    seeds = critical_speeds(solver, result.sources, result.speeds)
+    if not bounded:
+        return dataclasses.replace(result, bounded=False, critical_speeds=seeds)
+    lin, sources, damping = result.linearization, result.sources, result.damping
+
+    def evaluate(extra):
+        more = response_of(lin, np.asarray(extra), sources, damping, method=method,
+                           solver=solver, bearings=bearings)
+        return _quantities(more)
+
+    values = _quantities(result)
+    floors = np.r_[np.ones(len(result.mesh_force)), np.zeros(len(result.bearing_force))]
+    refinement = refine_maxima(evaluate, result.speeds, values, floors, seeds,
+                               tolerance=tolerance)
+    return dataclasses.replace(result, refinement=refinement, critical_speeds=seeds)
+
+
+def _quantities(result: ForcedResponse) -> np.ndarray:
+    """Dynamic factor of every mesh then peak-to-peak force of every bearing, per speed."""
+    rows = list(result.dynamic_factor.values()) + list(result.bearing_force_p2p.values())
+    return np.array(rows).reshape(len(rows), len(result.speeds))
+
+
+def critical_speeds(solver: ModalSolver, sources: list[Source], speeds) -> np.ndarray:
+    """Speeds in the range of ``speeds`` where a source meets an undamped eigenfrequency.
+
+    Parameters
+    ----------
+    solver : ModalSolver
+        The reduced model (its basis, gyroscopic terms and bearing stiffness).
+    sources : list of Source
+        Excitations (their frequency factors).
+    speeds : sequence of float
+        The speed range's samples (rad/s, signed speeds by magnitude).
+
+    Returns
+    -------
+    numpy.ndarray
+        Ascending, distinct (rad/s, positive).
+    """
+    s = np.abs(np.asarray(speeds, dtype=float))
+    low, high = float(s.min()), float(s.max())
+    cache = solver.__dict__.setdefault("_critical", {})
+    found = []
+    for factor in sorted({src.factor for src in sources}):
+        key = (factor, low, high)
+        if key not in cache:
+            cache[key] = solver.critical_speeds(factor, low, high)
+        found.append(cache[key])
+    return np.unique(np.concatenate(found)) if found else np.zeros(0)
+
+
+def _zero_sources(lin, sources: list[Source]) -> tuple[str, ...]:
+    """Unloaded meshes (no mesh source) and sources whose load is zero on the sources' scale."""
+    excited = {s.mesh for s in sources if s.kind == "mesh"}
+    out = [f"{name} (unloaded mesh)" for name in lin.model.box.meshes if name not in excited]
+    scale = max((np.abs(s.load).max() for s in sources), default=0.0)
+    out += [s.name for s in sources if np.abs(s.load).max() <= 1e-12 * scale]
+    return tuple(out)
 
 
 def _linearize(box, torque, speeds, options):
@@ -352,3 +577,9 @@ def _bearing_force(lin, name, u, speeds, w, damping) -> np.ndarray:
     return out
 
 
+
+
+def _grid_line(speeds: np.ndarray) -> str:
+    rpm = np.abs(np.asarray(speeds, dtype=float)) * 30 / math.pi
+    return (f"speed grid: {len(rpm)} speeds, {rpm.min():,.6g} to {rpm.max():,.6g} rpm "
+            f"(curves on the grid)")

@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import eigh
+from scipy.linalg import eigh, eigvals
 
 from ..errors import ModelError
 
@@ -150,6 +150,9 @@ def unbalance_sources(lin, unbalance) -> list[Source]:
     return out
 
 
+_STIFFNESS_CACHE = 1_500
+"""Reduced stiffness matrices kept per solver, least recently used dropped first (-)."""
+
 ENRICHMENT = 20
 """Ritz vectors added per speed coupling (gyroscopic, speed-dependent bearings) (-)."""
 
@@ -265,10 +268,11 @@ class ModalSolver:
         return x @ out_r.T + scale[:, :, None] * out_res.T[None]
 
     def stiffness(self, speeds: np.ndarray) -> np.ndarray:
-        """Reduced stiffness at every speed (speed-dependent bearings), cached per speed grid.
+        """Reduced stiffness at every speed (speed-dependent bearings), cached per speed.
 
         The bearing laws are evaluated at each speed once per linearization, not
-        once per damping case: the damping cases of a study share it.
+        once per damping case: the damping cases of a study and the extra speeds
+        of the peak refinement share it.
 
         Parameters
         ----------
@@ -284,12 +288,59 @@ class ModalSolver:
         if not self.lin.speed_dependent:
             return np.broadcast_to(np.diag(self.omega2), (len(speeds), n, n))
         cache = self.__dict__.setdefault("_stiffness", {})
-        key = np.asarray(speeds, dtype=float).tobytes()
-        if key not in cache:
-            phi = self.basis
-            cache.clear()  # one speed grid at a time
-            cache[key] = np.array([phi.T @ self.lin.stiffness_at_speed(s) @ phi for s in speeds])
-        return cache[key]
+        out = np.empty((len(speeds), n, n))
+        for i, s in enumerate(float(s) for s in speeds):
+            k_r = cache.pop(s, None)  # re-inserted: least recently used first out
+            if k_r is None:
+                k_r = self.basis.T @ self.lin.stiffness_at_speed(s) @ self.basis
+            out[i] = cache[s] = k_r
+        while len(cache) > _STIFFNESS_CACHE:
+            del cache[next(iter(cache))]
+        return out
+
+    def critical_speeds(self, factor: float, low: float, high: float) -> np.ndarray:
+        """Input speeds where a harmonic of ``factor`` meets an undamped eigenfrequency.
+
+        Omega solves det(K(Omega) - (f Omega)^2 M + i f Omega^2 G) = 0 in the basis:
+        with speed-independent bearings a generalized eigenproblem in Omega^2
+        (K x = Omega^2 (f^2 I - i f G) x), exact with the gyroscopic terms; with
+        speed-dependent bearings K is taken at five speeds of the range (each root
+        kept from the speed nearest to it) and every root corrected once with K at
+        itself. Seeds of the peak refinement (`peaks.refine_maxima`).
+
+        Parameters
+        ----------
+        factor : float
+            Excitation frequency per unit input speed (-).
+        low, high : float
+            Speed range (rad/s).
+
+        Returns
+        -------
+        numpy.ndarray
+            Critical speeds in [low, high], ascending (rad/s).
+        """
+        if not self.lin.speed_dependent:
+            return _in_range(self._roots(np.diag(self.omega2), factor), low, high)
+        samples = np.linspace(low, high, 5)
+        roots = []
+        for k_r, s in zip(self.stiffness(samples), samples):
+            own = self._roots(k_r, factor)
+            roots += [r for r in own if np.argmin(np.abs(samples - r)) == np.argmin(
+                np.abs(samples - s))]
+        corrected = []
+        for r in _in_range(np.array(roots), low, high):
+            own = self._roots(self.stiffness([r])[0], factor)
+            corrected.append(own[np.argmin(np.abs(own - r))] if len(own) else r)
+        return _in_range(np.unique(corrected), low, high)
+
+    def _roots(self, k_r: np.ndarray, factor: float) -> np.ndarray:
+        """Real positive Omega of K x = Omega^2 (f^2 I - i f G) x (rad/s)."""
+        n = len(self.omega2)
+        lam = eigvals(k_r, factor ** 2 * np.eye(n) - 1j * factor * self.gyroscopic)
+        lam = lam[np.isfinite(lam)]
+        real = (lam.real > 0) & (np.abs(lam.imag) <= 1e-8 * np.abs(lam))
+        return np.sort(np.sqrt(lam.real[real]))
 
     @property
     def gyroscopic(self) -> np.ndarray:
@@ -304,6 +355,11 @@ class ModalSolver:
             lin = self.lin
             self._g_full = lin.model.gyroscopic(1.0)[np.ix_(lin.free, lin.free)]
         return self._g_full
+
+
+def _in_range(values: np.ndarray, low: float, high: float) -> np.ndarray:
+    values = np.asarray(values, dtype=float)
+    return np.sort(values[(values >= low) & (values <= high)])
 
 
 def _chunks(count: int, entries: int, budget: int = 250_000):
