@@ -3,8 +3,15 @@
 Reproduces the damping article's study (its Figures 5-10 and Table 6): for each
 input torque the model is re-linearized (load-dependent mesh and bearing
 stiffness), the forced response is solved for every damping case, and the
-*damping measure* of a case is the maximum undamped dynamic factor minus the
-maximum damped one (DESIGN.md).
+*damping measure* of a case is the undamped baseline minus the case's maximum
+dynamic factor.
+
+Every maximum is resolved between the grid speeds (`peaks.refine_maxima`): the
+resonances are a few rpm wide, so a grid maximum mostly says where the grid
+points fell. An undamped maximum is unbounded (``inf``); the *undamped baseline*
+is therefore defined on the damping article's published grid, 200 speeds from
+100 to 10,000 rpm (`ARTICLE_SPEEDS`), fixed whatever grid the study is given,
+which is what the article's own undamped values are.
 """
 
 from __future__ import annotations
@@ -22,8 +29,13 @@ from .._validation import check_sequence
 from ..components.bearing import BearingDamping
 from ..errors import ModelError
 from .damping_spec import DampingSpec
+from .peaks import TOLERANCE
 
 _ZERO_BEARING = BearingDamping((0.0,) * 3, (0.0,) * 3)
+
+ARTICLE_SPEEDS = np.linspace(100.0, 10_000.0, 200) * math.pi / 30
+"""The damping article's speed grid, 200 speeds from 100 to 10,000 rpm (rad/s): where the
+undamped baseline is evaluated (an undamped resonance peak is unbounded)."""
 
 
 def article_cases() -> dict[str, DampingSpec]:
@@ -57,7 +69,7 @@ def _group(case: str) -> str:
 
 @dataclass(frozen=True)
 class DampingStudy:
-    """Dynamic factors of every damping case over torques and speeds.
+    """Dynamic factors of every damping case over torques and speeds, with resolved maxima.
 
     Attributes
     ----------
@@ -70,9 +82,30 @@ class DampingStudy:
     meshes : list of str
         Mesh names.
     dynamic_factor : numpy.ndarray
-        (n_torques, n_cases, n_meshes, n_speeds) dynamic factors (-).
+        (n_torques, n_cases, n_meshes, n_speeds) dynamic factors on the grid (-).
     seconds : float
         Wall time of the study (s).
+    resolved : numpy.ndarray
+        (n_torques, n_cases, n_meshes) maxima resolved between the grid speeds
+        (-); ``inf`` for a case without damping.
+    peak_speed : numpy.ndarray
+        (n_torques, n_cases, n_meshes) speed of each resolved maximum (rad/s).
+    converged : numpy.ndarray
+        (n_torques, n_cases, n_meshes) whether its refinement converged (bool).
+    evaluations : numpy.ndarray
+        (n_torques, n_cases) extra speeds the refinement evaluated (-).
+    baseline : numpy.ndarray
+        (n_torques, n_meshes) the reference's maximum: the undamped dynamic
+        factor on `ARTICLE_SPEEDS` (the article's grid, whatever ``speeds``),
+        or the reference case's resolved maximum when it is damped (-).
+    n_modes : numpy.ndarray
+        (n_torques,) basis size of the modal solution (-).
+    input_boundary : str
+        The model's ``options.input_boundary``.
+    zero_sources : tuple of str
+        Excitations that are zero at some torque ("G1-G2 (unloaded mesh)", ...).
+    tolerance : float
+        Relative change at which a peak's refinement stopped (-).
     """
 
     torques: np.ndarray
@@ -81,10 +114,24 @@ class DampingStudy:
     meshes: list
     dynamic_factor: np.ndarray
     seconds: float
+    resolved: np.ndarray
+    peak_speed: np.ndarray
+    converged: np.ndarray
+    evaluations: np.ndarray
+    baseline: np.ndarray
+    n_modes: np.ndarray
+    input_boundary: str = "speed"
+    zero_sources: tuple = ()
+    tolerance: float = TOLERANCE
 
     @property
     def maximum(self) -> np.ndarray:
-        """Maximum dynamic factor over speed, (n_torques, n_cases, n_meshes) (-)."""
+        """Resolved maximum dynamic factor, (n_torques, n_cases, n_meshes) (-); inf undamped."""
+        return self.resolved
+
+    @property
+    def maximum_grid(self) -> np.ndarray:
+        """Largest dynamic factor on the speed grid alone, (n_torques, n_cases, n_meshes) (-)."""
         return self.dynamic_factor.max(axis=3)
 
     def measure(self, case: str) -> np.ndarray:
@@ -98,10 +145,36 @@ class DampingStudy:
         Returns
         -------
         numpy.ndarray
-            max undamped dynamic factor - max damped one.
+            Undamped baseline - the case's resolved maximum (0 for the reference).
         """
         j = self._case(case)
-        return self.maximum[:, 0, :] - self.maximum[:, j, :]
+        return np.zeros_like(self.baseline) if j == 0 else self.baseline - self.maximum[:, j, :]
+
+    def describe(self) -> str:
+        """How the study was computed: grid, baseline, refinement, basis, boundary.
+
+        Returns
+        -------
+        str
+            A few lines of text.
+        """
+        rpm = self.speeds * 30 / math.pi
+        damped = self.converged[:, 1:] if len(self.cases) > 1 else self.converged
+        undamped = not np.all(np.isfinite(self.resolved[:, 0]))
+        lines = [
+            f"speed grid: {len(rpm)} speeds, {rpm.min():,.6g} to {rpm.max():,.6g} rpm (curves on "
+            f"the grid); every maximum resolved between the grid speeds to {self.tolerance:g} "
+            f"(relative change of the dynamic part), {int(self.evaluations.sum())} extra speeds, "
+            f"{'all converged' if np.all(damped) else f'{int(np.sum(~damped))} NOT converged'}",
+            ("undamped: resolved maxima are inf (no damping bounds a resonance); the 'undamped' "
+             "column is the maximum on the article's grid, 200 speeds 100-10,000 rpm, whatever "
+             "the study's grid; reductions = that baseline - the resolved damped maximum")
+            if undamped else "reference case damped: its resolved maximum is the baseline",
+            f"modal solution, {'/'.join(str(n) for n in sorted(set(self.n_modes.tolist())))} "
+            f"basis vectors; input boundary: {self.input_boundary}",
+        ]
+        lines += [f"source {name}: zero at this point" for name in self.zero_sources]
+        return "\n".join(lines)
 
     def _case(self, case: str) -> int:
         if case not in self.cases:
@@ -109,7 +182,11 @@ class DampingStudy:
         return self.cases.index(case)
 
     def table_rows(self, torque: float | None = None) -> list[list]:
-        """Table 6 rows at one torque: case, mesh, undamped, damped, reduction, percent.
+        """Table 6 rows at one torque, one per damped case and mesh.
+
+        Columns: case, mesh, undamped baseline (the article's grid), damped
+        (resolved), damped on the grid alone, speed of the resolved peak (rpm),
+        absolute reduction and percent (baseline - resolved damped).
 
         Parameters
         ----------
@@ -126,13 +203,18 @@ class DampingStudy:
         rows = []
         for j, case in enumerate(self.cases[1:], start=1):
             for m, mesh in enumerate(self.meshes):
-                ref, val = self.maximum[i, 0, m], self.maximum[i, j, m]
-                rows.append([case, mesh, round(float(ref), 4), round(float(val), 4),
-                             round(float(ref - val), 4), round(100 * float(ref - val) / float(ref), 2)])
+                ref, val = float(self.baseline[i, m]), float(self.maximum[i, j, m])
+                rows.append([case, mesh, round(ref, 4), round(val, 4),
+                             round(float(self.maximum_grid[i, j, m]), 4),
+                             round(float(self.peak_speed[i, j, m]) * 30 / math.pi, 1),
+                             round(ref - val, 4), round(100 * (ref - val) / ref, 2)])
         return rows
 
+    _HEAD = ("damping", "gear pair", "undamped (article grid)", "damped (resolved)",
+             "damped (grid only)", "peak speed (rpm)", "absolute reduction", "reduction %")
+
     def to_markdown(self, torque: float | None = None) -> str:
-        """The Table 6 analogue as a Markdown table.
+        """The Table 6 analogue as a Markdown table, with how it was computed below it.
 
         Parameters
         ----------
@@ -144,13 +226,13 @@ class DampingStudy:
         str
             Markdown text.
         """
-        head = ["damping", "gear pair", "undamped", "damped", "absolute reduction", "reduction %"]
-        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        lines = ["| " + " | ".join(self._HEAD) + " |", "|" + "---|" * len(self._HEAD)]
         lines += ["| " + " | ".join(str(v) for v in row) + " |" for row in self.table_rows(torque)]
-        return "\n".join(lines) + "\n"
+        notes = [f"- {line}" for line in self.describe().splitlines()]
+        return "\n".join(lines + [""] + notes) + "\n"
 
     def to_csv(self, path: str | Path, torque: float | None = None) -> None:
-        """Write the Table 6 analogue as CSV.
+        """Write the Table 6 analogue as CSV, how it was computed in leading ``#`` lines.
 
         Parameters
         ----------
@@ -160,8 +242,10 @@ class DampingStudy:
             Torque (N m); default the largest.
         """
         with Path(path).open("w", newline="", encoding="utf-8") as f:
+            f.writelines(f"# {line}\n" for line in self.describe().splitlines())
             writer = csv.writer(f)
-            writer.writerow(["case", "mesh", "undamped", "damped", "absolute_reduction",
+            writer.writerow(["case", "mesh", "undamped_article_grid", "damped_resolved",
+                             "damped_grid", "peak_speed_rpm", "absolute_reduction",
                              "reduction_percent"])
             writer.writerows(self.table_rows(torque))
 
@@ -208,8 +292,9 @@ class DampingStudy:
 
 @single_blas
 def damping_study(box, torques=None, speeds=None, cases: dict | None = None, harmonics: int = 2,
-                  options=None, n_modes: int | None = None, progress=None) -> DampingStudy:
-    """Maximum dynamic factors of every damping case over torques and speeds.
+                  options=None, n_modes: int | None = None, progress=None,
+                  tolerance: float = TOLERANCE) -> DampingStudy:
+    """Resolved maximum dynamic factors of every damping case over torques and speeds.
 
     Parameters
     ----------
@@ -218,7 +303,8 @@ def damping_study(box, torques=None, speeds=None, cases: dict | None = None, har
     torques : sequence of float, optional
         Input torques (N m); default 40 to 320 N m in steps of 40 (the article's).
     speeds : sequence of float, optional
-        Input speeds (rad/s); default 200 speeds from 100 to 10,000 rpm.
+        Input speeds (rad/s) of the curves; default `ARTICLE_SPEEDS`. The maxima
+        are resolved between them and do not depend on them.
     cases : dict, optional
         Case name -> DampingSpec, the undamped reference first; default `article_cases`.
     harmonics : int, optional
@@ -229,36 +315,73 @@ def damping_study(box, torques=None, speeds=None, cases: dict | None = None, har
         Modes of the modal solution.
     progress : callable, optional
         Called as progress(done, total) after each torque.
+    tolerance : float, optional
+        Relative change of a peak value at which its refinement stops (-).
 
     Returns
     -------
     DampingStudy
-        Dynamic factors and the damping measures.
+        Dynamic factors, resolved maxima, the baseline and the damping measures.
     """
-    from ..components.excitation import OperatingPoint
-    from .harmonic import response_of
-    from .harmonic_solver import ModalSolver, mesh_sources
-    from .linearization import linearize
-
     start = time.perf_counter()
     torques = np.array([float(t) for t in check_sequence(
         torques if torques is not None else np.arange(40.0, 321.0, 40.0), "torques")])
     speeds = np.array([float(s) for s in check_sequence(
-        speeds if speeds is not None else np.linspace(100, 10_000, 200) * math.pi / 30, "speeds")])
+        speeds if speeds is not None else ARTICLE_SPEEDS, "speeds")])
     cases = article_cases() if cases is None else dict(cases)
     if not cases:
         raise ModelError("give at least the undamped case", "cases")
-    meshes = list(box.meshes)
-    out = np.zeros((len(torques), len(cases), len(meshes), len(speeds)))
+    parts = []
     for i, torque in enumerate(torques):
-        lin = linearize(box, OperatingPoint(speeds[0], torque), options)
-        sources = mesh_sources(lin, harmonics)
-        max_f = max(s.factor for s in sources) * np.max(np.abs(speeds)) / (2 * math.pi)
-        solver = ModalSolver(lin, n_modes, max_f, speed=float(np.max(np.abs(speeds))))
-        for j, spec in enumerate(cases.values()):
-            response = response_of(lin, speeds, sources, spec, solver=solver, bearings=False)
-            for m, mesh in enumerate(meshes):
-                out[i, j, m] = response.dynamic_factor[mesh]
+        parts.append(_one_torque(box, torque, speeds, cases, harmonics, options, n_modes,
+                                 tolerance))
         if progress is not None:
             progress(i + 1, len(torques))
-    return DampingStudy(torques, speeds, list(cases), meshes, out, time.perf_counter() - start)
+    stacked = {key: np.array([p[key] for p in parts]) for key in parts[0] if key not in (
+        "boundary", "zero")}
+    zero = tuple(dict.fromkeys(name for p in parts for name in p["zero"]))
+    return DampingStudy(torques, speeds, list(cases), list(box.meshes), stacked["df"],
+                        time.perf_counter() - start, stacked["resolved"], stacked["speed"],
+                        stacked["converged"], stacked["evaluations"], stacked["baseline"],
+                        stacked["n_modes"], parts[0]["boundary"], zero, float(tolerance))
+
+
+def _one_torque(box, torque, speeds, cases, harmonics, options, n_modes, tolerance) -> dict:
+    """Every case at one torque: grid curves, resolved maxima, the baseline."""
+    from ..components.excitation import OperatingPoint
+    from .harmonic import zero_sources, response_of
+    from .harmonic_solver import ModalSolver, mesh_sources
+    from .linearization import linearize
+    lin = linearize(box, OperatingPoint(speeds[0], torque), options)
+    sources = mesh_sources(lin, harmonics)
+    top = max(float(np.max(np.abs(speeds))), float(ARTICLE_SPEEDS[-1]))
+    max_f = max(s.factor for s in sources) * top / (2 * math.pi)
+    solver = ModalSolver(lin, n_modes, max_f, speed=top)
+    meshes = list(box.meshes)
+    out = dict(df=[], resolved=[], speed=[], converged=[], evaluations=[])
+    for spec in cases.values():
+        r = response_of(lin, speeds, sources, spec, solver=solver, bearings=False, resolve=True,
+                        tolerance=tolerance)
+        out["df"].append([r.dynamic_factor[m] for m in meshes])
+        out["resolved"].append([r.maximum[m] for m in meshes])
+        ref = r.refinement
+        out["speed"].append(ref.speed[:len(meshes)] if ref else [math.nan] * len(meshes))
+        out["converged"].append([bool(p[0].converged) if p else True for p in ref.peaks]
+                                if ref else [False] * len(meshes))
+        out["evaluations"].append(ref.evaluations if ref else 0)
+        if len(out["df"]) == 1:
+            out["baseline"] = _baseline(r, lin, sources, spec, solver, speeds, meshes)
+    return dict(out, n_modes=len(solver.omega2), boundary=lin.model.options.input_boundary,
+                zero=zero_sources(lin, sources))
+
+
+def _baseline(reference, lin, sources, spec, solver, speeds, meshes) -> list[float]:
+    """The reference's maximum: resolved when damped, else on the article's grid."""
+    from .harmonic import response_of
+    if reference.bounded:
+        return [reference.maximum[m] for m in meshes]
+    if len(speeds) == len(ARTICLE_SPEEDS) and np.allclose(speeds, ARTICLE_SPEEDS, rtol=1e-12):
+        on_grid = reference
+    else:
+        on_grid = response_of(lin, ARTICLE_SPEEDS, sources, spec, solver=solver, bearings=False)
+    return [float(np.max(on_grid.dynamic_factor[m])) for m in meshes]

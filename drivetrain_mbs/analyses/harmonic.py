@@ -367,7 +367,7 @@ def forced_response(box, torque: float | None = None, speeds=None, harmonics: in
         raise ModelError("nothing excites this gearbox (no loaded mesh, engine order or "
                          "unbalance)", "torque")
     return response_of(lin, speeds, sources, damping, points, n_modes, method, resolve=resolve,
-                       tolerance=tolerance, zero=_zero_sources(lin, sources))
+                       tolerance=tolerance, zero=zero_sources(lin, sources))
 
 
 def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: DampingSpec,
@@ -447,8 +447,7 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
                             if method == "modal" else None, zero_sources=tuple(zero))
     if not resolve:
         return result
-    return _resolved(result, solver, method, bool(layout["bearings"]), tolerance,
-                     bounded=bool(np.any(d)) or damping.modal_ratio > 0.0)
+    return _resolved(result, solver, method, bool(layout["bearings"]), tolerance, d)
 
 
 def _solver(lin, speeds, sources, n_modes) -> ModalSolver:
@@ -457,13 +456,14 @@ def _solver(lin, speeds, sources, n_modes) -> ModalSolver:
 
 
 def _resolved(result: ForcedResponse, solver: ModalSolver, method: str, bearings: bool,
-              tolerance: float, bounded: bool) -> ForcedResponse:
+              tolerance: float, d: np.ndarray) -> ForcedResponse:
     """The response with its maxima resolved between the grid speeds (or flagged unbounded)."""
     import dataclasses
+    damping = result.damping
     seeds = critical_speeds(solver, result.sources, result.speeds)
-    if not bounded:
+    if not (np.any(d) or damping.modal_ratio > 0.0):
         return dataclasses.replace(result, bounded=False, critical_speeds=seeds)
-    lin, sources, damping = result.linearization, result.sources, result.damping
+    lin, sources = result.linearization, result.sources
 
     def evaluate(extra):
         more = response_of(lin, np.asarray(extra), sources, damping, method=method,
@@ -472,9 +472,15 @@ def _resolved(result: ForcedResponse, solver: ModalSolver, method: str, bearings
 
     values = _quantities(result)
     floors = np.r_[np.ones(len(result.mesh_force)), np.zeros(len(result.bearing_force))]
-    refinement = refine_maxima(evaluate, result.speeds, values, floors, seeds,
+    kept = seeds if bearings else _relevant_seeds(result, solver, d, values)
+    refinement = refine_maxima(evaluate, result.speeds, values, floors, kept,
                                tolerance=tolerance)
     return dataclasses.replace(result, refinement=refinement, critical_speeds=seeds)
+
+
+SEED_SHARE = 0.1
+"""A critical speed is refined when its estimated resonance peak of a mesh's dynamic part
+reaches this share of the grid's largest one (-); see `_relevant_seeds`."""
 
 
 def _quantities(result: ForcedResponse) -> np.ndarray:
@@ -500,20 +506,77 @@ def critical_speeds(solver: ModalSolver, sources: list[Source], speeds) -> np.nd
     numpy.ndarray
         Ascending, distinct (rad/s, positive).
     """
-    s = np.abs(np.asarray(speeds, dtype=float))
-    low, high = float(s.min()), float(s.max())
-    cache = solver.__dict__.setdefault("_critical", {})
-    found = []
-    for factor in sorted({src.factor for src in sources}):
-        key = (factor, low, high)
-        if key not in cache:
-            cache[key] = solver.critical_speeds(factor, low, high)
-        found.append(cache[key])
+    found = [r[0] for r in _resonances(solver, sources, speeds).values()]
     return np.unique(np.concatenate(found)) if found else np.zeros(0)
 
 
-def _zero_sources(lin, sources: list[Source]) -> tuple[str, ...]:
-    """Unloaded meshes (no mesh source) and sources whose load is zero on the sources' scale."""
+def _resonances(solver: ModalSolver, sources: list[Source], speeds) -> dict:
+    """factor -> (critical speeds, shapes) over the speed range, cached on the solver."""
+    s = np.abs(np.asarray(speeds, dtype=float))
+    low, high = float(s.min()), float(s.max())
+    cache = solver.__dict__.setdefault("_resonances", {})
+    out = {}
+    for factor in sorted({src.factor for src in sources}):
+        key = (factor, low, high)
+        if key not in cache:
+            cache[key] = solver.resonances(factor, low, high)
+        out[factor] = cache[key]
+    return out
+
+
+def _relevant_seeds(result: ForcedResponse, solver: ModalSolver, d: np.ndarray,
+                    values: np.ndarray) -> np.ndarray:
+    """Critical speeds whose single-resonance estimate can matter for a mesh's maximum.
+
+    At an undamped critical speed Omega_k with shape x (the pencil is Hermitian,
+    so x is its left vector too), a light damping D_r bounds the response to
+    x (x^H F) / (i f Omega_k x^H D_r x); its mesh deflection times the mesh's
+    stiffness and damping, over the static force, estimates the resonance's rise
+    of the dynamic factor. Kept when it reaches `SEED_SHARE` of the grid's
+    largest rise (a resonance that low cannot make the maximum), or when nothing
+    damps it.
+    """
+    lin, damping = result.linearization, result.damping
+    phi = solver.basis
+    d_r = phi.T @ d @ phi + np.diag(2 * damping.modal_ratio * np.sqrt(solver.omega2))
+    names = list(result.mesh_force)
+    rows = np.vstack([lin.mesh_row(name)[None] for name in names]) @ phi
+    rise = np.max(values[:len(names)], axis=1) - 1.0
+    resonances = _resonances(solver, result.sources, result.speeds)
+    kept = []
+    for src in result.sources:
+        omegas, shapes = resonances[src.factor]
+        if not len(omegas):
+            continue
+        force = np.abs(shapes.conj().T @ (phi.T @ src.load)) * (src.factor * omegas) ** \
+            src.speed_power
+        lossy = np.abs(np.einsum("ik,ij,jk->k", shapes.conj(), d_r, shapes)) * src.factor * omegas
+        for m, name in enumerate(names):
+            k_m = lin.model.registry.meshes[name].stiffness
+            c_m = _mesh_coefficient(damping.mesh, lin.model.box.meshes[name], lin)
+            gain = np.abs(rows[m] @ shapes) * np.hypot(k_m, src.factor * omegas * c_m)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                estimate = gain * force / lossy / result.static_force[name]
+            kept.append(omegas[~(estimate < SEED_SHARE * rise[m])])
+    return np.unique(np.concatenate(kept)) if kept else np.zeros(0)
+
+
+def zero_sources(lin, sources: list[Source]) -> tuple[str, ...]:
+    """Excitations that are zero at this operating point, to report rather than hide.
+
+    Parameters
+    ----------
+    lin : Linearization
+        The linear model.
+    sources : list of Source
+        The excitations built for it.
+
+    Returns
+    -------
+    tuple of str
+        Unloaded meshes (they get no mesh source), then sources whose load is
+        zero on the scale of the largest source load.
+    """
     excited = {s.mesh for s in sources if s.kind == "mesh"}
     out = [f"{name} (unloaded mesh)" for name in lin.model.box.meshes if name not in excited]
     scale = max((np.abs(s.load).max() for s in sources), default=0.0)

@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import eigh, eigvals
+from scipy.linalg import eig, eigh
 
 from ..errors import ModelError
 
@@ -220,7 +220,7 @@ class ModalSolver:
         g = self._gyroscopic_full()
         if np.any(g):
             blocks.append(omitted @ g @ keep)
-        if lin.speed_dependent and speed:
+        if self.speed_dependent and speed:
             blocks.append(omitted @ (lin.stiffness_at_speed(speed) - lin.stiffness) @ keep)
         vectors = [np.linalg.svd(b, full_matrices=False)[0][:, :count] for b in blocks
                    if np.any(b)]
@@ -257,13 +257,20 @@ class ModalSolver:
         powers = np.array([s.speed_power for s in sources])
         w = np.outer(np.abs(speeds), factors)                       # n_speeds x n_sources
         scale = w ** powers[None, :]
-        k_r, n = self.stiffness(speeds), len(self.omega2)
+        n, gyro = len(self.omega2), self.gyroscopic
         rhs = (loads_r.T[None] * scale[:, :, None])[..., None]      # speeds x sources x n x 1
         x = np.empty(rhs.shape[:3], dtype=complex)
-        eye, gyro = np.eye(n), self.gyroscopic
+        diag = np.arange(n)
         for part in _chunks(len(speeds), n * n * w.shape[1]):   # bounded temporaries
-            ww, sp = w[part][:, :, None, None], speeds[part][:, None, None, None]
-            z = k_r[part][:, None] - ww ** 2 * eye + 1j * ww * (d_r + sp * gyro)
+            ww = w[part]
+            # z = K(speed) - w^2 I + i w (D + speed G), assembled in place
+            lossy = d_r[None] + speeds[part][:, None, None] * gyro[None]
+            z = lossy[:, None] * (1j * ww)[:, :, None, None]
+            if self.speed_dependent:
+                z += self.stiffness(speeds[part])[:, None]
+                z[..., diag, diag] -= ww[..., None] ** 2
+            else:
+                z[..., diag, diag] += self.omega2 - ww[..., None] ** 2
             x[part] = np.linalg.solve(z, rhs[part])[..., 0]
         return x @ out_r.T + scale[:, :, None] * out_res.T[None]
 
@@ -285,7 +292,7 @@ class ModalSolver:
             phi^T K(speed) phi (N/m, ...).
         """
         n = len(self.omega2)
-        if not self.lin.speed_dependent:
+        if not self.speed_dependent:
             return np.broadcast_to(np.diag(self.omega2), (len(speeds), n, n))
         cache = self.__dict__.setdefault("_stiffness", {})
         out = np.empty((len(speeds), n, n))
@@ -298,15 +305,16 @@ class ModalSolver:
             del cache[next(iter(cache))]
         return out
 
-    def critical_speeds(self, factor: float, low: float, high: float) -> np.ndarray:
+    def resonances(self, factor: float, low: float, high: float) -> tuple[np.ndarray, np.ndarray]:
         """Input speeds where a harmonic of ``factor`` meets an undamped eigenfrequency.
 
         Omega solves det(K(Omega) - (f Omega)^2 M + i f Omega^2 G) = 0 in the basis:
         with speed-independent bearings a generalized eigenproblem in Omega^2
-        (K x = Omega^2 (f^2 I - i f G) x), exact with the gyroscopic terms; with
-        speed-dependent bearings K is taken at five speeds of the range (each root
-        kept from the speed nearest to it) and every root corrected once with K at
-        itself. Seeds of the peak refinement (`peaks.refine_maxima`).
+        (K x = Omega^2 (f^2 I - i f G) x, a Hermitian pencil), exact with the
+        gyroscopic terms; with speed-dependent bearings K is taken at five speeds of
+        the range (each root kept from the sample nearest to it) and every root
+        corrected once with K at itself. Seeds of the peak refinement
+        (`peaks.refine_maxima`).
 
         Parameters
         ----------
@@ -317,30 +325,43 @@ class ModalSolver:
 
         Returns
         -------
-        numpy.ndarray
+        speeds : numpy.ndarray
             Critical speeds in [low, high], ascending (rad/s).
+        vectors : numpy.ndarray, complex, shape (n_basis, n_speeds)
+            The undamped response shape at each, in the basis, unit norm.
         """
-        if not self.lin.speed_dependent:
-            return _in_range(self._roots(np.diag(self.omega2), factor), low, high)
+        if not self.speed_dependent:
+            return _in_range(*self._roots(np.diag(self.omega2), factor), low, high)
         samples = np.linspace(low, high, 5)
         roots = []
-        for k_r, s in zip(self.stiffness(samples), samples):
-            own = self._roots(k_r, factor)
-            roots += [r for r in own if np.argmin(np.abs(samples - r)) == np.argmin(
-                np.abs(samples - s))]
-        corrected = []
-        for r in _in_range(np.array(roots), low, high):
-            own = self._roots(self.stiffness([r])[0], factor)
-            corrected.append(own[np.argmin(np.abs(own - r))] if len(own) else r)
-        return _in_range(np.unique(corrected), low, high)
+        for i, k_r in enumerate(self.stiffness(samples)):
+            own = self._roots(k_r, factor)[0]
+            roots += [r for r in own if np.argmin(np.abs(samples - r)) == i]
+        speeds, vectors = [], []
+        for r in _in_range(np.array(roots), np.zeros((len(self.omega2), len(roots))), low,
+                           high)[0]:
+            own, shapes = self._roots(self.stiffness([r])[0], factor)
+            if len(own):
+                k = int(np.argmin(np.abs(own - r)))
+                speeds.append(own[k])
+                vectors.append(shapes[:, k])
+        return _in_range(np.array(speeds), np.array(vectors).T.reshape(len(self.omega2), -1),
+                         low, high)
 
-    def _roots(self, k_r: np.ndarray, factor: float) -> np.ndarray:
-        """Real positive Omega of K x = Omega^2 (f^2 I - i f G) x (rad/s)."""
+    def _roots(self, k_r: np.ndarray, factor: float) -> tuple[np.ndarray, np.ndarray]:
+        """Real positive Omega of K x = Omega^2 (f^2 I - i f G) x (rad/s) and their x."""
         n = len(self.omega2)
-        lam = eigvals(k_r, factor ** 2 * np.eye(n) - 1j * factor * self.gyroscopic)
-        lam = lam[np.isfinite(lam)]
-        real = (lam.real > 0) & (np.abs(lam.imag) <= 1e-8 * np.abs(lam))
-        return np.sort(np.sqrt(lam.real[real]))
+        lam, vec = eig(k_r, factor ** 2 * np.eye(n) - 1j * factor * self.gyroscopic)
+        real = np.isfinite(lam) & (lam.real > 0) & (np.abs(lam.imag) <= 1e-8 * np.abs(lam))
+        vec = vec[:, real] / np.linalg.norm(vec[:, real], axis=0)
+        return np.sqrt(lam.real[real]), vec
+
+    @property
+    def speed_dependent(self) -> bool:
+        """Whether a bearing law changes with speed (`Linearization.speed_dependent`, cached)."""
+        if "_speed_dependent" not in self.__dict__:
+            self._speed_dependent = bool(self.lin.speed_dependent)
+        return self._speed_dependent
 
     @property
     def gyroscopic(self) -> np.ndarray:
@@ -357,9 +378,12 @@ class ModalSolver:
         return self._g_full
 
 
-def _in_range(values: np.ndarray, low: float, high: float) -> np.ndarray:
+def _in_range(values: np.ndarray, vectors: np.ndarray, low: float, high: float):
+    """Values in [low, high] ascending, with their columns of ``vectors``."""
     values = np.asarray(values, dtype=float)
-    return np.sort(values[(values >= low) & (values <= high)])
+    keep = np.flatnonzero((values >= low) & (values <= high))
+    keep = keep[np.argsort(values[keep])]
+    return values[keep], vectors[:, keep]
 
 
 def _chunks(count: int, entries: int, budget: int = 250_000):
