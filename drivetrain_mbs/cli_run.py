@@ -146,11 +146,14 @@ def _forced(args) -> int:
     box, op = _prepare(args)
     result = forced_response(box, torque=op.input_torque if op else None, speeds=_speeds(args),
                              damping=DampingSpec.none() if args.undamped else DampingSpec())
+    print(result.describe())
     for mesh in result.mesh_force:
-        rows = [[f"{p.speed / _RPM:.0f}", f"{p.value:.3f}", p.source, f"{p.frequency:.1f}",
-                 f"{p.mode_frequency:.1f}", p.label] for p in result.peaks(mesh)]
-        print(f"Dynamic factor peaks of {mesh} (max {result.dynamic_factor[mesh].max():.3f})")
-        print(table(["speed rpm", "DF", "source", "f Hz", "mode Hz", "mode"], rows))
+        rows = [[f"{p.speed / _RPM:.1f}", f"{p.value:.4g}", f"{p.grid_value:.3f}", p.source,
+                 f"{p.frequency:.1f}", f"{p.mode_frequency:.1f}", p.label]
+                for p in result.resolved_peaks(mesh)]
+        print(f"Dynamic factor peaks of {mesh} (resolved max {result.maximum[mesh]:.4g}, "
+              f"grid max {result.maximum_grid[mesh]:.3f})")
+        print(table(["speed rpm", "DF", "DF on grid", "source", "f Hz", "mode Hz", "mode"], rows))
         print()
     if args.out is not None:
         header = ["speed_rpm"] + [f"DF_{m}" for m in result.mesh_force] + [

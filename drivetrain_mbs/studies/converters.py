@@ -164,7 +164,7 @@ def _erp_variables(result) -> dict:
 
 
 def damping_study_arrays(result) -> Arrays:
-    """Dynamic factors of every damping case, their maxima and damping measures.
+    """Dynamic factors of every damping case, their resolved maxima and damping measures.
 
     Parameters
     ----------
@@ -175,19 +175,34 @@ def damping_study_arrays(result) -> Arrays:
     -------
     Arrays
         Variables over ``torque``, ``damping`` (the case names, undamped
-        first), ``mesh`` and ``speed``.
+        first), ``mesh`` and ``speed``: ``max_dynamic_factor`` is the maximum
+        resolved between the grid speeds (inf undamped), ``max_dynamic_factor_grid``
+        the grid's own, ``undamped_baseline`` the undamped maximum on the
+        article's grid, ``damping_measure`` baseline - resolved maximum.
     """
-    maximum = result.maximum
-    measure = maximum[:, :1, :] - maximum
+    measure = np.stack([result.measure(case) for case in result.cases], axis=1)
+    n = len(result.torques)
+    dims = ("torque", "damping", "mesh")
     data = {
-        "dynamic_factor": (("torque", "damping", "mesh", "speed"), result.dynamic_factor, "-"),
-        "max_dynamic_factor": (("torque", "damping", "mesh"), maximum, "-"),
-        "damping_measure": (("torque", "damping", "mesh"), measure, "-"),
+        "dynamic_factor": (dims + ("speed",), result.dynamic_factor, "-"),
+        "max_dynamic_factor": (dims, result.maximum, "-"),
+        "max_dynamic_factor_grid": (dims, result.maximum_grid, "-"),
+        "peak_speed": (dims, result.peak_speed, "rad/s"),
+        "peak_converged": (dims, result.converged.astype(float), "-"),
+        "undamped_baseline": (("torque", "mesh"), result.baseline, "-"),
+        "damping_measure": (dims, measure, "-"),
+        "refinement_evaluations": (("torque", "damping"), result.evaluations.astype(float), "-"),
+        "n_modes": (("torque",), result.n_modes.astype(float), "-"),
+        "input_boundary": (("torque",), np.array([result.input_boundary] * n), "-"),
+        "zero_sources": (("torque",), np.array(["; ".join(result.zero_sources)] * n), "-"),
+        "tolerance": (("torque",), np.full(n, result.tolerance), "-"),
     }
     coords = dict(_speed_coords(result.speeds), torque=("torque", result.torques, "N m"),
                   damping=("damping", np.array(result.cases, dtype=str), "-"),
                   mesh=("mesh", np.array(result.meshes, dtype=str), "-"))
-    return Arrays(data, coords, tuple(data))
+    table = ("max_dynamic_factor", "max_dynamic_factor_grid", "peak_speed",
+             "undamped_baseline", "damping_measure")
+    return Arrays(data, coords, table)
 
 
 def campbell_arrays(result) -> Arrays:

@@ -38,13 +38,25 @@ def damping_study_of(ds, seconds: float = 0.0):
     if len(extra) != 1 or df[extra[0]].dtype.kind not in "iuf":
         return None
     torque = extra[0]
-    df = df.dropna(torque, how="all")
-    if df.sizes[torque] == 0:
+    done = ds.dropna(torque, how="all", subset=["dynamic_factor"])
+    if done.sizes[torque] == 0:
         return None
-    return DampingStudy(np.asarray(df[torque].values, dtype=float),
+
+    def values(name, *dims):
+        return done[name].transpose(torque, *dims).values
+
+    zero = dict.fromkeys(z for text in values("zero_sources") for z in str(text).split("; ") if z)
+    return DampingStudy(np.asarray(done[torque].values, dtype=float),
                         np.asarray(ds["speed"].values, dtype=float),
                         [str(c) for c in ds["damping"].values], [str(m) for m in ds["mesh"].values],
-                        df.transpose(torque, *_OWN).values, float(seconds))
+                        values("dynamic_factor", *_OWN), float(seconds),
+                        values("max_dynamic_factor", "damping", "mesh"),
+                        values("peak_speed", "damping", "mesh"),
+                        values("peak_converged", "damping", "mesh") > 0.5,
+                        values("refinement_evaluations", "damping").astype(int),
+                        values("undamped_baseline", "mesh"),
+                        values("n_modes").astype(int), str(values("input_boundary")[0]),
+                        tuple(zero), float(values("tolerance")[0]))
 
 
 def damping_report(study, ds, folder: Path) -> list[Path]:
