@@ -1,6 +1,6 @@
 """Speed and accuracy of the EV damping study: 8 torques x 12 cases x 200 speeds x 2 harmonics.
 
-Run: python benchmarks/damping_study.py            (about 2 min)
+Run: python benchmarks/damping_study.py            (about 3 min)
      python benchmarks/damping_study.py --full     (every torque and speed, 3-4 min)
      python benchmarks/damping_study.py --modes 0 100 120
                                          (the study with these mode counts, 0 the default rule)
@@ -22,7 +22,19 @@ factors are compared:
 - the relative difference of the maximum over the sampled speeds per torque,
   mesh and case: the quantity Table 6 and the damping measures are built from;
 - Table 6 itself: at the nominal torque, every case over all speeds (the
-  maxima, and the damping measures' absolute difference).
+  grid maxima, and the damping measures' absolute difference).
+
+The maxima the study reports are resolved between the grid speeds (issue 15):
+
+- cost of the refinement: the study against the same study without it (the
+  grid solutions alone, as before issue 15), measured in the same run, and the
+  extra speeds it evaluated;
+- grid independence at the nominal torque: the resolved damped maxima and the
+  Table 6 reductions on grids of 200, 201 and 400 speeds (target < 0.5 %),
+  beside how much the grid maxima moved;
+- the resolved maxima against direct solves on a fine sweep around each
+  resolved peak (nominal torque, every damped case and mesh), and against the
+  refinement seeded with every critical speed (no single-resonance pruning).
 """
 
 from __future__ import annotations
@@ -36,10 +48,12 @@ import numpy as np
 
 import drivetrain_mbs as dm
 from drivetrain_mbs._threads import single_blas
-from drivetrain_mbs.analyses.damping_study import article_cases
+from drivetrain_mbs.analyses import harmonic
+from drivetrain_mbs.analyses.damping_study import ARTICLE_SPEEDS, article_cases
 from drivetrain_mbs.analyses.harmonic import response_of
 from drivetrain_mbs.analyses.harmonic_solver import ENRICHMENT, ModalSolver, mesh_sources
 from drivetrain_mbs.analyses.linearization import linearize
+from drivetrain_mbs.analyses.peaks import refine_maxima
 from drivetrain_mbs.components.excitation import OperatingPoint
 
 warnings.simplefilter("ignore", DeprecationWarning)
@@ -102,7 +116,8 @@ def compare(box, studies: dict, torques, step: int) -> dict:
 
 @single_blas
 def table6(box, studies: dict) -> tuple[float, dict]:
-    """Table 6 (nominal torque, every case and speed): each study's maxima against direct solves.
+    """Table 6 (nominal torque, every case and speed): each study's grid maxima against direct
+    solves on the same grid.
 
     Returns the torque and per study the largest relative difference of the maximum
     dynamic factor of a case and mesh (every case, the damped ones), and the largest
@@ -121,7 +136,7 @@ def table6(box, studies: dict) -> tuple[float, dict]:
     ref = np.array(ref)
     out = {}
     for n, study in studies.items():
-        mod = study.maximum[i]
+        mod = study.maximum_grid[i]
         rel = np.abs(mod - ref) / ref
         worst = []
         for part in (rel, rel[1:]):  # every case, the damped ones
@@ -133,9 +148,107 @@ def table6(box, studies: dict) -> tuple[float, dict]:
     return first.torques[i], out
 
 
+@single_blas
+def grid_only(box, speeds=None) -> float:
+    """Wall time of the study without the peak refinement (the grid solutions alone) (s)."""
+    start = time.perf_counter()
+    speeds = ARTICLE_SPEEDS if speeds is None else speeds
+    for torque in np.arange(40.0, 321.0, 40.0):
+        lin = linearize(box, OperatingPoint(speeds[0], torque))
+        sources = mesh_sources(lin, 2)
+        max_f = max(s.factor for s in sources) * np.max(speeds) / (2 * math.pi)
+        solver = ModalSolver(lin, None, max_f, speed=float(np.max(speeds)))
+        for spec in article_cases().values():
+            response_of(lin, speeds, sources, spec, solver=solver, bearings=False)
+    return time.perf_counter() - start
+
+
+def grid_independence(box, torque: float) -> dict:
+    """Resolved damped maxima and reductions on 200, 201 and 400 speeds: largest relative change
+    against 200, and the grid maxima's largest ratio between the grids."""
+    studies = [dm.damping_study(box, torques=[torque],
+                                speeds=np.linspace(100, 10_000, n) * math.pi / 30)
+               for n in (200, 201, 400)]
+    ref = studies[0]
+    out = dict(maximum=0.0, measure=0.0, grid_ratio=1.0, baseline=0.0)
+    for other in studies[1:]:
+        out["maximum"] = max(out["maximum"], float(np.max(np.abs(
+            other.maximum[:, 1:] / ref.maximum[:, 1:] - 1))))
+        for case in ref.cases[1:]:
+            a, b = ref.measure(case), other.measure(case)
+            out["measure"] = max(out["measure"], float(np.max(np.abs(b - a) / np.abs(a))))
+        out["baseline"] = max(out["baseline"], float(np.max(np.abs(other.baseline - ref.baseline))))
+    grids = np.array([s.maximum_grid[:, 1:] for s in studies])
+    out["grid_ratio"] = float(np.max(grids.max(axis=0) / grids.min(axis=0)))
+    out["grid_undamped"] = [float(s.maximum_grid[0, 0, 0]) for s in studies]
+    return out
+
+
+@single_blas
+def resolved_against_direct(box, study, span: float = 1e-3, points: int = 21) -> tuple:
+    """Nominal torque: each damped case's resolved maxima against direct solves around the
+    resolved peak speed: ``points`` speeds within +-span (relative), then refined with direct
+    solves to 1e-4 (largest relative difference of the dynamic part, and where)."""
+    cases = article_cases()
+    i = int(np.argmax(study.torques))
+    lin = linearize(box, OperatingPoint(study.speeds[0], float(study.torques[i])))
+    sources = mesh_sources(lin, 2)
+    worst = (0.0, "")
+    for j, name in enumerate(study.cases[1:], start=1):
+        for m, mesh in enumerate(study.meshes):
+
+            def direct(speeds, name=name, mesh=mesh):
+                r = response_of(lin, np.asarray(speeds), sources, cases[name], method="direct",
+                                bearings=False)
+                return r.dynamic_factor[mesh][None]
+            fine = np.linspace(1 - span, 1 + span, points) * study.peak_speed[i, j, m]
+            ref = refine_maxima(direct, fine, direct(fine), np.ones(1), tolerance=1e-4).maximum[0]
+            rel = abs(study.maximum[i, j, m] - ref) / (ref - 1)
+            if rel >= worst[0]:
+                worst = (rel, f"{name}, {mesh}: {study.maximum[i, j, m]:.4f} resolved vs "
+                              f"{ref:.4f} direct")
+    return worst
+
+
+def unpruned(box, study) -> float:
+    """Nominal torque: resolved maxima with every critical speed as a seed (no pruning),
+    largest relative difference to the study's (dynamic part)."""
+    share = harmonic.SEED_SHARE
+    harmonic.SEED_SHARE = 0.0
+    try:
+        full = dm.damping_study(box, torques=[float(np.max(study.torques))])
+    finally:
+        harmonic.SEED_SHARE = share
+    i = int(np.argmax(study.torques))
+    a, b = study.maximum[i, 1:], full.maximum[0, 1:]
+    return float(np.max(np.abs(a - b) / (b - 1)))
+
+
 def _fmt(entry) -> str:
     value, where, mod, ref = entry
     return f"{value:.1e} ({where}: {mod:.4f} modal vs {ref:.4f} direct)"
+
+
+def refine_report(box, study) -> None:
+    """Cost, grid independence and accuracy of the resolved maxima (issue 15)."""
+    plain = grid_only(box)
+    print(f"  peak refinement: {int(study.evaluations.sum())} extra speeds on top of the "
+          f"{study.dynamic_factor[..., 0].size * len(study.speeds)} grid speeds; study "
+          f"{study.seconds:.1f} s against {plain:.1f} s without refinement (same run): "
+          f"x{study.seconds / plain:.2f}  [target: full study < 15 s]", flush=True)
+    g = grid_independence(box, float(np.max(study.torques)))
+    print(f"  grids of 200 / 201 / 400 speeds at {np.max(study.torques):g} N m: resolved damped "
+          f"maxima change by {g['maximum']:.1e} at most, Table 6 reductions by "
+          f"{g['measure']:.1e} (target < 5e-3), undamped baseline by {g['baseline']:.1e}; the "
+          f"grid maxima alone moved by up to x{g['grid_ratio']:.2f} (undamped G1-G2 on the "
+          f"grids: {', '.join(f'{v:.3f}' for v in g['grid_undamped'])})", flush=True)
+    worst = resolved_against_direct(box, study)
+    print(f"  resolved maxima vs direct solves around each peak (21 speeds within +-0.1 %, "
+          f"refined to 1e-4; nominal torque, damped cases): largest relative difference of "
+          f"the dynamic part "
+          f"{worst[0]:.1e} ({worst[1]})", flush=True)
+    print(f"  resolved maxima with every critical speed as a seed (no pruning): largest "
+          f"relative difference {unpruned(box, study):.1e}", flush=True)
 
 
 def main(argv=None) -> None:
@@ -144,8 +257,10 @@ def main(argv=None) -> None:
                         help="compare every torque and speed (not the sample)")
     parser.add_argument("--modes", type=int, nargs="+", default=[0],
                         help="mode counts of the modal solution (0: the default rule)")
+    parser.add_argument("--models", nargs="+", choices=MODELS, default=list(MODELS),
+                        help="gearboxes to run")
     args = parser.parse_args(argv)
-    for example in MODELS:
+    for example in args.models:
         box = getattr(dm.examples, example)()
         studies = {}
         for n in args.modes:
@@ -158,6 +273,8 @@ def main(argv=None) -> None:
                   f"{len(study.cases)} cases x {len(study.speeds)} speeds x 2 harmonics x "
                   f"{len(study.meshes)} meshes ({n_solves} harmonic solutions): "
                   f"{study.seconds:.1f} s  [target < 30 s]", flush=True)
+        if example == MODELS[0] or args.full:
+            refine_report(box, study)
         torques = list(study.torques) if args.full else sample_torques(study.torques)
         step = 1 if args.full else SPEED_STEP
         r = compare(box, studies, torques, step)

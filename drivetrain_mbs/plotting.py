@@ -238,6 +238,9 @@ def plot_periodic_curve(curve, ax=None):
 def plot_dynamic_factor(responses: dict, axes=None):
     """Dynamic factor against input speed, one panel per mesh, one curve per response.
 
+    The curves are on the response's grid; a triangle marks each resolved maximum
+    (`ForcedResponse.maximum`), at the top edge with its value when it is above the curves.
+
     Parameters
     ----------
     responses : dict
@@ -257,14 +260,37 @@ def plot_dynamic_factor(responses: dict, axes=None):
         _, axes = plt.subplots(1, len(meshes), figsize=(6 * len(meshes), 4), squeeze=False)
         axes = axes[0]
     for ax, mesh in zip(axes, meshes):
+        marks = []
         for label, response in responses.items():
-            ax.plot(response.speeds * 30 / np.pi, response.dynamic_factor[mesh], lw=1,
-                    label=label or None)
+            line, = ax.plot(response.speeds * 30 / np.pi, response.dynamic_factor[mesh], lw=1,
+                            label=label or None)
+            if response.refinement is not None:
+                peak = response.resolved_peaks(mesh, count=1)[0]
+                marks.append((peak.speed * 30 / np.pi, peak.value, line.get_color()))
+        _mark_peaks(ax, marks)
         ax.set(title=f"Dynamic factor {mesh}", xlabel="input speed (rpm)", ylabel="dynamic factor (-)")
         ax.grid(True, alpha=0.3)
         if any(responses):
             ax.legend(fontsize=8)
     return axes[0].figure
+
+
+def _mark_peaks(ax, marks) -> None:
+    """Resolved maxima (rpm, value, colour) as triangles; those above the curves' range at its
+    top edge with their value written, so the grid curves stay readable."""
+    ax.relim()
+    ax.autoscale_view()
+    low, high = ax.get_ylim()
+    top = high + 0.05 * (high - low)
+    for speed, value, color in marks:
+        if not np.isfinite(speed) or not np.isfinite(value):
+            continue
+        shown = min(value, top)
+        ax.plot([speed], [shown], marker="v" if value <= top else "^", color=color, ms=5, ls="")
+        if value > top:
+            ax.annotate(f"{value:.3g}", (speed, shown), textcoords="offset points", xytext=(3, -9),
+                        fontsize=7, color=color)
+    ax.set_ylim(low, top + 0.03 * (high - low))
 
 
 def plot_bearing_p2p(response, ax=None):
@@ -329,6 +355,9 @@ def plot_damping_measure(study, cases, axes=None):
 def plot_study_cases(study, torque_index: int, cases, axes=None):
     """Dynamic factor against speed for some cases of a damping study at one torque.
 
+    The curves are on the study's grid; a triangle marks each case's resolved maximum,
+    at the top edge with its value when it is above the curves (none undamped: inf).
+
     Parameters
     ----------
     study : DampingStudy
@@ -352,9 +381,13 @@ def plot_study_cases(study, torque_index: int, cases, axes=None):
         axes = axes[0]
     rpm = study.speeds * 30 / np.pi
     for m, (ax, mesh) in enumerate(zip(axes, study.meshes)):
+        marks = []
         for case in cases:
-            ax.plot(rpm, study.dynamic_factor[torque_index, study.cases.index(case), m], lw=1,
-                    label=case)
+            j = study.cases.index(case)
+            line, = ax.plot(rpm, study.dynamic_factor[torque_index, j, m], lw=1, label=case)
+            marks.append((study.peak_speed[torque_index, j, m] * 30 / np.pi,
+                          study.maximum[torque_index, j, m], line.get_color()))
+        _mark_peaks(ax, marks)
         ax.set(title=f"{mesh} at {study.torques[torque_index]:g} N m", xlabel="input speed (rpm)",
                ylabel="dynamic factor (-)")
         ax.grid(True, alpha=0.3)

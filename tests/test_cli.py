@@ -85,7 +85,8 @@ def test_run_forced_response_and_a_short_damping_study(tmp_path, capsys):
     assert main(["run", "damping-study", "--torques", "160", "320", "--range", "500", "8000", "25",
                  "--out", str(tmp_path / "d")]) == 0
     table = (tmp_path / "d" / "damping_table.md").read_text()
-    assert table.count("\n") == 2 + 2 * 11 and "combined" in table
+    assert table.count("\n") == 2 + 2 * 11 + 1 + 3 and "combined" in table  # table, notes
+    assert "25 speeds, 500 to 8,000 rpm" in table and "undamped (article grid)" in table
     assert (tmp_path / "d" / "damping_measure_bearing.png").is_file()
 
 

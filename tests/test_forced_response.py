@@ -167,14 +167,19 @@ def test_damping_study_measures_and_table():
     speeds = np.linspace(100, 10_000, 60) * rpm
     study = dm.damping_study(box, torques=[80.0, 320.0], speeds=speeds)
     assert study.cases[0] == "undamped" and len(study.cases) == 12
-    undamped = study.maximum[:, 0, :]
+    assert np.all(np.isinf(study.maximum[:, 0, :]))  # undamped resonances are unbounded
+    assert np.all(study.maximum_grid <= study.maximum)  # resolved maxima contain the grid's
     for j, case in enumerate(study.cases[1:], start=1):
-        assert np.all(study.maximum[:, j, :] <= undamped + 1e-12), case  # damping never adds
-        assert np.allclose(study.measure(case), undamped - study.maximum[:, j, :])
+        assert np.allclose(study.measure(case), study.baseline - study.maximum[:, j, :])
+    # the baseline is the undamped maximum on the article's 200-speed grid, not on this one
+    article = dm.forced_response(box, 320.0, np.linspace(100, 10_000, 200) * rpm,
+                                 damping=dm.DampingSpec.none(), resolve=False)
+    assert study.baseline[1, 0] == pytest.approx(article.maximum_grid["G1-G2"], rel=1e-6)
     rows = study.table_rows(320.0)
     assert len(rows) == 11 * 2 and rows[-1][0] == "combined"
-    for case, mesh, ref, val, red, pct in rows:
+    for case, mesh, ref, val, grid, rpm_peak, red, pct in rows:
         assert red == pytest.approx(ref - val, abs=1e-3) and pct == pytest.approx(100 * red / ref, abs=0.02)
+        assert grid <= val + 1e-4 and 100 <= rpm_peak <= 10_000
     markdown = study.to_markdown(320.0)
     assert markdown.splitlines()[0].startswith("| damping | gear pair |")
     assert study.plot_measure("bearing").axes[0].get_xlabel() == "input torque (N m)"
