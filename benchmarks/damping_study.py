@@ -233,7 +233,7 @@ def refine_report(box, study) -> None:
     """Cost, grid independence and accuracy of the resolved maxima (issue 15)."""
     plain = grid_only(box)
     print(f"  peak refinement: {int(study.evaluations.sum())} extra speeds on top of the "
-          f"{study.dynamic_factor[..., 0].size * len(study.speeds)} grid speeds; study "
+          f"{len(study.torques) * len(study.cases) * len(study.speeds)} grid speeds; study "
           f"{study.seconds:.1f} s against {plain:.1f} s without refinement (same run): "
           f"x{study.seconds / plain:.2f}  [target: full study < 15 s]", flush=True)
     g = grid_independence(box, float(np.max(study.torques)))

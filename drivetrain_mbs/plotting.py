@@ -282,14 +282,16 @@ def _mark_peaks(ax, marks) -> None:
     ax.autoscale_view()
     low, high = ax.get_ylim()
     top = high + 0.05 * (high - low)
+    above = 0
     for speed, value, color in marks:
         if not np.isfinite(speed) or not np.isfinite(value):
             continue
         shown = min(value, top)
         ax.plot([speed], [shown], marker="v" if value <= top else "^", color=color, ms=5, ls="")
         if value > top:
-            ax.annotate(f"{value:.3g}", (speed, shown), textcoords="offset points", xytext=(3, -9),
-                        fontsize=7, color=color)
+            ax.annotate(f"{value:.3g}", (speed, shown), textcoords="offset points",
+                        xytext=(5, -10 - 9 * above), fontsize=7, color=color)
+            above += 1
     ax.set_ylim(low, top + 0.03 * (high - low))
 
 

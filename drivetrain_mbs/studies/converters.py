@@ -116,7 +116,8 @@ def forced_response_arrays(result) -> Arrays:
     -------
     Arrays
         Variables over ``mesh``, ``bearing``, ``speed``, ``source``, ``axis``
-        and (with response points) ``point`` x ``dof``; with a flexible housing
+        and (with response points) ``point`` x ``dof``; the maxima are resolved
+        between the grid speeds (inf undamped), ``*_grid`` the grid's own; with a flexible housing
         (``options.housing = "flexible"``) also its ERP per speed and source
         (`erp_spectrum` defaults: air, radiation loss factor 1), summed, and in dB.
     """
@@ -126,12 +127,15 @@ def forced_response_arrays(result) -> Arrays:
     p2p = np.array([result.bearing_force_p2p[b] for b in bearings]).reshape(len(bearings), ns)
     data = {
         "dynamic_factor": (("mesh", "speed"), df, "-"),
-        "max_dynamic_factor": (("mesh",), df.max(axis=1) if ns else df[:, :0], "-"),
+        "max_dynamic_factor": (("mesh",), _resolved_or_grid(result, "maximum", df), "-"),
+        "max_dynamic_factor_grid": (("mesh",), df.max(axis=1), "-"),
         "static_force": (("mesh",), np.array([result.static_force[m] for m in meshes]), "N"),
         "mesh_force": (("mesh", "speed", "source"),
                        np.array([result.mesh_force[m] for m in meshes]).reshape(-1, ns, nq), "N"),
         "bearing_force_p2p": (("bearing", "speed"), p2p, "N"),
-        "max_bearing_force_p2p": (("bearing",), p2p.max(axis=1), "N"),
+        "max_bearing_force_p2p": (("bearing",), _resolved_or_grid(result, "bearing_maximum", p2p),
+                                  "N"),
+        "max_bearing_force_p2p_grid": (("bearing",), p2p.max(axis=1), "N"),
         "bearing_force": (("bearing", "speed", "source", "axis"),
                           np.array([result.bearing_force[b] for b in bearings]).reshape(
                               -1, ns, nq, 3), "N"),
@@ -146,12 +150,19 @@ def forced_response_arrays(result) -> Arrays:
                                   np.array([result.point_response[k] for k in keys]), "m or rad")
         coords["point"] = ("point", np.array([f"{s}@{p:g}" for s, p in keys]), "-")
         coords["dof"] = ("dof", _DOFS, "m or rad")
-    table = ("dynamic_factor", "max_dynamic_factor", "static_force", "bearing_force_p2p",
-             "max_bearing_force_p2p")
+    table = ("dynamic_factor", "max_dynamic_factor", "max_dynamic_factor_grid", "static_force",
+             "bearing_force_p2p", "max_bearing_force_p2p", "max_bearing_force_p2p_grid")
     if getattr(result, "housing_response", None) is not None:
         data.update(_erp_variables(result))
         table = table + ("erp_summed", "erp_db")
     return Arrays(data, coords, table)
+
+
+def _resolved_or_grid(result, name: str, grid: np.ndarray) -> np.ndarray:
+    """Resolved maxima (inf undamped); the grid's when computed with ``resolve=False``."""
+    if not result.bounded or result.refinement is not None:
+        return np.array(list(getattr(result, name).values()), dtype=float).reshape(len(grid))
+    return grid.max(axis=1)
 
 
 def _erp_variables(result) -> dict:
