@@ -348,7 +348,7 @@ def plot_damping_measure(study, cases, axes=None):
         for case in cases:
             ax.plot(study.torques, study.measure(case)[:, m], marker="o", label=case)
         ax.set(title=f"Damping measure {mesh}", xlabel="input torque (N m)",
-               ylabel="max DF undamped - max DF damped (-)")
+               ylabel="undamped baseline - resolved max DF (-)")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     return axes[0].figure

@@ -1,4 +1,4 @@
-"""Resonance-resolved maxima of speed sweeps (analyses.peaks, ForcedResponse.maximum, damping_study)."""
+"""Resonance-resolved maxima of speed sweeps (analyses.peaks, ForcedResponse, damping_study)."""
 
 import math
 
@@ -65,7 +65,8 @@ def ev():
 @pytest.fixture(scope="module")
 def light(ev):
     speeds = np.linspace(100, 10_000, 200) * rpm
-    return dm.forced_response(ev, 320.0, speeds, damping=dm.analyses.article_cases()["shaft 1e-06 s"])
+    damping = dm.analyses.article_cases()["shaft 1e-06 s"]
+    return dm.forced_response(ev, 320.0, speeds, damping=damping)
 
 
 def test_resolved_peak_equals_a_very_fine_sweep(light):
