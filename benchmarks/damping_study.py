@@ -273,8 +273,7 @@ def main(argv=None) -> None:
                   f"{len(study.cases)} cases x {len(study.speeds)} speeds x 2 harmonics x "
                   f"{len(study.meshes)} meshes ({n_solves} harmonic solutions): "
                   f"{study.seconds:.1f} s  [target < 30 s]", flush=True)
-        if example == MODELS[0] or args.full:
-            refine_report(box, study)
+        refine_report(box, study)
         torques = list(study.torques) if args.full else sample_torques(study.torques)
         step = 1 if args.full else SPEED_STEP
         r = compare(box, studies, torques, step)
