@@ -374,7 +374,7 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
                 points=(), n_modes: int | None = None, method: str = "modal",
                 solver: ModalSolver | None = None, bearings: bool = True, *,
                 resolve: bool = False, tolerance: float = TOLERANCE,
-                zero: tuple = ()) -> ForcedResponse:
+                zero: tuple = (), damping_matrix: np.ndarray | None = None) -> ForcedResponse:
     """Forced response of a linearization to given sources (see `forced_response`).
 
     Parameters
@@ -404,6 +404,8 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
         Relative change of a peak value at which its refinement stops (-).
     zero : tuple of str, optional
         Names of excitations that are zero at this point (reported, `ForcedResponse.describe`).
+    damping_matrix : numpy.ndarray, optional
+        ``damping.matrix(lin)`` when already computed (the refinement's repeated calls).
 
     Returns
     -------
@@ -412,7 +414,7 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
     """
     model = lin.model
     rows, layout = _output_rows(lin, points, bearings)
-    d = damping.matrix(lin)
+    d = damping.matrix(lin) if damping_matrix is None else damping_matrix
     if method == "modal" or resolve:
         solver = solver or _solver(lin, speeds, sources, n_modes)
     if method == "modal":
@@ -467,7 +469,7 @@ def _resolved(result: ForcedResponse, solver: ModalSolver, method: str, bearings
 
     def evaluate(extra):
         more = response_of(lin, np.asarray(extra), sources, damping, method=method,
-                           solver=solver, bearings=bearings)
+                           solver=solver, bearings=bearings, damping_matrix=d)
         return _quantities(more)
 
     values = _quantities(result)
