@@ -155,3 +155,18 @@ def test_damping_study_maxima_do_not_depend_on_the_grid(ev):
     assert grid.max(axis=0).max() / grid.min(axis=0).min() > 1.5   # the grid maxima did move
     text = ref.to_markdown()
     assert "undamped (article grid)" in text and "200 speeds 100-10,000 rpm" in text
+
+
+def test_reduced_speed_stiffness_equals_the_full_assembly():
+    """The solver's per-speed K(speed) from the bearings' changes alone equals the basis
+    projection of `Linearization.stiffness_at_speed` (rolling bearings, 3 speeds)."""
+    from drivetrain_mbs.analyses.harmonic_solver import ModalSolver
+    from drivetrain_mbs.analyses.linearization import linearize
+    from drivetrain_mbs.components.excitation import OperatingPoint
+    lin = linearize(dm.examples.ev_two_stage_rolling(), OperatingPoint(100 * rpm, 320.0))
+    solver = ModalSolver(lin, None, 8000.0, speed=10_000 * rpm)
+    speeds = np.array([500.0, 4000.0, 10_000.0]) * rpm
+    full = np.array([solver.basis.T @ lin.stiffness_at_speed(s) @ solver.basis for s in speeds])
+    reduced = solver.stiffness(speeds)
+    assert np.max(np.abs(reduced - full)) <= 1e-9 * np.max(np.abs(full))
+    assert np.max(np.abs(reduced[2] - reduced[0])) > 1e-4 * np.max(np.abs(full))  # it does vary

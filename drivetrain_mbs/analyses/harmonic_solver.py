@@ -299,11 +299,39 @@ class ModalSolver:
         for i, s in enumerate(float(s) for s in speeds):
             k_r = cache.pop(s, None)  # re-inserted: least recently used first out
             if k_r is None:
-                k_r = self.basis.T @ self.lin.stiffness_at_speed(s) @ self.basis
+                k_r = self._stiffness_at(s)
             out[i] = cache[s] = k_r
         while len(cache) > _STIFFNESS_CACHE:
             del cache[next(iter(cache))]
         return out
+
+    def _stiffness_at(self, speed: float) -> np.ndarray:
+        """phi^T K(speed) phi from the bearings' stiffness changes alone (as
+        `Linearization.stiffness_at_speed`, without assembling the full matrix)."""
+        base, parts = self._bearing_parts()
+        model, k_r = self.lin.model, base.copy()
+        for name, ratio, load, k_old, rows in parts:
+            _, k_new = model.bearing_stiffness(name, load, speed * ratio)
+            _, change = model.place_bearing_block(name, k_new - k_old)
+            k_r += rows.T @ change @ rows
+        return k_r
+
+    def _bearing_parts(self):
+        """phi^T K phi and per bearing (name, speed ratio, load, K at the linearization's
+        speed, the basis rows of its coordinates), cached."""
+        if "_parts" not in self.__dict__:
+            lin, model = self.lin, self.lin.model
+            full = np.zeros((model.n_coordinates, self.basis.shape[1]))
+            full[lin.free] = self.basis
+            parts = []
+            for name, bearing in model.box.bearings.items():
+                ratio = model.box.topology.speed_ratio[bearing.shaft]
+                load = lin.static.bearing_loads[name]
+                _, k_old = model.bearing_stiffness(name, load, model.operating.input_speed * ratio)
+                idx, _ = model.place_bearing_block(name, k_old)
+                parts.append((name, ratio, load, k_old, full[idx]))
+            self._parts = (self.basis.T @ lin.stiffness @ self.basis, parts)
+        return self._parts
 
     def resonances(self, factor: float, low: float, high: float) -> tuple[np.ndarray, np.ndarray]:
         """Input speeds where a harmonic of ``factor`` meets an undamped eigenfrequency.
