@@ -178,6 +178,7 @@ def refine_maxima(evaluate, speeds: np.ndarray, values: np.ndarray, floors: np.n
     s, v = np.asarray(speeds, dtype=float)[order], np.asarray(values, dtype=float)[:, order]
     grid_s, grid_v = s, v
     seeds = np.unique([x for x in seeds if s[0] < x < s[-1]])
+    seeds = seeds[~np.isin(seeds, s)]  # a seed on a grid speed adds nothing
     if len(seeds):
         s, v = _merge(s, v, seeds, evaluate(seeds))
     brackets = [_bracket(q, i, s, v, grid_s, grid_v) for q in range(len(v))
