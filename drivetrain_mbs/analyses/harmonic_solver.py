@@ -341,9 +341,8 @@ class ModalSolver:
         (K x = Omega^2 (f^2 I - i f G) x, a Hermitian pencil), exact with the
         gyroscopic terms; with speed-dependent bearings K is taken at five speeds of
         the range (each root kept from the sample nearest to it) and every root
-        moved to K at itself by Rayleigh-quotient steps, K interpolated between the
-        samples. Seeds of the peak refinement (`peaks.refine_maxima`), which
-        evaluates the true response around them.
+        moved to K at itself by two Rayleigh-quotient steps. Seeds of the peak
+        refinement (`peaks.refine_maxima`).
 
         Parameters
         ----------
@@ -362,29 +361,25 @@ class ModalSolver:
         if not self.speed_dependent:
             return _in_range(*self._roots(np.diag(self.omega2), factor), low, high)
         samples = np.linspace(low, high, 5)
-        stiffness = self.stiffness(samples)
         speeds, vectors = [], []
-        for i, k_r in enumerate(stiffness):
+        for i, k_r in enumerate(self.stiffness(samples)):
             own, shapes = self._roots(k_r, factor)
             for r, x in zip(own, shapes.T):
                 if np.argmin(np.abs(samples - r)) == i:
-                    speeds.append(self._corrected(r, x, factor, samples, stiffness))
+                    speeds.append(self._corrected(r, x, factor))
                     vectors.append(x)
         return _in_range(np.array(speeds), np.array(vectors).T.reshape(len(self.omega2), -1),
                          low, high)
 
-    def _corrected(self, speed: float, x: np.ndarray, factor: float, samples: np.ndarray,
-                   stiffness: np.ndarray, steps: int = 3) -> float:
+    def _corrected(self, speed: float, x: np.ndarray, factor: float, steps: int = 2) -> float:
         """A critical speed moved to K at itself: Omega^2 = x^H K(Omega) x / x^H (f^2 I - i f G) x
-        (the Rayleigh quotient of the Hermitian pencil), x^H K x interpolated linearly between
-        the sampled speeds (a seed: the refinement evaluates the true response)."""
-        b = (factor ** 2 * np.vdot(x, x) - 1j * factor * np.vdot(x, self.gyroscopic @ x)).real
-        quotient = np.einsum("i,sij,j->s", x.conj(), stiffness, x).real / b
+        (the Rayleigh quotient of the Hermitian pencil, second order in the change of K)."""
+        b = factor ** 2 * np.vdot(x, x) - 1j * factor * np.vdot(x, self.gyroscopic @ x)
         for _ in range(steps):
-            lam = float(np.interp(speed, samples, quotient))
+            lam = (np.vdot(x, self.stiffness([speed])[0] @ x) / b).real
             if lam <= 0:
                 break
-            speed = math.sqrt(lam)
+            speed = float(np.sqrt(lam))
         return speed
 
     def _roots(self, k_r: np.ndarray, factor: float) -> tuple[np.ndarray, np.ndarray]:
