@@ -413,10 +413,10 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
         The response.
     """
     model = lin.model
-    rows, layout = _output_rows(lin, points, bearings)
     d = damping.matrix(lin) if damping_matrix is None else damping_matrix
     if method == "modal" or resolve:
         solver = solver or _solver(lin, speeds, sources, n_modes)
+    rows, layout = _rows_of(lin, points, bearings, solver)
     if method == "modal":
         amp = solver.solve(d, damping.modal_ratio, speeds, sources, rows)
     elif method == "direct":
@@ -603,6 +603,17 @@ def _speeds(speeds) -> np.ndarray:
     if len(values) == 0 or not np.all(np.isfinite(values)):
         raise ModelError("needs finite input speeds (rad/s)", "speeds")
     return values
+
+
+def _rows_of(lin, points, bearings: bool, solver):
+    """`_output_rows`, kept on the solver of the same linearization (the refinement's calls)."""
+    if solver is None or solver.lin is not lin:
+        return _output_rows(lin, points, bearings)
+    cache = solver.__dict__.setdefault("_rows", {})
+    key = (tuple((str(s), float(x)) for s, x in points), bool(bearings))
+    if key not in cache:
+        cache[key] = _output_rows(lin, points, bearings)
+    return cache[key]
 
 
 def _output_rows(lin, points, bearings: bool = True):
