@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import eigh
+from scipy.linalg import eig, eigh
 
 from ..errors import ModelError
 
@@ -60,21 +60,32 @@ ZERO_HARMONIC = 1e-9
 (mean or harmonic) is zero (-)."""
 
 
-def zero_sources(result) -> list[str]:
-    """Names of the sources whose excitation is zero at the operating point.
+def zero_sources(result, lin=None) -> list[str]:
+    """Names of the excitations that are zero at the operating point, to report rather than hide.
 
     Parameters
     ----------
     result : ForcedResponse or sequence of Source
         A forced response (its ``sources``) or the sources themselves.
+    lin : Linearization, optional
+        The linear model of the sources; with it (or with a forced response) the
+        unloaded meshes, which get no mesh source, are listed first.
 
     Returns
     -------
     list of str
-        `Source.name` of every source with ``zero`` set, in order.
+        ``"<mesh> (unloaded mesh)"`` for each unloaded mesh, then `Source.name` of
+        every source with ``zero`` set or a load that is zero on the scale of the
+        largest source load, in order.
     """
-    sources = getattr(result, "sources", result)
-    return [s.name for s in sources if s.zero]
+    sources = list(getattr(result, "sources", result))
+    lin = lin if lin is not None else getattr(result, "linearization", None)
+    out = []
+    if lin is not None:
+        excited = {s.mesh for s in sources if s.kind == "mesh"}
+        out = [f"{name} (unloaded mesh)" for name in lin.model.box.meshes if name not in excited]
+    scale = max((float(np.abs(s.load).max()) for s in sources), default=0.0)
+    return out + [s.name for s in sources if s.zero or np.abs(s.load).max() <= 1e-12 * scale]
 
 
 def mesh_sources(lin, harmonics: int, points: int = 180) -> list[Source]:
@@ -200,6 +211,9 @@ def unbalance_sources(lin, unbalance) -> list[Source]:
     return out
 
 
+_STIFFNESS_CACHE = 1_500
+"""Reduced stiffness matrices kept per solver, least recently used dropped first (-)."""
+
 ENRICHMENT = 20
 """Ritz vectors added per speed coupling (gyroscopic, speed-dependent bearings) (-)."""
 
@@ -267,7 +281,7 @@ class ModalSolver:
         g = self._gyroscopic_full()
         if np.any(g):
             blocks.append(omitted @ g @ keep)
-        if lin.speed_dependent and speed:
+        if self.speed_dependent and speed:
             blocks.append(omitted @ (lin.stiffness_at_speed(speed) - lin.stiffness) @ keep)
         vectors = [np.linalg.svd(b, full_matrices=False)[0][:, :count] for b in blocks
                    if np.any(b)]
@@ -304,21 +318,29 @@ class ModalSolver:
         powers = np.array([s.speed_power for s in sources])
         w = np.outer(np.abs(speeds), factors)                       # n_speeds x n_sources
         scale = w ** powers[None, :]
-        k_r, n = self.stiffness(speeds), len(self.omega2)
+        n, gyro = len(self.omega2), self.gyroscopic
         rhs = (loads_r.T[None] * scale[:, :, None])[..., None]      # speeds x sources x n x 1
         x = np.empty(rhs.shape[:3], dtype=complex)
-        eye, gyro = np.eye(n), self.gyroscopic
+        diag = np.arange(n)
         for part in _chunks(len(speeds), n * n * w.shape[1]):   # bounded temporaries
-            ww, sp = w[part][:, :, None, None], speeds[part][:, None, None, None]
-            z = k_r[part][:, None] - ww ** 2 * eye + 1j * ww * (d_r + sp * gyro)
+            ww = w[part]
+            # z = K(speed) - w^2 I + i w (D + speed G), assembled in place
+            lossy = d_r[None] + speeds[part][:, None, None] * gyro[None]
+            z = lossy[:, None] * (1j * ww)[:, :, None, None]
+            if self.speed_dependent:
+                z += self.stiffness(speeds[part])[:, None]
+                z[..., diag, diag] -= ww[..., None] ** 2
+            else:
+                z[..., diag, diag] += self.omega2 - ww[..., None] ** 2
             x[part] = np.linalg.solve(z, rhs[part])[..., 0]
         return x @ out_r.T + scale[:, :, None] * out_res.T[None]
 
     def stiffness(self, speeds: np.ndarray) -> np.ndarray:
-        """Reduced stiffness at every speed (speed-dependent bearings), cached per speed grid.
+        """Reduced stiffness at every speed (speed-dependent bearings), cached per speed.
 
         The bearing laws are evaluated at each speed once per linearization, not
-        once per damping case: the damping cases of a study share it.
+        once per damping case: the damping cases of a study and the extra speeds
+        of the peak refinement share it.
 
         Parameters
         ----------
@@ -331,15 +353,110 @@ class ModalSolver:
             phi^T K(speed) phi (N/m, ...).
         """
         n = len(self.omega2)
-        if not self.lin.speed_dependent:
+        if not self.speed_dependent:
             return np.broadcast_to(np.diag(self.omega2), (len(speeds), n, n))
         cache = self.__dict__.setdefault("_stiffness", {})
-        key = np.asarray(speeds, dtype=float).tobytes()
-        if key not in cache:
-            phi = self.basis
-            cache.clear()  # one speed grid at a time
-            cache[key] = np.array([phi.T @ self.lin.stiffness_at_speed(s) @ phi for s in speeds])
-        return cache[key]
+        out = np.empty((len(speeds), n, n))
+        for i, s in enumerate(float(s) for s in speeds):
+            k_r = cache.pop(s, None)  # re-inserted: least recently used first out
+            if k_r is None:
+                k_r = self._stiffness_at(s)
+            out[i] = cache[s] = k_r
+        while len(cache) > _STIFFNESS_CACHE:
+            del cache[next(iter(cache))]
+        return out
+
+    def _stiffness_at(self, speed: float) -> np.ndarray:
+        """phi^T K(speed) phi from the bearings' stiffness changes alone (as
+        `Linearization.stiffness_at_speed`, without assembling the full matrix)."""
+        base, parts = self._bearing_parts()
+        model, k_r = self.lin.model, base.copy()
+        for name, ratio, load, k_old, rows in parts:
+            _, k_new = model.bearing_stiffness(name, load, speed * ratio)
+            _, change = model.place_bearing_block(name, k_new - k_old)
+            k_r += rows.T @ change @ rows
+        return k_r
+
+    def _bearing_parts(self):
+        """phi^T K phi and per bearing (name, speed ratio, load, K at the linearization's
+        speed, the basis rows of its coordinates), cached."""
+        if "_parts" not in self.__dict__:
+            lin, model = self.lin, self.lin.model
+            full = np.zeros((model.n_coordinates, self.basis.shape[1]))
+            full[lin.free] = self.basis
+            parts = []
+            for name, bearing in model.box.bearings.items():
+                ratio = model.box.topology.speed_ratio[bearing.shaft]
+                load = lin.static.bearing_loads[name]
+                _, k_old = model.bearing_stiffness(name, load, model.operating.input_speed * ratio)
+                idx, _ = model.place_bearing_block(name, k_old)
+                parts.append((name, ratio, load, k_old, full[idx]))
+            self._parts = (self.basis.T @ lin.stiffness @ self.basis, parts)
+        return self._parts
+
+    def resonances(self, factor: float, low: float, high: float) -> tuple[np.ndarray, np.ndarray]:
+        """Input speeds where a harmonic of ``factor`` meets an undamped eigenfrequency.
+
+        Omega solves det(K(Omega) - (f Omega)^2 M + i f Omega^2 G) = 0 in the basis:
+        with speed-independent bearings a generalized eigenproblem in Omega^2
+        (K x = Omega^2 (f^2 I - i f G) x, a Hermitian pencil), exact with the
+        gyroscopic terms; with speed-dependent bearings K is taken at five speeds of
+        the range (each root kept from the sample nearest to it) and every root
+        moved to K at itself by two Rayleigh-quotient steps. Seeds of the peak
+        refinement (`peaks.refine_maxima`).
+
+        Parameters
+        ----------
+        factor : float
+            Excitation frequency per unit input speed (-).
+        low, high : float
+            Speed range (rad/s).
+
+        Returns
+        -------
+        speeds : numpy.ndarray
+            Critical speeds in [low, high], ascending (rad/s).
+        vectors : numpy.ndarray, complex, shape (n_basis, n_speeds)
+            The undamped response shape at each, in the basis, unit norm.
+        """
+        if not self.speed_dependent:
+            return _in_range(*self._roots(np.diag(self.omega2), factor), low, high)
+        samples = np.linspace(low, high, 5)
+        speeds, vectors = [], []
+        for i, k_r in enumerate(self.stiffness(samples)):
+            own, shapes = self._roots(k_r, factor)
+            for r, x in zip(own, shapes.T):
+                if np.argmin(np.abs(samples - r)) == i:
+                    speeds.append(self._corrected(r, x, factor))
+                    vectors.append(x)
+        return _in_range(np.array(speeds), np.array(vectors).T.reshape(len(self.omega2), -1),
+                         low, high)
+
+    def _corrected(self, speed: float, x: np.ndarray, factor: float, steps: int = 2) -> float:
+        """A critical speed moved to K at itself: Omega^2 = x^H K(Omega) x / x^H (f^2 I - i f G) x
+        (the Rayleigh quotient of the Hermitian pencil, second order in the change of K)."""
+        b = factor ** 2 * np.vdot(x, x) - 1j * factor * np.vdot(x, self.gyroscopic @ x)
+        for _ in range(steps):
+            lam = (np.vdot(x, self.stiffness([speed])[0] @ x) / b).real
+            if lam <= 0:
+                break
+            speed = float(np.sqrt(lam))
+        return speed
+
+    def _roots(self, k_r: np.ndarray, factor: float) -> tuple[np.ndarray, np.ndarray]:
+        """Real positive Omega of K x = Omega^2 (f^2 I - i f G) x (rad/s) and their x."""
+        n = len(self.omega2)
+        lam, vec = eig(k_r, factor ** 2 * np.eye(n) - 1j * factor * self.gyroscopic)
+        real = np.isfinite(lam) & (lam.real > 0) & (np.abs(lam.imag) <= 1e-8 * np.abs(lam))
+        vec = vec[:, real] / np.linalg.norm(vec[:, real], axis=0)
+        return np.sqrt(lam.real[real]), vec
+
+    @property
+    def speed_dependent(self) -> bool:
+        """Whether a bearing law changes with speed (`Linearization.speed_dependent`, cached)."""
+        if "_speed_dependent" not in self.__dict__:
+            self._speed_dependent = bool(self.lin.speed_dependent)
+        return self._speed_dependent
 
     @property
     def gyroscopic(self) -> np.ndarray:
@@ -354,6 +471,14 @@ class ModalSolver:
             lin = self.lin
             self._g_full = lin.model.gyroscopic(1.0)[np.ix_(lin.free, lin.free)]
         return self._g_full
+
+
+def _in_range(values: np.ndarray, vectors: np.ndarray, low: float, high: float):
+    """Values in [low, high] ascending, with their columns of ``vectors``."""
+    values = np.asarray(values, dtype=float)
+    keep = np.flatnonzero((values >= low) & (values <= high))
+    keep = keep[np.argsort(values[keep])]
+    return values[keep], vectors[:, keep]
 
 
 def _chunks(count: int, entries: int, budget: int = 250_000):
