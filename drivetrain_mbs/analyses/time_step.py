@@ -91,7 +91,7 @@ class StepChoice:
                    "(above the content: quasi-static, damped)"))
         return (f"step {self.step:.3g} s ({self.source}) for {self.frequency:.0f} Hz "
                 f"({self.content}): {1 / (self.frequency * self.step):.1f} samples per period"
-                f", frequency error {100 * self.frequency_error:.2f} %{mode}")
+                f", {_error_text(self.frequency_error, 2)}{mode}")
 
     def as_info(self) -> dict:
         """The choice as plain JSON-able values (`TimeResponse.info` keys).
@@ -108,6 +108,13 @@ class StepChoice:
                 "step_resolving": (self.resolving_step if math.isfinite(self.resolving_step)
                                    else None),
                 "highest_housing_mode": self.highest_mode}
+
+
+def _error_text(error: float, digits: int = 1) -> str:
+    """The frequency error in words: a percentage, or that the step cannot carry the frequency."""
+    if not math.isfinite(error):
+        return "the integrator cannot represent that frequency at this step (near or past Nyquist)"
+    return f"frequency error {100 * error:.{digits}f} %"
 
 
 def frequency_error(omega_h, spectral_radius: float = 0.9):
@@ -248,8 +255,8 @@ def choose_step(model, step: float | None, *, speed_factor: float = 1.0,
     error = frequency_error(2 * math.pi * frequency * chosen, spectral_radius)
     if step is not None and error > WARN_ERROR:
         warnings.warn(f"step {chosen:.3g} s under-resolves {frequency:.0f} Hz ({content}): "
-                      f"{1 / (frequency * chosen):.1f} samples per period, frequency error "
-                      f"{100 * error:.1f} %; step={fine:.3g} s (or step=None) resolves it",
+                      f"{1 / (frequency * chosen):.1f} samples per period, {_error_text(error)}; "
+                      f"step={fine:.3g} s (or step=None) resolves it",
                       ResolutionWarning, stacklevel=3)
     return StepChoice(chosen, "auto" if step is None else "user", frequency, content,
                       error, fine, _highest_mode(model))
