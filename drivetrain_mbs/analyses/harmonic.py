@@ -261,6 +261,8 @@ class ForcedResponse:
         if not self.bounded:
             lines.append("no damping: every excited resonance is unbounded, resolved maxima are "
                          "inf; a grid maximum only says where the grid points fell")
+        elif len(self.speeds) == 1:
+            lines.append("a single speed: its values are the maxima (nothing to resolve)")
         elif self.refinement is not None:
             r = self.refinement
             lines.append(f"maxima resolved between the grid speeds: {r.evaluations} extra speeds, "
@@ -660,5 +662,7 @@ def _bearing_force(lin, name, u, speeds, w, damping) -> np.ndarray:
 
 def _grid_line(speeds: np.ndarray) -> str:
     rpm = np.abs(np.asarray(speeds, dtype=float)) * 30 / math.pi
+    if len(rpm) == 1:
+        return f"speed: {rpm[0]:,.6g} rpm"
     return (f"speed grid: {len(rpm)} speeds, {rpm.min():,.6g} to {rpm.max():,.6g} rpm "
             f"(curves on the grid)")
