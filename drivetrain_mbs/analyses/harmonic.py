@@ -546,7 +546,7 @@ def _relevant_seeds(result: ForcedResponse, solver: ModalSolver, d: np.ndarray,
     """
     lin, damping = result.linearization, result.damping
     phi = solver.basis
-    d_r = phi.T @ d @ phi + np.diag(2 * damping.modal_ratio * np.sqrt(solver.omega2))
+    d_r = solver.reduced_damping(d, damping.modal_ratio)
     names = list(result.mesh_force)
     rows = np.vstack([lin.mesh_row(name)[None] for name in names]) @ phi
     rise = np.max(values[:len(names)], axis=1) - 1.0

@@ -309,8 +309,8 @@ class ModalSolver:
         numpy.ndarray, complex, shape (n_speeds, n_sources, n_out)
             Output amplitudes (units of the rows times m, rad).
         """
-        lin, phi = self.lin, self.basis
-        d_r = phi.T @ damping @ phi + np.diag(2 * modal_ratio * np.sqrt(self.omega2))
+        phi = self.basis
+        d_r = self.reduced_damping(damping, modal_ratio)
         loads = np.array([s.load for s in sources]).T  # size x n_sources
         loads_r = phi.T @ loads
         out_r, out_res = outputs @ phi, outputs @ self.residual @ loads
@@ -334,6 +334,34 @@ class ModalSolver:
                 z[..., diag, diag] += self.omega2 - ww[..., None] ** 2
             x[part] = np.linalg.solve(z, rhs[part])[..., 0]
         return x @ out_r.T + scale[:, :, None] * out_res.T[None]
+
+    def reduced_damping(self, damping: np.ndarray, modal_ratio: float) -> np.ndarray:
+        """phi^T D phi plus the modal ratio's diagonal, kept for the last damping matrix.
+
+        The peak refinement solves the same damping at a few speeds per step; the
+        projection (n_coordinates^2 n_basis) would cost more than those solves. The
+        kept matrix is reused only when ``damping`` equals the kept copy entry by entry.
+
+        Parameters
+        ----------
+        damping : numpy.ndarray
+            Reduced damping matrix D (N s/m, ...).
+        modal_ratio : float
+            Modal damping ratio added to every mode (-).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_basis, n_basis)
+            The damping in the basis.
+        """
+        kept = self.__dict__.get("_reduced")
+        if kept is not None and kept[1] == modal_ratio and kept[0].shape == damping.shape \
+                and np.array_equal(kept[0], damping):
+            return kept[2]
+        phi = self.basis
+        d_r = phi.T @ damping @ phi + np.diag(2 * modal_ratio * np.sqrt(self.omega2))
+        self._reduced = (np.array(damping, copy=True), float(modal_ratio), d_r)
+        return d_r
 
     def stiffness(self, speeds: np.ndarray) -> np.ndarray:
         """Reduced stiffness at every speed (speed-dependent bearings), cached per speed.
