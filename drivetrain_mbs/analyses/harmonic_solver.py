@@ -218,6 +218,13 @@ ENRICHMENT = 20
 """Ritz vectors added per speed coupling (gyroscopic, speed-dependent bearings) (-)."""
 
 
+ROOT_MARGIN = 2.0
+"""Critical speeds of the sampled stiffness beyond this factor outside the speed range are
+dropped before their correction to K at themselves (-): on the EV study the correction moves
+a root by at most 1.8 % (`ModalSolver.resonances`), and it evaluates the bearing laws at two
+speeds per root (two thirds of the roots lie beyond the range)."""
+
+
 class ModalSolver:
     """Harmonic solutions of a linearization in a (corrected) Ritz basis.
 
@@ -430,8 +437,9 @@ class ModalSolver:
         (K x = Omega^2 (f^2 I - i f G) x, a Hermitian pencil), exact with the
         gyroscopic terms; with speed-dependent bearings K is taken at five speeds of
         the range (each root kept from the sample nearest to it) and every root
-        moved to K at itself by two Rayleigh-quotient steps. Seeds of the peak
-        refinement (`peaks.refine_maxima`).
+        within `ROOT_MARGIN` of the range moved to K at itself by two
+        Rayleigh-quotient steps (the others cannot reach the range). Seeds of the
+        peak refinement (`peaks.refine_maxima`).
 
         Parameters
         ----------
@@ -454,7 +462,8 @@ class ModalSolver:
         for i, k_r in enumerate(self.stiffness(samples)):
             own, shapes = self._roots(k_r, factor)
             for r, x in zip(own, shapes.T):
-                if np.argmin(np.abs(samples - r)) == i:
+                near = low / ROOT_MARGIN <= r <= high * ROOT_MARGIN
+                if near and np.argmin(np.abs(samples - r)) == i:
                     speeds.append(self._corrected(r, x, factor))
                     vectors.append(x)
         return _in_range(np.array(speeds), np.array(vectors).T.reshape(len(self.omega2), -1),
