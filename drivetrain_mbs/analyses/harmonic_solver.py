@@ -328,17 +328,17 @@ class ModalSolver:
         n, gyro = len(self.omega2), self.gyroscopic
         rhs = (loads_r.T[None] * scale[:, :, None])[..., None]      # speeds x sources x n x 1
         x = np.empty(rhs.shape[:3], dtype=complex)
-        diag = np.arange(n)
         for part in _chunks(len(speeds), n * n * w.shape[1]):   # bounded temporaries
             ww = w[part]
             # z = K(speed) - w^2 I + i w (D + speed G), assembled in place
             lossy = d_r[None] + speeds[part][:, None, None] * gyro[None]
             z = lossy[:, None] * (1j * ww)[:, :, None, None]
+            diagonal = z.reshape(z.shape[:2] + (n * n,))[..., ::n + 1]  # a view of z
             if self.speed_dependent:
                 z += self.stiffness(speeds[part])[:, None]
-                z[..., diag, diag] -= ww[..., None] ** 2
+                diagonal -= ww[..., None] ** 2
             else:
-                z[..., diag, diag] += self.omega2 - ww[..., None] ** 2
+                diagonal += self.omega2 - ww[..., None] ** 2
             x[part] = np.linalg.solve(z, rhs[part])[..., 0]
         return x @ out_r.T + scale[:, :, None] * out_res.T[None]
 
