@@ -229,13 +229,33 @@ def _fmt(entry) -> str:
     return f"{value:.1e} ({where}: {mod:.4f} modal vs {ref:.4f} direct)"
 
 
+def timed(work) -> tuple[float, float]:
+    """Wall and CPU time of work() (s); the CPU time of this single-threaded process is what a
+    machine shared with other jobs leaves least disturbed."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    work()
+    return time.perf_counter() - wall, time.process_time() - cpu
+
+
+def refine_cost(box, repeats: int = 2) -> tuple[np.ndarray, np.ndarray]:
+    """Wall and CPU time (s) of the study and of the grid solutions alone, measured alternately
+    ``repeats`` times in this run (after the first study, which warmed the caches): the best
+    of each, (study, grid) rows of (wall, cpu)."""
+    study, grid = [], []
+    for _ in range(repeats):
+        grid.append(timed(lambda: grid_only(box)))
+        study.append(timed(lambda: dm.damping_study(box)))
+    return np.min(study, axis=0), np.min(grid, axis=0)
+
+
 def refine_report(box, study) -> None:
     """Cost, grid independence and accuracy of the resolved maxima (issue 15)."""
-    plain = grid_only(box)
+    (wall, cpu), (plain_wall, plain_cpu) = refine_cost(box)
     print(f"  peak refinement: {int(study.evaluations.sum())} extra speeds on top of the "
           f"{len(study.torques) * len(study.cases) * len(study.speeds)} grid speeds; study "
-          f"{study.seconds:.1f} s against {plain:.1f} s without refinement (same run): "
-          f"x{study.seconds / plain:.2f}  [target: full study < 15 s]", flush=True)
+          f"{wall:.1f} s wall / {cpu:.1f} s CPU against {plain_wall:.1f} s / {plain_cpu:.1f} s "
+          f"without refinement (best of 2 each, alternated in this run): x{wall / plain_wall:.2f}"
+          f" wall, x{cpu / plain_cpu:.2f} CPU  [target: full study < 15 s]", flush=True)
     g = grid_independence(box, float(np.max(study.torques)))
     print(f"  grids of 200 / 201 / 400 speeds at {np.max(study.torques):g} N m: resolved damped "
           f"maxima change by {g['maximum']:.1e} at most, Table 6 reductions by "
