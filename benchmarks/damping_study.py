@@ -1,6 +1,6 @@
 """Speed and accuracy of the EV damping study: 8 torques x 12 cases x 200 speeds x 2 harmonics.
 
-Run: python benchmarks/damping_study.py            (about 3 min)
+Run: python benchmarks/damping_study.py            (about 8 min)
      python benchmarks/damping_study.py --full     (every torque and speed, 3-4 min)
      python benchmarks/damping_study.py --modes 0 100 120
                                          (the study with these mode counts, 0 the default rule)
@@ -27,8 +27,8 @@ factors are compared:
 The maxima the study reports are resolved between the grid speeds (issue 15):
 
 - cost of the refinement: the study against the same study without it (the
-  grid solutions alone, as before issue 15), measured in the same run, and the
-  extra speeds it evaluated;
+  grid solutions alone, as before issue 15), the best of two alternated runs of
+  each in this run (wall and CPU time), and the extra speeds it evaluated;
 - grid independence at the nominal torque: the resolved damped maxima and the
   Table 6 reductions on grids of 200, 201 and 400 speeds (target < 0.5 %),
   beside how much the grid maxima moved;
