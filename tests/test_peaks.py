@@ -170,3 +170,51 @@ def test_reduced_speed_stiffness_equals_the_full_assembly():
     reduced = solver.stiffness(speeds)
     assert np.max(np.abs(reduced - full)) <= 1e-9 * np.max(np.abs(full))
     assert np.max(np.abs(reduced[2] - reduced[0])) > 1e-6 * np.max(np.abs(full))  # it does vary
+
+
+def test_reduced_damping_is_kept_only_for_an_equal_matrix():
+    """`ModalSolver.reduced_damping` equals phi^T D phi + diag(2 zeta omega) and is not served
+    stale when the matrix changes in place or the modal ratio changes (EV axle, combined case)."""
+    from drivetrain_mbs.analyses.damping_study import article_cases
+    from drivetrain_mbs.analyses.harmonic_solver import ModalSolver
+    from drivetrain_mbs.analyses.linearization import linearize
+    from drivetrain_mbs.components.excitation import OperatingPoint
+    lin = linearize(dm.examples.ev_two_stage(), OperatingPoint(100 * rpm, 320.0))
+    solver = ModalSolver(lin, None, 8000.0)
+    phi = solver.basis
+    d = article_cases()["combined"].matrix(lin)
+    first = solver.reduced_damping(d, 0.0)
+    scale = np.max(np.abs(first))
+    assert np.max(np.abs(first - phi.T @ d @ phi)) <= 1e-12 * scale
+    assert solver.reduced_damping(d, 0.0) is first                      # kept
+    d *= 2.0                                                            # changed in place
+    doubled = solver.reduced_damping(d, 0.0)
+    assert np.max(np.abs(doubled - 2.0 * first)) <= 1e-12 * scale
+    ratio = solver.reduced_damping(d, 0.01)
+    np.testing.assert_allclose(np.diag(ratio - doubled), 0.02 * np.sqrt(solver.omega2),
+                               rtol=1e-9, atol=1e-12 * scale)
+
+
+def test_critical_speeds_do_not_depend_on_the_root_margin(monkeypatch):
+    """Skipping the roots beyond `ROOT_MARGIN` outside the range before their correction leaves
+    the critical speeds of every harmonic unchanged (rolling bearings, 320 N m): equal to those
+    with every root corrected."""
+    from drivetrain_mbs._threads import single_blas
+    from drivetrain_mbs.analyses import harmonic_solver
+    from drivetrain_mbs.analyses.harmonic_solver import ModalSolver, mesh_sources
+    from drivetrain_mbs.analyses.linearization import linearize
+    from drivetrain_mbs.components.excitation import OperatingPoint
+    lin = linearize(dm.examples.ev_two_stage_rolling(), OperatingPoint(100 * rpm, 320.0))
+    factors = sorted({s.factor for s in mesh_sources(lin, 2)})
+    low, high = 100 * rpm, 10_000 * rpm
+    # the study's basis; its K(speed) cache is exact, so both runs may share it
+    solver = ModalSolver(lin, None, factors[-1] * high / (2 * math.pi), speed=high)
+
+    @single_blas
+    def roots():
+        return [solver.resonances(f, low, high)[0] for f in factors]
+    pruned = roots()
+    monkeypatch.setattr(harmonic_solver, "ROOT_MARGIN", math.inf)
+    for a, b in zip(pruned, roots()):
+        assert len(a) == len(b) and len(a) > 0
+        np.testing.assert_allclose(a, b, rtol=1e-12)
