@@ -218,6 +218,13 @@ ENRICHMENT = 20
 """Ritz vectors added per speed coupling (gyroscopic, speed-dependent bearings) (-)."""
 
 
+ROOT_MARGIN = 2.0
+"""Critical speeds of the sampled stiffness beyond this factor outside the speed range are
+dropped before their correction to K at themselves (-): on the EV study the correction moves
+a root by at most 1.8 % (`ModalSolver.resonances`), and it evaluates the bearing laws at two
+speeds per root (two thirds of the roots lie beyond the range)."""
+
+
 class ModalSolver:
     """Harmonic solutions of a linearization in a (corrected) Ritz basis.
 
@@ -309,8 +316,8 @@ class ModalSolver:
         numpy.ndarray, complex, shape (n_speeds, n_sources, n_out)
             Output amplitudes (units of the rows times m, rad).
         """
-        lin, phi = self.lin, self.basis
-        d_r = phi.T @ damping @ phi + np.diag(2 * modal_ratio * np.sqrt(self.omega2))
+        phi = self.basis
+        d_r = self.reduced_damping(damping, modal_ratio)
         loads = np.array([s.load for s in sources]).T  # size x n_sources
         loads_r = phi.T @ loads
         out_r, out_res = outputs @ phi, outputs @ self.residual @ loads
@@ -321,19 +328,47 @@ class ModalSolver:
         n, gyro = len(self.omega2), self.gyroscopic
         rhs = (loads_r.T[None] * scale[:, :, None])[..., None]      # speeds x sources x n x 1
         x = np.empty(rhs.shape[:3], dtype=complex)
-        diag = np.arange(n)
         for part in _chunks(len(speeds), n * n * w.shape[1]):   # bounded temporaries
             ww = w[part]
             # z = K(speed) - w^2 I + i w (D + speed G), assembled in place
             lossy = d_r[None] + speeds[part][:, None, None] * gyro[None]
             z = lossy[:, None] * (1j * ww)[:, :, None, None]
+            diagonal = z.reshape(z.shape[:2] + (n * n,))[..., ::n + 1]  # a view of z
             if self.speed_dependent:
                 z += self.stiffness(speeds[part])[:, None]
-                z[..., diag, diag] -= ww[..., None] ** 2
+                diagonal -= ww[..., None] ** 2
             else:
-                z[..., diag, diag] += self.omega2 - ww[..., None] ** 2
+                diagonal += self.omega2 - ww[..., None] ** 2
             x[part] = np.linalg.solve(z, rhs[part])[..., 0]
         return x @ out_r.T + scale[:, :, None] * out_res.T[None]
+
+    def reduced_damping(self, damping: np.ndarray, modal_ratio: float) -> np.ndarray:
+        """phi^T D phi plus the modal ratio's diagonal, kept for the last damping matrix.
+
+        The peak refinement solves the same damping at a few speeds per step; the
+        projection (n_coordinates^2 n_basis) would cost more than those solves. The
+        kept matrix is reused only when ``damping`` equals the kept copy entry by entry.
+
+        Parameters
+        ----------
+        damping : numpy.ndarray
+            Reduced damping matrix D (N s/m, ...).
+        modal_ratio : float
+            Modal damping ratio added to every mode (-).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_basis, n_basis)
+            The damping in the basis.
+        """
+        kept = self.__dict__.get("_reduced")
+        if kept is not None and kept[1] == modal_ratio and kept[0].shape == damping.shape \
+                and np.array_equal(kept[0], damping):
+            return kept[2]
+        phi = self.basis
+        d_r = phi.T @ damping @ phi + np.diag(2 * modal_ratio * np.sqrt(self.omega2))
+        self._reduced = (np.array(damping, copy=True), float(modal_ratio), d_r)
+        return d_r
 
     def stiffness(self, speeds: np.ndarray) -> np.ndarray:
         """Reduced stiffness at every speed (speed-dependent bearings), cached per speed.
@@ -402,8 +437,9 @@ class ModalSolver:
         (K x = Omega^2 (f^2 I - i f G) x, a Hermitian pencil), exact with the
         gyroscopic terms; with speed-dependent bearings K is taken at five speeds of
         the range (each root kept from the sample nearest to it) and every root
-        moved to K at itself by two Rayleigh-quotient steps. Seeds of the peak
-        refinement (`peaks.refine_maxima`).
+        within `ROOT_MARGIN` of the range moved to K at itself by two
+        Rayleigh-quotient steps (the others cannot reach the range). Seeds of the
+        peak refinement (`peaks.refine_maxima`).
 
         Parameters
         ----------
@@ -426,7 +462,8 @@ class ModalSolver:
         for i, k_r in enumerate(self.stiffness(samples)):
             own, shapes = self._roots(k_r, factor)
             for r, x in zip(own, shapes.T):
-                if np.argmin(np.abs(samples - r)) == i:
+                near = low / ROOT_MARGIN <= r <= high * ROOT_MARGIN
+                if near and np.argmin(np.abs(samples - r)) == i:
                     speeds.append(self._corrected(r, x, factor))
                     vectors.append(x)
         return _in_range(np.array(speeds), np.array(vectors).T.reshape(len(self.omega2), -1),
