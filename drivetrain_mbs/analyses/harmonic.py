@@ -93,6 +93,9 @@ class ForcedResponse:
     critical_speeds : numpy.ndarray
         Speeds in the grid's range where a source's frequency meets an undamped
         eigenfrequency (the refinement's seeds) (rad/s).
+    solver : ModalSolver or None
+        The modal solver used (None for direct solves without refinement), for
+        responses of the same model at other speeds (`drivetrain_mbs.erp_spectrum`).
     """
 
     speeds: np.ndarray
@@ -110,6 +113,7 @@ class ForcedResponse:
     n_modes: int | None = None
     zero_sources: tuple = ()
     critical_speeds: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    solver: ModalSolver | None = field(default=None, repr=False, compare=False)
 
     @property
     def dynamic_factor(self) -> NameMap:
@@ -452,7 +456,8 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
     result = ForcedResponse(speeds, sources, NameMap(static.items()), NameMap(meshes.items()),
                             NameMap(bearings.items()), response, damping, lin, housing,
                             NameMap(moments.items()), n_modes=len(solver.omega2)
-                            if method == "modal" else None, zero_sources=tuple(zero))
+                            if method == "modal" else None, zero_sources=tuple(zero),
+                            solver=solver)
     if not resolve:
         return result
     return _resolved(result, solver, method, bool(layout["bearings"]), tolerance, d)

@@ -22,10 +22,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._threads import single_blas
 from .._validation import check_int, check_real
 from ..errors import ModelError
 from .arguments import check_array
 from .erp_region import Region, patch_mask
+from .harmonic import ForcedResponse, critical_speeds, response_of
+from .peaks import TOLERANCE, Refinement, ResolvedPeak, local_maxima, refine_maxima
 
 RHO_AIR = 1.204
 """Density of air at 20 degC, 101.325 kPa (kg/m^3)."""
@@ -186,6 +189,22 @@ class ErpSpectrum:
         Indices of the selected patches in ``housing.patches`` (-).
     label : str
         Name of the case (e.g. "damped").
+    refinement : Refinement or None
+        Resolved maximum of the summed ERP between the grid speeds, refined on its
+        square root (an amplitude, whose inverse square is quadratic in speed near a
+        resonance, as `peaks.refine_maxima` assumes); None with ``resolve=False``,
+        without damping, or for a `HousingResponse`.
+    bounded : bool
+        False without any damping: every excited resonance is unbounded and the
+        resolved maximum is ``inf``.
+    critical_speeds : numpy.ndarray
+        Speeds in the grid's range where a source meets an undamped eigenfrequency
+        (the refinement's seeds) (rad/s).
+    factors : numpy.ndarray
+        Frequency factor of every source (excitation frequency per input speed
+        frequency) (-).
+    linearization : Linearization or None
+        The linear model (nearest modes of the resolved peaks).
     """
 
     speeds: np.ndarray
@@ -195,6 +214,11 @@ class ErpSpectrum:
     housing: object = field(repr=False)
     patches: np.ndarray = field(repr=False)
     label: str = ""
+    refinement: Refinement | None = field(default=None, repr=False)
+    bounded: bool = True
+    critical_speeds: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    factors: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    linearization: object = field(default=None, repr=False)
 
     @property
     def total(self) -> np.ndarray:
@@ -221,9 +245,111 @@ class ErpSpectrum:
         """
         return erp_db(self.summed, reference)
 
-    def peak_speed(self) -> float:
-        """Input speed of the largest summed ERP (rad/s)."""
-        return float(self.speeds[int(np.argmax(self.summed))])
+    @property
+    def maximum_grid(self) -> float:
+        """Largest summed ERP on the speed grid alone (W): depends on where the grid fell."""
+        return float(np.max(self.summed))
+
+    @property
+    def maximum(self) -> float:
+        """Resolved maximum of the summed ERP, the converged peak (W); ``inf`` undamped.
+
+        Raises
+        ------
+        ModelError
+            When computed with ``resolve=False`` or from a `HousingResponse`.
+        """
+        if not self.bounded:
+            return math.inf
+        return float(self._refined().maximum[0]) ** 2
+
+    def _refined(self) -> Refinement:
+        if self.refinement is None:
+            raise ModelError("ERP computed without peak refinement: use erp_spectrum(forced "
+                             "response, resolve=True), or the grid (maximum_grid)", "resolve")
+        return self.refinement
+
+    def peak_speed(self, resolved: bool = True) -> float:
+        """Input speed of the largest summed ERP (rad/s).
+
+        Parameters
+        ----------
+        resolved : bool, optional
+            The resolved peak's speed (undamped: the critical speed next to the
+            largest grid value); False: the grid speed of the largest grid value.
+
+        Returns
+        -------
+        float
+            The speed (rad/s).
+        """
+        if not resolved:
+            return float(self.speeds[int(np.argmax(self.summed))])
+        return self.resolved_peaks(count=1)[0].speed
+
+    def resolved_peaks(self, count: int = 5) -> list[ResolvedPeak]:
+        """Peaks of the summed ERP resolved between the grid speeds, with the nearest mode.
+
+        Parameters
+        ----------
+        count : int, optional
+            Number of peaks (-).
+
+        Returns
+        -------
+        list of ResolvedPeak
+            Descending by value (W); without damping the resonances next to the
+            largest grid maxima, at the critical speeds, with value ``inf``.
+        """
+        count = check_int(count, "count", minimum=1)
+        if not self.bounded:
+            return [self._peak(self._critical_near(self.speeds[i]), math.inf,
+                               float(self.summed[i]), False, math.inf, 0)
+                    for i in local_maxima(self.summed, count)]
+        return [self._peak(p.speed, p.value ** 2, p.grid_value ** 2, p.converged,
+                           (1.0 + p.change) ** 2 - 1.0, p.evaluations)
+                for p in self._refined().peaks[0][:count]]
+
+    def _critical_near(self, speed: float) -> float:
+        c = self.critical_speeds
+        return float(c[np.argmin(np.abs(c - speed))]) if len(c) else float(speed)
+
+    def _peak(self, speed, value, grid_value, converged, change, evaluations) -> ResolvedPeak:
+        from .modal import modes_of
+        modes = modes_of(self.linearization)
+        freqs = self.factors * abs(speed) / (2 * math.pi)
+        gap = np.abs(freqs[:, None] - modes.frequencies[None, :]) / np.maximum(freqs[:, None], 1e-9)
+        s, j = np.unravel_index(np.argmin(gap), gap.shape)
+        return ResolvedPeak(float(speed), float(value), float(grid_value), self.labels[s],
+                            float(freqs[s]), int(j), float(modes.frequencies[j]), modes.labels[j],
+                            bool(converged), float(change), int(evaluations), self.bounded)
+
+    def describe(self) -> str:
+        """The grid and the maximum of the summed ERP: on the grid and resolved.
+
+        Returns
+        -------
+        str
+            A few lines of text.
+        """
+        rpm = np.abs(self.speeds) * 30 / math.pi
+        i = int(np.argmax(self.summed))
+        lines = [f"speed grid: {len(rpm)} speeds, {rpm.min():,.6g} to {rpm.max():,.6g} rpm; "
+                 f"grid maximum {self.maximum_grid:.4g} W ({erp_db(self.maximum_grid):.1f} dB) "
+                 f"at {rpm[i]:,.0f} rpm (depends on the grid)"]
+        if not self.bounded:
+            lines.append("no damping: every excited resonance is unbounded, the resolved "
+                         "maximum is inf")
+        elif self.refinement is None:
+            lines.append("maximum not resolved (resolve=False or a housing response): grid only")
+        else:
+            r, p = self.refinement, self.resolved_peaks(count=1)[0]
+            lines.append(f"resolved maximum {p.value:.4g} W ({erp_db(p.value):.1f} dB) at "
+                         f"{p.speed * 30 / math.pi:,.1f} rpm ({p.source} at {p.frequency:.1f} Hz, "
+                         f"mode {p.mode} {p.mode_frequency:.1f} Hz): {r.evaluations} extra "
+                         f"speeds, {'converged' if p.converged else 'NOT converged'} "
+                         f"(last change {p.tolerance:.1e})")
+        return "\n".join(lines)
 
     def field_at(self, speed: float):
         """ERP per patch at the sweep speed nearest to ``speed``, summed over sources.
@@ -266,9 +392,11 @@ class ErpSpectrum:
         return plot_erp_spectrum([self, *others], ax, db)
 
 
+@single_blas
 def erp_spectrum(response, region: Region | None = None, modes: int | None = None,
                  rho: float = RHO_AIR, c: float = C_AIR, loss_factor: float = 1.0,
-                 label: str = "") -> ErpSpectrum:
+                 label: str = "", *, resolve: bool = True, tolerance: float = TOLERANCE,
+                 speeds=None) -> ErpSpectrum:
     """ERP per speed and source from a forced response with a flexible housing.
 
     Parameters
@@ -289,24 +417,95 @@ def erp_spectrum(response, region: Region | None = None, modes: int | None = Non
         Radiation loss factor (-).
     label : str, optional
         Name of the case.
+    resolve : bool, optional
+        Resolve the maximum of the summed ERP between the grid speeds
+        (`ErpSpectrum.maximum`): refined around the grid's local maxima and the
+        critical speeds with the true ERP at extra speeds (forced responses of the
+        same linearization and solver); a forced response only.
+    tolerance : float, optional
+        Relative change of the resolved maximum at which its refinement stops (-).
+    speeds : sequence of float, optional
+        The ERP at these input speeds instead of the response's (rad/s): a forced
+        response of the same linearization and solver there (a `ForcedResponse` only).
 
     Returns
     -------
     ErpSpectrum
-        ERP per speed, source and patch.
+        ERP per speed, source and patch, and its resolved maximum.
     """
     if label is not None and not isinstance(label, str):
         raise ModelError(f"must be text, got {label!r}", "label")
+    tolerance = check_real(tolerance, "tolerance", unit="-", minimum=0.0, strict_minimum=True)
     housing, q = _housing_amplitudes(response)
     selected = patch_mask(housing, region)
     normal = housing.patches.normal_rows()[selected] @ _mode_mask(housing, modes)
-    omega = 2 * math.pi * response.excitation_frequencies()
-    v = 1j * omega[..., None] * (q @ normal.T)              # (n_s, n_src, p)
-    areas = housing.patches.areas[selected]
-    per_patch = erp_factor(rho, c, loss_factor) * np.abs(v) ** 2 * areas
-    labels = [s.name for s in response.sources]
-    return ErpSpectrum(np.asarray(response.speeds), labels, response.excitation_frequencies(),
-                       per_patch, housing, np.flatnonzero(selected), label)
+    factor = erp_factor(rho, c, loss_factor)
+    radiate = _Radiation(normal, housing.patches.areas[selected] * factor)
+    forced = isinstance(response, ForcedResponse)
+    if speeds is not None:
+        response = _at_speeds(response, speeds, forced)
+        q = response.housing_response
+    spectrum = ErpSpectrum(np.asarray(response.speeds), [s.name for s in response.sources],
+                           response.excitation_frequencies(),
+                           radiate(q, response.excitation_frequencies()), housing,
+                           np.flatnonzero(selected), label,
+                           factors=np.array([s.factor for s in response.sources]),
+                           linearization=getattr(response, "linearization", None))
+    if not (resolve and forced):
+        return spectrum
+    return _resolved(spectrum, response, radiate, tolerance)
+
+
+@dataclass(frozen=True)
+class _Radiation:
+    """Patch normal rows and areas times rho c f_RLF / 2: housing amplitudes -> ERP."""
+
+    normal: np.ndarray
+    weights: np.ndarray
+
+    def __call__(self, q: np.ndarray, frequencies: np.ndarray) -> np.ndarray:
+        v = 1j * 2 * math.pi * frequencies[..., None] * (q @ self.normal.T)   # (n_s, n_src, p)
+        return np.abs(v) ** 2 * self.weights
+
+
+def _at_speeds(response, speeds, forced: bool):
+    """The forced response of the same linearization, sources and solver at other speeds."""
+    from .arguments import check_speeds
+    if not forced:
+        raise ModelError("ERP at other speeds needs a ForcedResponse (the housing alone has "
+                         "no model to solve again)", "speeds")
+    speeds = np.asarray(check_speeds(speeds), dtype=float)
+    return response_of(response.linearization, speeds, response.sources, response.damping,
+                       method="modal" if response.n_modes else "direct",
+                       solver=response.solver, bearings=False)
+
+
+def _resolved(spectrum: ErpSpectrum, response, radiate: _Radiation,
+              tolerance: float) -> ErpSpectrum:
+    """The spectrum with its summed ERP's maximum resolved (or flagged unbounded).
+
+    The square root of the summed ERP is refined (`peaks.refine_maxima`, floor 0):
+    near a resonance it is proportional to |H|, whose inverse square is quadratic in
+    speed; half the tolerance on it is the tolerance on the ERP ((1 + e)^2 ~ 1 + 2e).
+    """
+    import dataclasses
+    lin, damping, solver = response.linearization, response.damping, response.solver
+    d = damping.matrix(lin)
+    seeds = critical_speeds(solver, response.sources, response.speeds) if solver is not None \
+        else response.critical_speeds
+    if not (np.any(d) or damping.modal_ratio > 0.0):
+        return dataclasses.replace(spectrum, bounded=False, critical_speeds=seeds)
+    method = "modal" if response.n_modes else "direct"
+
+    def evaluate(extra):
+        more = response_of(lin, np.asarray(extra, dtype=float), response.sources, damping,
+                           method=method, solver=solver, bearings=False, damping_matrix=d)
+        power = radiate(more.housing_response, more.excitation_frequencies())
+        return np.sqrt(power.sum(axis=(1, 2)))[None]
+
+    refinement = refine_maxima(evaluate, spectrum.speeds, np.sqrt(spectrum.summed)[None],
+                               np.zeros(1), seeds, tolerance=0.5 * tolerance)
+    return dataclasses.replace(spectrum, refinement=refinement, critical_speeds=seeds)
 
 
 def _housing_amplitudes(response):
