@@ -16,7 +16,8 @@ def add_erp_arguments(p) -> None:
         The sub-command parser.
     """
     p.add_argument("--at", type=float, default=None,
-                   help="speed of the contour pictures in rpm (default: the undamped ERP peak)")
+                   help="speed of the contour pictures (and --time) in rpm "
+                        "(default: the damped resolved ERP peak)")
     p.add_argument("--harmonics", type=int, default=2, help="mesh harmonics")
     p.add_argument("--near", nargs="+", default=None, metavar="BEARING",
                    help="only the surface near these bearings (with --radius)")
@@ -30,7 +31,12 @@ def add_erp_arguments(p) -> None:
 
 
 def run_erp(args) -> int:
-    """Run ``run erp``: ERP against speed (damped and undamped), contours, files.
+    """Run ``run erp``: ERP against speed (damped and undamped), its maxima, contours, files.
+
+    The maxima are printed on the grid and resolved between the grid speeds
+    (`ErpSpectrum.maximum`; undamped: unbounded). Without ``--at`` the contours
+    (and ``--time``) are at the damped case's resolved peak: the undamped peaks are
+    unbounded, so only the damped one is a speed that does not depend on the grid.
 
     Parameters
     ----------
@@ -42,8 +48,6 @@ def run_erp(args) -> int:
     int
         Exit status.
     """
-    import numpy as np
-
     from .analyses import DampingSpec, Region, erp_spectrum, forced_response
     from .cli_run import _prepare, _save, _speeds, _write_csv
     from .exudyn_model import BuildOptions
@@ -52,30 +56,72 @@ def run_erp(args) -> int:
     options = BuildOptions(housing="flexible")
     region = None if args.near is None else Region.near_bearings(box, args.near, args.radius)
     torque = op.input_torque if op else None
-    cases = {}
+    responses, cases = {}, {}
     for label, damping in (("damped", DampingSpec()), ("undamped", DampingSpec.none())):
         print(f"{label}: forced response with the flexible housing", flush=True)
-        fr = forced_response(box, torque=torque, speeds=_speeds(args), harmonics=args.harmonics,
-                             damping=damping, options=options)
-        cases[label] = erp_spectrum(fr, region=region, modes=args.modes, label=label)
+        responses[label] = forced_response(box, torque=torque, speeds=_speeds(args),
+                                           harmonics=args.harmonics, damping=damping,
+                                           options=options, resolve=False)
+        cases[label] = erp_spectrum(responses[label], region=region, modes=args.modes,
+                                    label=label)
     damped, undamped = cases["damped"], cases["undamped"]
-    at = undamped.peak_speed() if args.at is None else args.at * _RPM
-    i = int(np.argmin(np.abs(damped.speeds - at)))
     rows = [[f"{s / _RPM:.0f}", f"{d:.2f}", f"{u:.2f}"]
             for s, d, u in zip(damped.speeds, damped.db(), undamped.db())]
     print(table(["speed rpm", "ERP damped dB", "ERP undamped dB"], rows[:: max(len(rows) // 20, 1)]))
-    print(f"at {damped.speeds[i] / _RPM:.0f} rpm: damped {damped.summed[i]:.4g} W "
-          f"({damped.db()[i]:.1f} dB), undamped {undamped.summed[i]:.4g} W "
-          f"({undamped.db()[i]:.1f} dB)")
+    maxima = [_maximum_row(spectrum) for spectrum in (damped, undamped)]
+    print(table(MAXIMA_HEADER, maxima))
+    at = damped.peak_speed() if args.at is None else args.at * _RPM
+    there = {label: erp_spectrum(responses[label], region=region, modes=args.modes, label=label,
+                                 resolve=False, speeds=[at]) for label in cases}
+    print(f"at {at / _RPM:.1f} rpm: damped {there['damped'].summed[0]:.4g} W "
+          f"({there['damped'].db()[0]:.1f} dB), undamped {there['undamped'].summed[0]:.4g} W "
+          f"({there['undamped'].db()[0]:.1f} dB)")
     if args.out is not None:
         _write_csv(args.out / "erp_vs_speed.csv", ["speed_rpm", "erp_damped_W", "erp_undamped_W"],
                    [[f"{s / _RPM:.3f}", f"{d:.6g}", f"{u:.6g}"] for s, d, u in
                     zip(damped.speeds, damped.summed, undamped.summed)])
+        _write_csv(args.out / "erp_maxima.csv", MAXIMA_HEADER, maxima)
+        _write_maxima_md(args.out / "erp_maxima.md", cases, maxima)
         _save(damped.plot(others=[undamped]), args.out / "erp_vs_speed.png")
-        _write_fields([undamped.field_at(at), damped.field_at(at)], args.out, "erp_contour", _save)
+        _write_fields([there["undamped"].field_at(at), there["damped"].field_at(at)], args.out,
+                      "erp_contour", _save)
     if args.time:
-        _time_domain(box, op, damped.speeds[i], args, region, _save)
+        _time_domain(box, op, at, args, region, _save)
     return 0
+
+
+MAXIMA_HEADER = ["case", "grid_max_W", "grid_max_dB", "grid_speed_rpm", "resolved_max_W",
+                 "resolved_max_dB", "resolved_speed_rpm", "nearest_mode", "status"]
+"""Columns of the maxima table of ``run erp`` (printed, erp_maxima.csv and .md)."""
+
+
+def _maximum_row(spectrum) -> list[str]:
+    """Grid and resolved maximum of a spectrum's summed ERP, as text cells."""
+    from .analyses import erp_db
+    i = int(spectrum.summed.argmax())
+    grid = [spectrum.label, f"{spectrum.maximum_grid:.6g}", f"{erp_db(spectrum.maximum_grid):.2f}",
+            f"{spectrum.speeds[i] / _RPM:.1f}"]
+    peak = spectrum.resolved_peaks(count=1)[0]
+    mode = f"{peak.mode} ({peak.mode_frequency:.1f} Hz, {peak.source})"
+    if not spectrum.bounded:
+        return grid + ["inf", "inf", f"{peak.speed / _RPM:.1f}", mode,
+                       "unbounded (no damping); speed: the critical speed next to the grid peak"]
+    status = "converged" if peak.converged else "NOT converged"
+    return grid + [f"{peak.value:.6g}", f"{erp_db(peak.value):.2f}", f"{peak.speed / _RPM:.1f}",
+                   mode, f"{status} (last change {peak.tolerance:.1e})"]
+
+
+def _write_maxima_md(path, cases: dict, rows) -> None:
+    """erp_maxima.md: the maxima table and how each spectrum was computed, written atomically."""
+    lines = ["# ERP maxima: on the grid and resolved", "",
+             "| " + " | ".join(MAXIMA_HEADER) + " |", "|" + "---|" * len(MAXIMA_HEADER)]
+    lines += ["| " + " | ".join(row) + " |" for row in rows]
+    for label, spectrum in cases.items():
+        lines += ["", f"## {label}", ""] + [f"- {x}" for x in spectrum.describe().splitlines()]
+    temporary = path.with_suffix(".md.tmp")
+    temporary.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    temporary.replace(path)
+    print(f"wrote {path}")
 
 
 def _write_fields(fields, out, stem: str, save) -> None:

@@ -136,6 +136,15 @@ def test_run_erp_writes_curves_and_contours(tmp_path, capsys):
     for name in ("erp_vs_speed.png", "erp_contour.png", "erp_contour_damped.vtu",
                  "erp_contour_undamped.vtu"):
         assert (out / name).stat().st_size > 10_000
+    # the maxima on the grid and resolved; the contours at the damped resolved peak
+    import csv
+    maxima = {r["case"]: r for r in csv.DictReader((out / "erp_maxima.csv").open())}
+    damped, undamped = maxima["damped"], maxima["undamped"]
+    assert float(damped["resolved_max_W"]) >= float(damped["grid_max_W"])
+    assert damped["status"].startswith("converged")
+    assert undamped["resolved_max_W"] == "inf" and undamped["status"].startswith("unbounded")
+    assert f"at {float(damped['resolved_speed_rpm']):.1f} rpm: damped" in text
+    assert "resolved maximum" in (out / "erp_maxima.md").read_text()
 
 
 def test_run_erp_time_domain_writes_the_history_and_the_contours_at_t_max(tmp_path, capsys):
