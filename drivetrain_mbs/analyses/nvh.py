@@ -219,6 +219,7 @@ class ErpSpectrum:
     critical_speeds: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
     factors: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
     linearization: object = field(default=None, repr=False)
+    _modes: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def total(self) -> np.ndarray:
@@ -301,22 +302,25 @@ class ErpSpectrum:
             Descending by value (W); without damping the resonances next to the
             largest grid maxima, at the critical speeds, with value ``inf``.
         """
+        from .modal import modes_of
         count = check_int(count, "count", minimum=1)
         if not self.bounded:
-            return [self._peak(self._critical_near(self.speeds[i]), math.inf,
-                               float(self.summed[i]), False, math.inf, 0)
-                    for i in local_maxima(self.summed, count)]
-        return [self._peak(p.speed, p.value ** 2, p.grid_value ** 2, p.converged,
-                           (1.0 + p.change) ** 2 - 1.0, p.evaluations)
-                for p in self._refined().peaks[0][:count]]
+            found = [(self._critical_near(self.speeds[i]), math.inf, float(self.summed[i]),
+                      False, math.inf, 0) for i in local_maxima(self.summed, count)]
+        else:
+            found = [(p.speed, p.value ** 2, p.grid_value ** 2, p.converged,
+                      (1.0 + p.change) ** 2 - 1.0, p.evaluations)
+                     for p in self._refined().peaks[0][:count]]
+        if "modes" not in self._modes:  # a complex eigen-solve of the model: once per spectrum
+            self._modes["modes"] = modes_of(self.linearization)
+        return [self._peak(self._modes["modes"], *args) for args in found]
 
     def _critical_near(self, speed: float) -> float:
         c = self.critical_speeds
         return float(c[np.argmin(np.abs(c - speed))]) if len(c) else float(speed)
 
-    def _peak(self, speed, value, grid_value, converged, change, evaluations) -> ResolvedPeak:
-        from .modal import modes_of
-        modes = modes_of(self.linearization)
+    def _peak(self, modes, speed, value, grid_value, converged, change,
+              evaluations) -> ResolvedPeak:
         freqs = self.factors * abs(speed) / (2 * math.pi)
         gap = np.abs(freqs[:, None] - modes.frequencies[None, :]) / np.maximum(freqs[:, None], 1e-9)
         s, j = np.unravel_index(np.argmin(gap), gap.shape)
