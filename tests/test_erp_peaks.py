@@ -33,8 +33,8 @@ def ev():
 
 
 def test_resolved_erp_peak_equals_a_very_fine_sweep(ev):
-    """A sweep of 321 speeds over +-4 % of the resolved peak's speed. Near a resonance the
-    summed ERP is a Lorentzian in speed, P ~ 1 / (1 + (x / g)^2) (g its half-power half-width),
+    """A sweep of 320 speeds over +-4 % of the resolved peak's speed (not containing it).
+    Near a resonance the summed ERP is a Lorentzian in speed, P ~ 1 / (1 + (x / g)^2) (g its half-power half-width),
     so a sweep of spacing h misses the top by at most (h / 2g)^2: with h below 1/40 of the
     half-power width (measured here on the sweep itself) that is under 2e-4, well inside the
     0.1 % the resolved value must match. The resolved value may not lie below the sweep's
@@ -45,7 +45,7 @@ def test_resolved_erp_peak_equals_a_very_fine_sweep(ev):
     peak = spectrum.resolved_peaks(count=1)[0]
     assert peak.converged and peak.bounded and spectrum.maximum == peak.value
     assert spectrum.maximum > 1.2 * spectrum.maximum_grid        # the grid alone is far off
-    fine_speeds = peak.speed * np.linspace(0.96, 1.04, 321)
+    fine_speeds = peak.speed * np.linspace(0.96, 1.04, 320)
     fine = dm.erp_spectrum(ev[0], speeds=fine_speeds, resolve=False).summed
     half = fine_speeds[fine >= 0.5 * fine.max()]
     assert half[0] > fine_speeds[0] and half[-1] < fine_speeds[-1]   # the whole peak is inside

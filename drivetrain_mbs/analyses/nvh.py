@@ -453,7 +453,8 @@ def erp_spectrum(response, region: Region | None = None, modes: int | None = Non
                            response.excitation_frequencies(),
                            radiate(q, response.excitation_frequencies()), housing,
                            np.flatnonzero(selected), label,
-                           factors=np.array([s.factor for s in response.sources]),
+                           factors=np.array([getattr(s, "factor", math.nan)
+                                             for s in response.sources]),
                            linearization=getattr(response, "linearization", None))
     if not (resolve and forced):
         return spectrum
