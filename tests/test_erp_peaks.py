@@ -52,7 +52,8 @@ def test_resolved_erp_peak_equals_a_very_fine_sweep(ev):
     assert fine_speeds[1] - fine_speeds[0] < (half[-1] - half[0]) / 40
     assert spectrum.maximum == pytest.approx(fine.max(), rel=1e-3)
     assert spectrum.maximum >= fine.max() * (1 - 1e-3)
-    assert spectrum.peak_speed() == pytest.approx(fine_speeds[np.argmax(fine)], rel=1e-4)
+    step = fine_speeds[1] - fine_speeds[0]        # the sweep locates its top to one step
+    assert abs(spectrum.peak_speed() - fine_speeds[np.argmax(fine)]) <= step
     f = peak.frequency
     assert abs(f - peak.mode_frequency) < 0.01 * f                # at a mode of the model
     text = spectrum.describe()
