@@ -284,9 +284,10 @@ class ErpSpectrum:
         float
             The speed (rad/s).
         """
+        grid = float(self.speeds[int(np.argmax(self.summed))])
         if not resolved:
-            return float(self.speeds[int(np.argmax(self.summed))])
-        return self.resolved_peaks(count=1)[0].speed
+            return grid
+        return self._critical_near(grid) if not self.bounded else float(self._refined().speed[0])
 
     def resolved_peaks(self, count: int = 5) -> list[ResolvedPeak]:
         """Peaks of the summed ERP resolved between the grid speeds, with the nearest mode.
