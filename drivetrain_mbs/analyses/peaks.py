@@ -218,7 +218,11 @@ def _bracket(q, i, s, v, grid_s, grid_v) -> dict:
     """A candidate: speeds a < b < c around sample i and its values, for quantity q."""
     lo, hi = max(i - 1, 0), min(i + 1, len(s) - 1)
     near = (grid_s >= s[lo]) & (grid_s <= s[hi])
-    grid_value = float(grid_v[q][near].max()) if np.any(near) else float(v[q, i])
+    if not np.any(near):  # a seed between two grid speeds: the grid's two neighbours
+        j = int(np.searchsorted(grid_s, s[i]))
+        near = np.zeros(len(grid_s), dtype=bool)
+        near[max(j - 1, 0):min(j + 1, len(grid_s))] = True
+    grid_value = float(grid_v[q][near].max())
     return dict(q=q, x=[s[lo], s[i], s[hi]], y=[v[q, lo], v[q, i], v[q, hi]], grid=grid_value,
                 change=math.inf, evaluations=0, converged=lo == i or hi == i)
 
