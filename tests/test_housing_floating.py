@@ -269,7 +269,7 @@ def test_free_housing_rows_give_the_absolute_motion_and_damping_spares_rigid_mot
     f_free, f_ref = free.eigenfrequencies(14), housing.free_frequencies(14)
     zero = 1e-6 * housing.free_frequencies().max()
     assert np.all(np.abs(f_free[:6]) < zero) and np.all(np.abs(f_ref[:6]) < zero)
-    assert f_free[6:] == pytest.approx(f_ref[6:], rel=1e-8)
+    assert f_free[6:] == pytest.approx(f_ref[6:], rel=1e-9)
     w2, modes = la.eigh(free.stiffness, free.mass)
     d = modes.T @ free.damping_matrix() @ modes
     omega = np.sqrt(w2[6:])

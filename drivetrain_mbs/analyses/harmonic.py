@@ -14,7 +14,8 @@ from ..namemap import NameMap
 from .damping_spec import DampingSpec, _mesh_coefficient
 from .harmonic_solver import (ModalSolver, Source, direct_solve, engine_sources, mesh_sources,
                               unbalance_sources, zero_sources)
-from .peaks import TOLERANCE, Refinement, ResolvedPeak, local_maxima, refine_maxima
+from .peaks import (TOLERANCE, Refinement, ResolvedPeak, grid_line, labelled_peak,
+                    local_maxima, refine_maxima)
 
 
 @dataclass(frozen=True)
@@ -246,12 +247,10 @@ class ForcedResponse:
         return out
 
     def _peak(self, speed, value, grid_value, converged, change, evaluations, modes):
-        freqs = np.array([s.factor for s in self.sources]) * abs(speed) / (2 * math.pi)
-        gap = np.abs(freqs[:, None] - modes.frequencies[None, :]) / np.maximum(freqs[:, None], 1e-9)
-        s, j = np.unravel_index(np.argmin(gap), gap.shape)
-        return ResolvedPeak(float(speed), float(value), float(grid_value), self.sources[s].name,
-                            float(freqs[s]), int(j), float(modes.frequencies[j]), modes.labels[j],
-                            bool(converged), float(change), int(evaluations), self.bounded)
+        return labelled_peak(speed, value, grid_value, converged, change, evaluations,
+                             factors=[s.factor for s in self.sources],
+                             names=[s.name for s in self.sources], modes=modes,
+                             bounded=self.bounded)
 
     def describe(self) -> str:
         """How the response was computed: grid, refinement, basis, boundary, zero sources.
@@ -261,7 +260,8 @@ class ForcedResponse:
         str
             A few lines of text.
         """
-        lines = [_grid_line(self.speeds)]
+        lines = [grid_line(self.speeds)
+                 + ("" if len(self.speeds) == 1 else " (curves on the grid)")]
         if not self.bounded:
             lines.append("no damping: every excited resonance is unbounded, resolved maxima are "
                          "inf; a grid maximum only says where the grid points fell")
@@ -661,13 +661,3 @@ def _bearing_force(lin, name, u, speeds, w, damping) -> np.ndarray:
         out[i] = np.concatenate([model.frame.to_housing(loads[:, :3]),
                                  model.frame.to_housing(loads[:, 3:])], axis=-1)
     return out
-
-
-
-
-def _grid_line(speeds: np.ndarray) -> str:
-    rpm = np.abs(np.asarray(speeds, dtype=float)) * 30 / math.pi
-    if len(rpm) == 1:
-        return f"speed: {rpm[0]:,.6g} rpm"
-    return (f"speed grid: {len(rpm)} speeds, {rpm.min():,.6g} to {rpm.max():,.6g} rpm "
-            f"(curves on the grid)")

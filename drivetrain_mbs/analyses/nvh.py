@@ -28,7 +28,8 @@ from ..errors import ModelError
 from .arguments import check_array
 from .erp_region import Region, patch_mask
 from .harmonic import ForcedResponse, critical_speeds, response_of
-from .peaks import TOLERANCE, Refinement, ResolvedPeak, local_maxima, refine_maxima
+from .peaks import (TOLERANCE, Refinement, ResolvedPeak, grid_line, labelled_peak,
+                    local_maxima, refine_maxima)
 
 RHO_AIR = 1.204
 """Density of air at 20 degC, 101.325 kPa (kg/m^3)."""
@@ -322,12 +323,9 @@ class ErpSpectrum:
 
     def _peak(self, modes, speed, value, grid_value, converged, change,
               evaluations) -> ResolvedPeak:
-        freqs = self.factors * abs(speed) / (2 * math.pi)
-        gap = np.abs(freqs[:, None] - modes.frequencies[None, :]) / np.maximum(freqs[:, None], 1e-9)
-        s, j = np.unravel_index(np.argmin(gap), gap.shape)
-        return ResolvedPeak(float(speed), float(value), float(grid_value), self.labels[s],
-                            float(freqs[s]), int(j), float(modes.frequencies[j]), modes.labels[j],
-                            bool(converged), float(change), int(evaluations), self.bounded)
+        return labelled_peak(speed, value, grid_value, converged, change, evaluations,
+                             factors=self.factors, names=self.labels, modes=modes,
+                             bounded=self.bounded)
 
     def describe(self) -> str:
         """The grid and the maximum of the summed ERP: on the grid and resolved.
@@ -339,7 +337,7 @@ class ErpSpectrum:
         """
         rpm = np.abs(self.speeds) * 30 / math.pi
         i = int(np.argmax(self.summed))
-        lines = [f"speed grid: {len(rpm)} speeds, {rpm.min():,.6g} to {rpm.max():,.6g} rpm; "
+        lines = [f"{grid_line(self.speeds)}; "
                  f"grid maximum {self.maximum_grid:.4g} W ({erp_db(self.maximum_grid):.1f} dB) "
                  f"at {rpm[i]:,.0f} rpm (depends on the grid)"]
         if not self.bounded:

@@ -310,3 +310,62 @@ def _collect(brackets: list, s, v, evaluations: int, tolerance: float) -> Refine
         maximum[q], speed[q] = (best.value, best.speed) if best and best.value >= v[q, i] \
             else (v[q, i], s[i])
     return Refinement(maximum, speed, peaks, evaluations, tolerance)
+
+
+def labelled_peak(speed: float, value: float, grid_value: float, converged: bool, change: float,
+                  evaluations: int, *, factors, names, modes, bounded: bool) -> ResolvedPeak:
+    """A `ResolvedPeak` with the source and mode that meet nearest at its speed.
+
+    Parameters
+    ----------
+    speed : float
+        Input speed of the peak (rad/s).
+    value : float
+        Peak value (the quantity's unit).
+    grid_value : float
+        Largest grid value next to it (the quantity's unit).
+    converged : bool
+        Whether its refinement converged.
+    change : float
+        Relative change in its last step (-).
+    evaluations : int
+        Speeds evaluated for it (-).
+    factors : sequence of float
+        Frequency per unit input speed of each source (-).
+    names : sequence of str
+        Name of each source.
+    modes : ModalResult
+        Eigenfrequencies (Hz) and labels to match.
+    bounded : bool
+        Whether the response is bounded (damped).
+
+    Returns
+    -------
+    ResolvedPeak
+        The peak with the source and mode whose frequencies are relatively closest.
+    """
+    freqs = np.asarray(factors, dtype=float) * abs(speed) / (2 * math.pi)
+    gap = np.abs(freqs[:, None] - modes.frequencies[None, :]) / np.maximum(freqs[:, None], 1e-9)
+    s, j = np.unravel_index(np.argmin(gap), gap.shape)
+    return ResolvedPeak(float(speed), float(value), float(grid_value), names[s], float(freqs[s]),
+                        int(j), float(modes.frequencies[j]), modes.labels[j], bool(converged),
+                        float(change), int(evaluations), bounded)
+
+
+def grid_line(speeds) -> str:
+    """One line naming a speed grid: count and range (rpm), or the single speed.
+
+    Parameters
+    ----------
+    speeds : sequence of float
+        Input speeds (rad/s).
+
+    Returns
+    -------
+    str
+        E.g. ``"speed grid: 200 speeds, 100 to 10,000 rpm"``.
+    """
+    rpm = np.abs(np.asarray(speeds, dtype=float)) * 30 / math.pi
+    if len(rpm) == 1:
+        return f"speed: {rpm[0]:,.6g} rpm"
+    return f"speed grid: {len(rpm)} speeds, {rpm.min():,.6g} to {rpm.max():,.6g} rpm"
