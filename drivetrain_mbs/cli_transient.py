@@ -7,8 +7,10 @@ import re
 import sys
 from pathlib import Path
 
+from .choices import HousingCoupling, SeriesCoupling, values
+
 _RPM = math.pi / 30.0
-COUPLING_CHOICES = ("rigid", "series", "flexible")
+COUPLING_CHOICES = values(HousingCoupling)
 """Housing couplings offered on the command line."""
 
 
@@ -37,9 +39,9 @@ def add_transient_arguments(p) -> None:
                    help="start-up time removed, in s, or 'auto' (detected steady state)")
     p.add_argument("--ramp-to", type=float, default=None, help="run-up end speed in rpm")
     p.add_argument("--modes", type=int, default=None, help="housing modes kept (flexible)")
-    p.add_argument("--series", choices=("coupled", "per_bore"), default="coupled",
+    p.add_argument("--series", choices=values(SeriesCoupling), default="coupled",
                    help="series coupling: static housing with bore coupling, or each bore alone")
-    p.add_argument("--compare-series", choices=("coupled", "per_bore"), default=None,
+    p.add_argument("--compare-series", choices=values(SeriesCoupling), default=None,
                    help="series coupling of the baseline (default --series): with --housing "
                         "series --compare series, compares the two series couplings")
     p.add_argument("--save-runs", action="store_true",

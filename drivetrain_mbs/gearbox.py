@@ -7,6 +7,7 @@ from functools import cached_property
 from pathlib import Path
 
 from ._validation import check_choice, check_instance, check_name, check_sequence
+from .choices import HousingCoupling, values
 from .components.bearing import Bearing
 from .components.excitation import OperatingPoint
 from .components.gear import Gear
@@ -19,9 +20,8 @@ from .namemap import NameMap
 from .operating_state import OperatingState, compute_operating_state
 from .topology import Topology
 
-HOUSING_COUPLINGS = ("rigid", "series", "flexible")
-"""Housing couplings available in this version (``series`` and ``flexible``
-arrive with the reduced housing models)."""
+HOUSING_COUPLINGS = values(HousingCoupling)
+"""Housing couplings (`drivetrain_mbs.choices.HousingCoupling`)."""
 
 
 def _name_map(items, section: str, cls: type) -> NameMap:
@@ -109,7 +109,7 @@ class Gearbox:
     disks: NameMap[Disk] = ()
     input_shaft: str | None = None
     output_shaft: str | None = None
-    housing: str = "rigid"
+    housing: HousingCoupling = "rigid"
     name: str = "gearbox"
     description: str = ""
     operating: OperatingPoint | None = None

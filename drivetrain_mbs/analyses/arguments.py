@@ -18,6 +18,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from .._validation import check_choice, check_int, check_real, check_sequence
+from ..choices import ResponseMethod, values
 from ..errors import ModelError
 
 MAX_SPEED = 1e5
@@ -249,7 +250,7 @@ def check_cases(cases, path: str = "cases") -> dict:
     return out
 
 
-def check_method(method, path: str = "method") -> str:
+def check_method(method: object, path: str = "method") -> ResponseMethod:
     """Solution method of a forced response: ``"modal"`` or ``"direct"``.
 
     Parameters
@@ -264,7 +265,7 @@ def check_method(method, path: str = "method") -> str:
     str
         The method.
     """
-    return check_choice(method, path, ("modal", "direct"))
+    return check_choice(method, path, values(ResponseMethod))
 
 
 def check_stations(box, points, path: str = "points") -> tuple:

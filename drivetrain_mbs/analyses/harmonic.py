@@ -9,6 +9,7 @@ import numpy as np
 
 from .._threads import single_blas
 from .._validation import check_instance, check_int, check_sequence
+from ..choices import ResponseMethod
 from ..errors import ModelError
 from ..namemap import NameMap
 from .damping_spec import DampingSpec, _mesh_coefficient
@@ -316,7 +317,7 @@ class ForcedResponse:
 @single_blas
 def forced_response(box, torque: float | None = None, speeds=None, harmonics: int = 2,
                     damping: DampingSpec | None = None, options=None, points=(),
-                    unbalance=None, n_modes: int | None = None, method: str = "modal",
+                    unbalance=None, n_modes: int | None = None, method: ResponseMethod = "modal",
                     linearization=None, resolve: bool = True,
                     tolerance: float = TOLERANCE) -> ForcedResponse:
     """Forced response to the mesh excitations over a range of input speeds.
@@ -383,7 +384,7 @@ def forced_response(box, torque: float | None = None, speeds=None, harmonics: in
 
 
 def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: DampingSpec,
-                points=(), n_modes: int | None = None, method: str = "modal",
+                points=(), n_modes: int | None = None, method: ResponseMethod = "modal",
                 solver: ModalSolver | None = None, bearings: bool = True, *,
                 resolve: bool = False, tolerance: float = TOLERANCE,
                 zero: tuple = (), damping_matrix: np.ndarray | None = None) -> ForcedResponse:

@@ -8,14 +8,10 @@ map them back to named outputs (mesh compression, station motion).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
-
 import numpy as np
 
 from .._validation import check_choice, check_sequence
-
-DriveRole = Literal["input", "output"]
-"""A drive station of the model: ``"input"`` or ``"output"``."""
+from ..choices import DriveRole, values
 
 
 @dataclass(frozen=True)
@@ -225,7 +221,7 @@ def linearize_model(model, *, release: tuple[DriveRole, ...] = ()) -> Linearizat
     Linearization
         The linear model at the static state.
     """
-    roles = tuple(check_choice(r, f"release[{i}]", ("input", "output"))
+    roles = tuple(check_choice(r, f"release[{i}]", values(DriveRole))
                   for i, r in enumerate(check_sequence(release, "release")))
     static = model.solve_static()
     m, k, d = model.linearize()

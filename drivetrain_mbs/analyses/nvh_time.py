@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._validation import check_choice
+from ..choices import ErpConvention, values
 from ..errors import ModelError
 from .erp_region import Region, patch_mask
 from .nvh import C_AIR, RHO_AIR, _mode_mask, erp_factor
@@ -114,7 +115,7 @@ class ErpHistory:
 
 def erp_history(run, housing=None, region: Region | None = None, modes: int | None = None,
                 rho: float = RHO_AIR, c: float = C_AIR, loss_factor: float = 1.0,
-                convention: str = "power", label: str = "") -> ErpHistory:
+                convention: ErpConvention = "power", label: str = "") -> ErpHistory:
     """ERP(t) from a `TimeResponse` with a flexible housing.
 
     Parameters
@@ -153,7 +154,7 @@ def erp_history(run, housing=None, region: Region | None = None, modes: int | No
     if run.housing_velocity is None:
         raise ModelError("the run has no flexible housing: simulate with housing='flexible'",
                          "run")
-    check_choice(convention, "convention", ("power", "eq3"))
+    check_choice(convention, "convention", values(ErpConvention))
     housing = _run_housing(run) if housing is None else housing
     if housing.n_coordinates != run.housing_velocity.shape[1]:
         raise ModelError(f"the housing has {housing.n_coordinates} coordinates, the run "

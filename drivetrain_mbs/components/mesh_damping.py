@@ -30,10 +30,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import check_choice, check_instance, check_int, check_real
+from ..choices import MeshDampingModel, values
 from ..errors import ModelError
 from .periodic import PeriodicCurve
 
-DAMPING_MODELS = ("constant", "proportional", "time_varying")
+DAMPING_MODELS = values(MeshDampingModel)
 """Mesh damping models (the damping article's three)."""
 
 
@@ -62,7 +63,7 @@ class MeshDamping:
     1000.0
     """
 
-    model: str = "constant"
+    model: MeshDampingModel = "constant"
     coefficient: float = 0.0
     damping_ratio: float = 0.0
     inertia_a: float | None = None

@@ -31,9 +31,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..choices import BearingLawMode, values
 from .laws import BEARING_TO_MODEL, bearing_user_function
 
-BEARING_LAW_MODES = ("auto", "compact", "exact", "tangent")
+BEARING_LAW_MODES = values(BearingLawMode)
 """How non-constant bearing laws act in time integration."""
 
 

@@ -5,25 +5,27 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .._validation import check_choice, check_int, check_real
+from ..choices import (BearingLawMode, Boundary, DofSet, HousingCoupling, HousingElement,
+                       MeshFunction, MeshModel, SeriesCoupling, ShaftElement, values)
 from ..errors import ModelError
 
-SHAFT_ELEMENTS = ("timoshenko", "beam3d")
+SHAFT_ELEMENTS = values(ShaftElement)
 """Shaft element kinds: consistent Timoshenko super-elements or Exudyn's beams."""
-BOUNDARIES = ("speed", "torque")
+BOUNDARIES = values(Boundary)
 """Drive boundary kinds: prescribed speed (torsion held) or prescribed torque (free)."""
-COUPLINGS = ("rigid", "series", "flexible")
+COUPLINGS = values(HousingCoupling)
 """Housing couplings: rigid ground, bearings in series with the bore compliance, or the
 reduced elastic housing as part of the model."""
-SERIES_COUPLINGS = ("coupled", "per_bore")
+SERIES_COUPLINGS = values(SeriesCoupling)
 """Series couplings: the static housing with coupling between bores, or each bore alone."""
-HOUSING_ELEMENTS = ("matrix", "ffrf")
+HOUSING_ELEMENTS = values(HousingElement)
 """Exudyn item of a flexible housing (grounded or on mounts): constant-matrix element on bore
 nodes, or `ObjectFFRFreducedOrder` with super-element markers."""
-MESH_MODELS = ("linear", "nonlinear")
+MESH_MODELS = values(MeshModel)
 """Mesh elements: linear mean stiffness, or the full `MeshLaw` for time integration."""
-DOF_SETS = ("all", "torsion")
+DOF_SETS = values(DofSet)
 """Coordinates kept in linear analyses: all six per station, or the torsion only."""
-MESH_FUNCTIONS = ("symbolic", "python")
+MESH_FUNCTIONS = values(MeshFunction)
 """How the nonlinear mesh law is evaluated: Exudyn symbolic (native) or Python callback."""
 
 
@@ -111,22 +113,22 @@ class BuildOptions:
     """
 
     max_element_length: float = 0.025
-    shaft_elements: str = "timoshenko"
-    housing: str | None = None
-    housing_series: str = "coupled"
-    housing_element: str = "matrix"
+    shaft_elements: ShaftElement = "timoshenko"
+    housing: HousingCoupling | None = None
+    housing_series: SeriesCoupling = "coupled"
+    housing_element: HousingElement = "matrix"
     housing_points: int = 6
     housing_modes: int | None = None
-    input_boundary: str = "speed"
-    output_boundary: str = "torque"
+    input_boundary: Boundary = "speed"
+    output_boundary: Boundary = "torque"
     input_position: float | None = None
     output_position: float | None = None
-    mesh_model: str = "linear"
+    mesh_model: MeshModel = "linear"
     mesh_laws: dict | None = None
-    bearing_laws: str = "auto"
-    mesh_function: str = "symbolic"
+    bearing_laws: BearingLawMode = "auto"
+    mesh_function: MeshFunction = "symbolic"
     mesh_harmonics: int = 8
-    dofs: str = "all"
+    dofs: DofSet = "all"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "max_element_length", check_real(
@@ -144,8 +146,7 @@ class BuildOptions:
         check_choice(self.output_boundary, "options.output_boundary", BOUNDARIES)
         check_choice(self.mesh_model, "options.mesh_model", MESH_MODELS)
         check_choice(self.mesh_function, "options.mesh_function", MESH_FUNCTIONS)
-        check_choice(self.bearing_laws, "options.bearing_laws",
-                     ("auto", "compact", "exact", "tangent"))
+        check_choice(self.bearing_laws, "options.bearing_laws", values(BearingLawMode))
         check_choice(self.dofs, "options.dofs", DOF_SETS)
         check_int(self.mesh_harmonics, "options.mesh_harmonics", minimum=0, maximum=50)
         if self.mesh_laws is not None:
