@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from .choices import HousingCoupling, SeriesCoupling, values
+from .signal_names import SignalName, of_kind, parse_signal
 
 _RPM = math.pi / 30.0
 COUPLING_CHOICES = values(HousingCoupling)
@@ -125,8 +126,8 @@ def _write_waterfalls(out: Path, runs: dict, names, save) -> None:
     """Run-ups: order waterfalls of the mesh forces (mesh orders drawn) per run."""
     for label, run in runs.items():
         start = run.info["input_speed_start"]
-        for name in [n for n in names if n.endswith(".force") and "-" in n]:
-            mesh = name[:-len(".force")]
+        for name in of_kind(names, "mesh"):
+            mesh = SignalName.parse(name).component
             orders = [(f"{mesh} x{h}", h * run.info["mesh_frequencies"][mesh] / start)
                       for h in (1, 2)]
             save(run.waterfall(name).plot(orders=orders),
@@ -135,14 +136,16 @@ def _write_waterfalls(out: Path, runs: dict, names, save) -> None:
 
 def _headline_signals(run) -> list[str]:
     """Signals of the comparison: bending, torsion, mesh and bearing forces, housing points."""
-    keep = []
-    for name in run.signals:
-        last = name.rsplit(".", 1)[-1]
-        if name.endswith((".bending_acceleration", ".speed_fluctuation", ".radial")) or (
-                last == "force" and "-" in name) or (
-                name.startswith("housing:") and name.count(".") == 1):
-            keep.append(name)
-    return keep
+    return [name for name in run.signals if _headline(parse_signal(name))]
+
+
+def _headline(name: SignalName | None) -> bool:
+    """Whether a signal is one of the comparison's headline signals."""
+    if name is None:
+        return False
+    return (name.kind == "gear" and name.axis is None) or name.kind == "mesh" or (
+        name.kind == "bearing" and name.axis == "radial") or (
+        name.kind == "housing" and name.axis is None)
 
 
 def _write_computation(out: Path, runs: dict) -> None:
@@ -170,7 +173,7 @@ def _write_outputs(out: Path, runs: dict, names, save, save_runs: bool) -> None:
         run.save(out / name)
         print(f"wrote {out / name}.npz/.json")
     first = next(iter(runs.values()))
-    meshes = [n for n in names if n.endswith(".force") and "-" in n]
+    meshes = of_kind(names, "mesh")
     if len(runs) == 1:
         save(first.plot(meshes), out / "mesh_forces.png")
         save(first.plot(meshes, spectrum=True), out / "mesh_force_spectra.png")
@@ -179,9 +182,9 @@ def _write_outputs(out: Path, runs: dict, names, save, save_runs: bool) -> None:
     table.to_csv(out / "comparison.csv")
     (out / "comparison.md").write_text(table.to_markdown(), encoding="utf-8")
     print(f"wrote {out / 'comparison.md'}")
-    groups = {"bending": [n for n in names if n.endswith("bending_acceleration")],
-              "torsion": [n for n in names if n.endswith("speed_fluctuation")],
-              "bearings": [n for n in names if n.endswith(".radial")][:4], "meshes": meshes}
+    groups = {"bending": of_kind(names, "gear", "bending_acceleration"),
+              "torsion": of_kind(names, "gear", "speed_fluctuation"),
+              "bearings": of_kind(names, "bearing", "force", "radial")[:4], "meshes": meshes}
     for group, signals in groups.items():
         if signals:
             save(table.plot_spectra(signals), out / f"spectra_{group}.png")

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..signal_names import SignalName
+
 
 def named_signals(model, raw) -> tuple[dict, dict]:
     """Gear, mesh, bearing, probe, housing-point and mount signals with their units.
@@ -22,22 +24,23 @@ def named_signals(model, raw) -> tuple[dict, dict]:
     """
     signals, units = {}, {}
 
-    def put(name, values, unit):
-        signals[name], units[name] = np.asarray(values, dtype=float), unit
+    def put(name: SignalName, values, unit: str) -> None:
+        key = str(name)
+        signals[key], units[key] = np.asarray(values, dtype=float), unit
 
     _gears(model, raw, put)
     for mesh, force in raw.mesh_forces.items():
-        put(f"{mesh}.force", force, "N")
+        put(SignalName("mesh", mesh, "force"), force, "N")
     _bearings(model, raw, put)
     for (shaft, position), hist in raw.stations.items():
         u = model.frame.to_housing(hist[:, :3])
         for k, axis in enumerate("xyz"):
-            put(f"probe:{shaft}@{position * 1e3:g}.u.{axis}", u[:, k], "m")
+            put(SignalName("probe", f"{shaft}@{position * 1e3:g}", "u", axis), u[:, k], "m")
     _housing_points(model, raw, put)
     for foot, loads in raw.mount_loads.items():   # a housing on mounts: load on each mount
         f = model.frame.to_housing(loads[:, :3])
         for k, axis in enumerate("xyz"):
-            put(f"mount:{foot}.force.{axis}", f[:, k], "N")
+            put(SignalName("mount", foot, "force", axis), f[:, k], "N")
     return signals, units
 
 
@@ -47,16 +50,17 @@ def _gears(model, raw, put) -> None:
     for gear, hist in raw.gears.items():
         acc = model.frame.to_housing(hist[:, :3])
         for k, axis in enumerate("xyz"):
-            put(f"{gear}.acceleration.{axis}", acc[:, k], "m/s^2")
+            put(SignalName("gear", gear, "acceleration", axis), acc[:, k], "m/s^2")
         mesh = next((m for m, p in box.meshes.items() if gear in (p.gear_a.name, p.gear_b.name)),
                     None)
         if mesh is not None:
             n = model.state.meshes[mesh].line_of_action
             axis = np.array(box.shafts[box.gears[gear].shaft].axis)
             n_t = n - n.dot(axis) * axis
-            put(f"{gear}.bending_acceleration", acc @ (n_t / np.linalg.norm(n_t)), "m/s^2")
+            put(SignalName("gear", gear, "bending_acceleration"), acc @ (n_t / np.linalg.norm(n_t)),
+                "m/s^2")
         spin = hist[:, 3] * model.registry.shafts[box.gears[gear].shaft].direction
-        put(f"{gear}.speed_fluctuation", spin - spin.mean(), "rad/s")
+        put(SignalName("gear", gear, "speed_fluctuation"), spin - spin.mean(), "rad/s")
 
 
 def _bearings(model, raw, put) -> None:
@@ -67,9 +71,10 @@ def _bearings(model, raw, put) -> None:
         axis = np.array(box.shafts[box.bearings[bearing].shaft].axis)
         axial = f @ axis
         for k, name in enumerate("xyz"):
-            put(f"{bearing}.force.{name}", f[:, k], "N")
-        put(f"{bearing}.force.axial", axial, "N")
-        put(f"{bearing}.force.radial", np.linalg.norm(f - np.outer(axial, axis), axis=1), "N")
+            put(SignalName("bearing", bearing, "force", name), f[:, k], "N")
+        put(SignalName("bearing", bearing, "force", "axial"), axial, "N")
+        put(SignalName("bearing", bearing, "force", "radial"),
+            np.linalg.norm(f - np.outer(axial, axis), axis=1), "N")
 
 
 def _housing_points(model, raw, put) -> None:
@@ -80,6 +85,6 @@ def _housing_points(model, raw, put) -> None:
     housing = model.registry.housing.housing
     for name, acc in raw.housing_points.items():
         normal = surface_normal(housing, housing.measuring_points[name].position)
-        put(f"housing:{name}.acceleration", acc @ normal, "m/s^2")
+        put(SignalName("housing", name, "acceleration"), acc @ normal, "m/s^2")
         for k, axis in enumerate("xyz"):
-            put(f"housing:{name}.acceleration.{axis}", acc[:, k], "m/s^2")
+            put(SignalName("housing", name, "acceleration", axis), acc[:, k], "m/s^2")

@@ -10,6 +10,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ..errors import ModelError
+from ..signal_names import of_kind, parse_signal
 from .signals import Spectrum, Waterfall, amplitude_spectrum, order_spectrum, waterfall
 
 SCHEMA_VERSION = 1
@@ -75,18 +76,17 @@ class TimeResponse:
             E.g. ``run["G1"].acceleration`` (n, 3), ``run["B3"].force`` (n, 3),
             ``run["G1-G2"].force`` (n,).
         """
-        prefix = component + "."
-        names = [n for n in self.signals if n.startswith(prefix)]
+        parts = {n: parse_signal(n) for n in self.signals}
+        names = [n for n, p in parts.items() if p is not None and p.owner == component]
         if not names:
             raise KeyError(f"no signals of {component!r}")
         out = {}
         for name in names:
-            rest = name[len(prefix):]
-            base, _, axis = rest.rpartition(".")
-            if axis in ("x", "y", "z") and base:
-                out.setdefault(base, {})[axis] = self.signals[name]
+            part = parts[name]
+            if part.axis in ("x", "y", "z"):
+                out.setdefault(part.quantity, {})[part.axis] = self.signals[name]
             else:
-                out[rest] = self.signals[name]
+                out[part.field] = self.signals[name]
         for key, value in list(out.items()):
             if isinstance(value, dict):
                 out[key] = np.column_stack([value["x"], value["y"], value["z"]])
@@ -292,7 +292,7 @@ class TimeResponse:
             The figure.
         """
         from ..plotting_time import plot_signals
-        names = names or [n for n in self.signals if n.endswith(".force") and "-" in n]
+        names = names or of_kind(self.signals, "mesh")
         return plot_signals({"": self}, names, spectrum, axes)
 
     def save(self, path: str | Path) -> None:

@@ -34,6 +34,7 @@ from typing import Literal
 import numpy as np
 
 from ..errors import ModelError, ResolutionWarning
+from ..signal_names import of_kind
 
 PERIOD_ERROR = 0.005
 """Frequency (period) error of the integrator at the highest resolved frequency, auto step."""
@@ -387,8 +388,9 @@ def acceleration_signals(run) -> list[str]:
     list of str
         Signal names.
     """
-    return [n for n in run.signals if n.endswith(".bending_acceleration")
-            or (n.startswith("housing:") and n.endswith(".acceleration"))]
+    keep = set(of_kind(run.signals, "gear", "bending_acceleration")
+               + of_kind(run.signals, "housing", "acceleration", None))
+    return [n for n in run.signals if n in keep]
 
 
 def compare_steps(run, half, window: float) -> StepConvergence:
