@@ -13,13 +13,21 @@ from __future__ import annotations
 import difflib
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .._validation import check_choice, check_int, check_real, check_sequence
 from ..choices import ResponseMethod, values
+from ..components.excitation import OperatingPoint
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from ..gearbox import Gearbox
+
+Stations = Sequence[tuple[str, float]]
+"""Recorded stations of an analysis: (shaft name, axial position in m) pairs."""
 
 MAX_SPEED = 1e5
 """Largest input speed magnitude (rad/s), as `OperatingPoint` (about 955,000 rpm)."""
@@ -82,6 +90,37 @@ def check_operating(operating, path: str = "operating"):
     from ..components.excitation import OperatingPoint
     if not isinstance(operating, OperatingPoint):
         raise ModelError(f"must be an OperatingPoint, got {type(operating).__name__}", path)
+    return operating
+
+
+def check_optional_operating(operating: object, function: str,
+                             path: str = "operating") -> OperatingPoint | None:
+    """The second argument of an analysis: an `OperatingPoint` or None.
+
+    Every analysis takes ``(box, operating)`` positionally and the rest by keyword; a
+    number or a sequence here is a call in an older argument order, refused with the
+    keywords to use instead.
+
+    Parameters
+    ----------
+    operating : OperatingPoint or None
+        Candidate operating point.
+    function : str
+        The analysis, for the message.
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    OperatingPoint or None
+        ``operating``.
+    """
+    if operating is None:
+        return None
+    if not isinstance(operating, OperatingPoint):
+        raise ModelError(f"must be an OperatingPoint or None, got {type(operating).__name__}: "
+                         f"{function}(box, operating, *, ...) takes speeds, torques and "
+                         "options by keyword only", path)
     return operating
 
 
@@ -268,14 +307,14 @@ def check_method(method: object, path: str = "method") -> ResponseMethod:
     return check_choice(method, path, values(ResponseMethod))
 
 
-def check_stations(box, points, path: str = "points") -> tuple:
+def check_stations(box: Gearbox, stations: object, path: str = "stations") -> tuple:
     """(shaft, position) stations: a known shaft and a position on it (m).
 
     Parameters
     ----------
     box : Gearbox
         The gearbox.
-    points : sequence of (str, float)
+    stations : sequence of (str, float)
         Candidate stations.
     path : str, optional
         Argument name for errors.
@@ -286,7 +325,7 @@ def check_stations(box, points, path: str = "points") -> tuple:
         The stations.
     """
     out = []
-    for i, item in enumerate(check_sequence(points, path)):
+    for i, item in enumerate(check_sequence(stations, path)):
         where = f"{path}[{i}]"
         if isinstance(item, (str, bytes)) or len(check_sequence(item, where)) != 2:
             raise ModelError(f"must be a (shaft, position (m)) pair, got {item!r}", where)
@@ -487,8 +526,9 @@ def check_flag(value, path: str) -> bool:
     return bool(value)
 
 
-def check_run(box, duration, probes=(), discard=0.0, ramp_to=None, spectral_radius=0.9,
-              progress=None) -> tuple[float, tuple]:
+def check_run(box: Gearbox, duration: object, stations: object = (), discard: object = 0.0,
+              ramp_to: object = None, spectral_radius: object = 0.9,
+              progress: object = None) -> tuple[float, tuple]:
     """Arguments of a time-domain run other than the step (`check_step`, `check_step_count`).
 
     Parameters
@@ -497,7 +537,7 @@ def check_run(box, duration, probes=(), discard=0.0, ramp_to=None, spectral_radi
         The gearbox.
     duration : float
         Simulated time (s), 1e-4 to 1e3 s plausible.
-    probes : sequence of (str, float), optional
+    stations : sequence of (str, float), optional
         Stations to record (`check_stations`).
     discard : float or "auto", optional
         Start-up time removed, less than the duration (s).
@@ -511,7 +551,7 @@ def check_run(box, duration, probes=(), discard=0.0, ramp_to=None, spectral_radi
     Returns
     -------
     tuple
-        The duration (s) and the probes.
+        The duration (s) and the stations.
     """
     duration = check_real(duration, "duration", unit="s", minimum=0.0, strict_minimum=True,
                           plausible=(1e-4, 1e3))
@@ -523,7 +563,7 @@ def check_run(box, duration, probes=(), discard=0.0, ramp_to=None, spectral_radi
     check_real(spectral_radius, "spectral_radius", unit="-", minimum=0.0, maximum=1.0)
     if progress is not None:
         check_flag(progress, "progress")
-    return duration, check_stations(box, probes, "probes")
+    return duration, check_stations(box, stations)
 
 
 def check_step(step, duration: float, path: str = "step") -> float:
@@ -581,25 +621,25 @@ def check_step_count(duration: float, step: float, values_per_step: int = 200,
     return steps
 
 
-def stored_values(box, probes=(), housing_coordinates: int = 0) -> int:
+def stored_values(box: Gearbox, stations: Stations = (), housing_coordinates: int = 0) -> int:
     """Values a time-domain run stores per step (estimate for `check_step_count`).
 
     Parameters
     ----------
     box : Gearbox
         The gearbox.
-    probes : sequence, optional
-        Probed stations.
+    stations : sequence, optional
+        Recorded stations.
     housing_coordinates : int, optional
         Coordinates of a flexible housing (its velocities are stored) (-).
 
     Returns
     -------
     int
-        Time plus 6 per bearing, 6 per gear, 6 per mesh, 6 per probe and the
+        Time plus 6 per bearing, 6 per gear, 6 per mesh, 6 per station and the
         housing coordinates (-).
     """
-    return 1 + 6 * (len(box.bearings) + len(box.gears) + len(box.meshes) + len(probes)) + (
+    return 1 + 6 * (len(box.bearings) + len(box.gears) + len(box.meshes) + len(stations)) + (
         housing_coordinates)
 
 

@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.linalg import eigh
 from scipy.optimize import linear_sum_assignment
 
@@ -14,6 +17,11 @@ from .._validation import check_int, check_sequence
 from ..errors import ModelError
 from .linearization import Linearization, linearize
 from .modal import _complex_modes
+
+if TYPE_CHECKING:
+    from ..components.excitation import OperatingPoint
+    from ..exudyn_model import BuildOptions
+    from ..gearbox import Gearbox
 
 
 @dataclass(frozen=True)
@@ -86,8 +94,10 @@ class CampbellResult:
 
 
 @single_blas
-def campbell(box, speeds, torque: float | None = None, options=None, n_modes: int = 20,
-             harmonics=(1, 2), basis_size: int | None = None) -> CampbellResult:
+def campbell(box: Gearbox, operating: OperatingPoint | None = None, *,
+             speeds: ArrayLike | None = None, torque: float | None = None,
+             options: BuildOptions | None = None, n_modes: int = 20,
+             harmonics: Sequence[int] = (1, 2), basis_size: int | None = None) -> CampbellResult:
     """Campbell diagram with gyroscopic effects and speed-dependent bearings.
 
     The equations at every speed are projected on the undamped modes of the
@@ -98,10 +108,14 @@ def campbell(box, speeds, torque: float | None = None, options=None, n_modes: in
     ----------
     box : Gearbox
         The gearbox.
+    operating : OperatingPoint, optional
+        Operating point (its torque and engine orders; its speed is replaced by
+        ``speeds``); default the gearbox's own.
     speeds : sequence of float
-        Input speeds (rad/s), ascending.
+        Input speeds (rad/s), ascending (keyword only, as every argument after
+        ``operating``).
     torque : float, optional
-        Input torque of the static state (N m); default the model's operating one.
+        Input torque of the static state (N m); default the operating point's.
     options : BuildOptions, optional
         Model options.
     n_modes : int, optional
@@ -117,18 +131,19 @@ def campbell(box, speeds, torque: float | None = None, options=None, n_modes: in
         Tracked branches, order lines and crossings.
     """
     from ..components.excitation import OperatingPoint
-    from .arguments import check_box
+    from .arguments import check_box, check_optional_operating
     check_box(box)
+    operating = check_optional_operating(operating, "campbell")
     speeds, torque, n_modes = _checked(speeds, torque, n_modes, harmonics, basis_size)
-    op0 = box.operating
+    op0 = operating if operating is not None else box.operating
     t = (op0.input_torque if op0 else 0.0) if torque is None else float(torque)
-    lin = linearize(box, OperatingPoint(speeds[0], t), options)
+    lin = linearize(box, OperatingPoint(speeds[0], t), options=options)
     basis = _basis(lin, basis_size or max(3 * n_modes, 60))
     freqs, shapes, whirl = _sweep(lin, basis, speeds, n_modes)
     freqs, shapes, whirl, mac_min = _track(freqs, shapes, whirl)
     from .modal import modes_of
     labels = modes_of(lin).labels[:n_modes]
-    orders = _order_lines(box, harmonics)
+    orders = _order_lines(box, harmonics, op0)
     return CampbellResult(speeds, freqs, labels, whirl, orders,
                           _crossings(speeds, freqs, orders), mac_min)
 
@@ -188,7 +203,7 @@ def _track(freqs, shapes, whirl):
     return np.array(out_f), previous, out_w, mac_min
 
 
-def _order_lines(box, harmonics) -> dict[str, float]:
+def _order_lines(box, harmonics, op) -> dict[str, float]:
     lines = {}
     for name in box.topology.path_meshes:
         gear = box.meshes[name].gear_a
@@ -196,7 +211,6 @@ def _order_lines(box, harmonics) -> dict[str, float]:
         for h in harmonics:
             check_int(h, "harmonics", minimum=1)
             lines[f"{name} x{h}"] = h * gear.teeth * ratio / (2 * math.pi)
-    op = box.operating
     if op is not None and op.excitation is not None:
         for n in op.excitation.orders:
             lines[f"input order {n:g}"] = n / (2 * math.pi)

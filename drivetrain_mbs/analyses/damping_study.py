@@ -20,9 +20,12 @@ import csv
 import math
 import time
 from dataclasses import dataclass
+from collections.abc import Callable, Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._threads import single_blas
 from .._validation import check_int
@@ -30,6 +33,10 @@ from ..components.bearing import BearingDamping
 from ..errors import ModelError
 from .damping_spec import DampingSpec
 from .peaks import TOLERANCE
+
+if TYPE_CHECKING:
+    from ..exudyn_model import BuildOptions
+    from ..gearbox import Gearbox
 
 _ZERO_BEARING = BearingDamping((0.0,) * 3, (0.0,) * 3)
 
@@ -291,10 +298,15 @@ class DampingStudy:
 
 
 @single_blas
-def damping_study(box, torques=None, speeds=None, cases: dict | None = None, harmonics: int = 2,
-                  options=None, n_modes: int | None = None, progress=None,
+def damping_study(box: Gearbox, *, torques: ArrayLike | None = None,
+                  speeds: ArrayLike | None = None, cases: Mapping | str | None = None,
+                  harmonics: int = 2, options: BuildOptions | None = None,
+                  n_modes: int | None = None, progress: Callable[[int, int], object] | None = None,
                   tolerance: float = TOLERANCE) -> DampingStudy:
     """Resolved maximum dynamic factors of every damping case over torques and speeds.
+
+    A sweep over the input torque: it takes no operating point, and every argument
+    after ``box`` by keyword.
 
     Parameters
     ----------
@@ -357,7 +369,7 @@ def _one_torque(box, torque, speeds, cases, harmonics, options, n_modes, toleran
     from .harmonic_solver import zero_sources
     from .harmonic_solver import ModalSolver, mesh_sources
     from .linearization import linearize
-    lin = linearize(box, OperatingPoint(speeds[0], torque), options)
+    lin = linearize(box, OperatingPoint(speeds[0], torque), options=options)
     sources = mesh_sources(lin, harmonics)
     top = max(float(np.max(np.abs(speeds))), float(ARTICLE_SPEEDS[-1]))
     max_f = max(s.factor for s in sources) * top / (2 * math.pi)

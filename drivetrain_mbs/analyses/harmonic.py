@@ -3,20 +3,31 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._threads import single_blas
 from .._validation import check_instance, check_int, check_sequence
 from ..choices import ResponseMethod
 from ..errors import ModelError
 from ..namemap import NameMap
+from . import arguments as a
+from .arguments import Stations
 from .damping_spec import DampingSpec, _mesh_coefficient
 from .harmonic_solver import (ModalSolver, Source, direct_solve, engine_sources, mesh_sources,
                               unbalance_sources, zero_sources)
 from .peaks import (TOLERANCE, Refinement, ResolvedPeak, grid_line, labelled_peak,
                     local_maxima, refine_maxima)
+
+if TYPE_CHECKING:
+    from ..components.excitation import OperatingPoint
+    from ..exudyn_model import BuildOptions
+    from ..gearbox import Gearbox
+    from .linearization import Linearization
 
 
 @dataclass(frozen=True)
@@ -315,11 +326,13 @@ class ForcedResponse:
 
 
 @single_blas
-def forced_response(box, torque: float | None = None, speeds=None, harmonics: int = 2,
-                    damping: DampingSpec | None = None, options=None, points=(),
-                    unbalance=None, n_modes: int | None = None, method: ResponseMethod = "modal",
-                    linearization=None, resolve: bool = True,
-                    tolerance: float = TOLERANCE) -> ForcedResponse:
+def forced_response(box: Gearbox, operating: OperatingPoint | None = None, *,
+                    speeds: ArrayLike | None = None, torque: float | None = None,
+                    harmonics: int = 2, damping: DampingSpec | str | None = None,
+                    options: BuildOptions | None = None, stations: Stations = (),
+                    unbalance: Mapping[str, float] | None = None, n_modes: int | None = None,
+                    method: ResponseMethod = "modal", linearization: Linearization | None = None,
+                    resolve: bool = True, tolerance: float = TOLERANCE) -> ForcedResponse:
     """Forced response to the mesh excitations over a range of input speeds.
 
     Each loaded mesh is excited by k_m e_h along its line of action, e_h the
@@ -338,10 +351,14 @@ def forced_response(box, torque: float | None = None, speeds=None, harmonics: in
     ----------
     box : Gearbox
         The gearbox.
-    torque : float, optional
-        Input torque of the static state (N m); default the model's operating one.
+    operating : OperatingPoint, optional
+        Operating point (its torque and engine orders; its speed is replaced by
+        ``speeds``); default the gearbox's own.
     speeds : sequence of float
-        Input speeds (rad/s), >= 0.
+        Input speeds (rad/s), >= 0 (keyword only, as every argument after
+        ``operating``).
+    torque : float, optional
+        Input torque of the static state (N m); default the operating point's.
     harmonics : int, optional
         Mesh harmonics per mesh (-).
     damping : DampingSpec or {"default", "none"}, optional
@@ -349,7 +366,7 @@ def forced_response(box, torque: float | None = None, speeds=None, harmonics: in
         ``"none"`` for `DampingSpec.none()` (the words of study files).
     options : BuildOptions, optional
         Model options.
-    points : sequence of (str, float), optional
+    stations : sequence of (str, float), optional
         (shaft, position) stations whose response is reported (-, m).
     unbalance : mapping of str to float, optional
         Gear or disk name -> unbalance (kg m).
@@ -371,20 +388,24 @@ def forced_response(box, torque: float | None = None, speeds=None, harmonics: in
     ForcedResponse
         Mesh and bearing forces, dynamic factors, point responses, resolved maxima.
     """
-    speeds, damping, points, unbalance = _checked(box, torque, speeds, damping, points, unbalance,
-                                                  n_modes, method, linearization)
+    operating = a.check_optional_operating(operating, "forced_response")
+    speeds, damping, stations, unbalance = _checked(box, operating, torque, speeds, damping,
+                                                    stations, unbalance, n_modes, method,
+                                                    linearization)
     harmonics = check_int(harmonics, "harmonics", minimum=1, maximum=20)
-    lin = linearization if linearization is not None else _linearize(box, torque, speeds, options)
+    lin = linearization if linearization is not None else _linearize(box, operating, torque,
+                                                                      speeds, options)
     sources = mesh_sources(lin, harmonics) + engine_sources(lin) + unbalance_sources(lin, unbalance)
     if not sources:
         raise ModelError("nothing excites this gearbox (no loaded mesh, engine order or "
                          "unbalance)", "torque")
-    return response_of(lin, speeds, sources, damping, points, n_modes, method, resolve=resolve,
+    return response_of(lin, speeds, sources, damping, stations, n_modes, method, resolve=resolve,
                        tolerance=tolerance, zero=tuple(zero_sources(sources, lin)))
 
 
-def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: DampingSpec,
-                points=(), n_modes: int | None = None, method: ResponseMethod = "modal",
+def response_of(lin: Linearization, speeds: np.ndarray, sources: list[Source],
+                damping: DampingSpec, stations: Stations = (), n_modes: int | None = None,
+                method: ResponseMethod = "modal",
                 solver: ModalSolver | None = None, bearings: bool = True, *,
                 resolve: bool = False, tolerance: float = TOLERANCE,
                 zero: tuple = (), damping_matrix: np.ndarray | None = None) -> ForcedResponse:
@@ -400,8 +421,8 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
         Excitations.
     damping : DampingSpec
         Damping.
-    points : sequence of (str, float), optional
-        Stations to report (-, m).
+    stations : sequence of (str, float), optional
+        (shaft, position) stations to report (-, m).
     n_modes : int, optional
         Modes of the modal solution.
     method : {"modal", "direct"}, optional
@@ -429,7 +450,7 @@ def response_of(lin, speeds: np.ndarray, sources: list[Source], damping: Damping
     d = damping.matrix(lin) if damping_matrix is None else damping_matrix
     if method == "modal" or resolve:
         solver = solver or _solver(lin, speeds, sources, n_modes)
-    rows, layout = _rows_of(lin, points, bearings, solver)
+    rows, layout = _rows_of(lin, stations, bearings, solver)
     if method == "modal":
         amp = solver.solve(d, damping.modal_ratio, speeds, sources, rows)
     elif method == "direct":
@@ -577,9 +598,9 @@ def _relevant_seeds(result: ForcedResponse, solver: ModalSolver, d: np.ndarray,
     return np.unique(np.concatenate(kept)) if kept else np.zeros(0)
 
 
-def _checked(box, torque, speeds, damping, points, unbalance, n_modes, method, linearization):
+def _checked(box, operating, torque, speeds, damping, stations, unbalance, n_modes, method,
+             linearization):
     """The arguments of `forced_response`, checked before any work (see `arguments`)."""
-    from . import arguments as a
     a.check_box(box)
     torque = a.check_torque(torque)
     if linearization is not None:
@@ -587,24 +608,25 @@ def _checked(box, torque, speeds, damping, points, unbalance, n_modes, method, l
         check_instance(linearization, "linearization", Linearization, "a Linearization")
         op, torque = linearization.model.operating, linearization.model.operating.input_torque
     else:
-        op = box.operating
+        op = operating if operating is not None else box.operating
     a.check_engine_orders(op, torque)
     a.check_modes(n_modes)
     a.check_method(method)
-    return (a.check_speeds(speeds), a.check_damping(damping), a.check_stations(box, points),
+    return (a.check_speeds(speeds), a.check_damping(damping),
+            a.check_stations(box, stations, "stations"),
             a.check_unbalance(box, unbalance))
 
 
-def _linearize(box, torque, speeds, options):
+def _linearize(box, operating, torque, speeds, options):
     from ..components.excitation import OperatingPoint
     from .linearization import linearize
-    op0 = box.operating
+    op0 = operating if operating is not None else box.operating
     t = (op0.input_torque if op0 else 0.0) if torque is None else float(torque)
     first = _speeds(speeds)[0]
     excitation = op0.excitation if op0 else None
     # engine orders: a speed-driven input holds the mean speed only (harmonic_solver.engine_sources)
     release = ("input",) if excitation is not None else ()
-    return linearize(box, OperatingPoint(first, t, excitation), options, release=release)
+    return linearize(box, OperatingPoint(first, t, excitation), options=options, release=release)
 
 
 def _speeds(speeds) -> np.ndarray:

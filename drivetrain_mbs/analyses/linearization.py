@@ -8,10 +8,17 @@ map them back to named outputs (mesh compression, station motion).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .._validation import check_choice, check_sequence
 from ..choices import DriveRole, values
+
+if TYPE_CHECKING:
+    from ..components.excitation import OperatingPoint
+    from ..exudyn_model import BuildOptions
+    from ..gearbox import Gearbox
 
 
 @dataclass(frozen=True)
@@ -174,7 +181,8 @@ class Linearization:
         return scale * self.gyroscopic
 
 
-def linearize(box, operating=None, options=None, *,
+def linearize(box: Gearbox, operating: OperatingPoint | None = None, *,
+              options: BuildOptions | None = None,
               release: tuple[DriveRole, ...] = ()) -> Linearization:
     """Build the model, solve the static state and linearize there.
 
@@ -201,7 +209,8 @@ def linearize(box, operating=None, options=None, *,
         The linear model.
     """
     from ..exudyn_model import build
-    from .arguments import check_box
+    from .arguments import check_box, check_optional_operating
+    operating = check_optional_operating(operating, "linearize")
     model = build(check_box(box), operating, options)
     return linearize_model(model, release=release)
 

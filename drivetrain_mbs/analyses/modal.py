@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.linalg import eig, eigh
@@ -12,6 +13,11 @@ from .._threads import single_blas
 from ..errors import ModelError, SolverError
 from .linearization import Linearization, linearize
 from .mode_energy import classify
+
+if TYPE_CHECKING:
+    from ..components.excitation import OperatingPoint
+    from ..exudyn_model import BuildOptions
+    from ..gearbox import Gearbox
 
 RIGID_BODY_LIMIT = 0.5
 """Modes below this frequency are reported as rigid-body modes (Hz)."""
@@ -133,7 +139,8 @@ class ModalResult:
 
 
 @single_blas
-def modal(box, operating=None, options=None, max_frequency: float = 10_000.0,
+def modal(box: Gearbox, operating: OperatingPoint | None = None, *,
+          options: BuildOptions | None = None, max_frequency: float = 10_000.0,
           gyroscopic: bool = True) -> ModalResult:
     """Eigenfrequencies and labelled mode shapes at an operating point.
 
@@ -159,7 +166,7 @@ def modal(box, operating=None, options=None, max_frequency: float = 10_000.0,
     from .arguments import check_flag
     check_real(max_frequency, "max_frequency", unit="Hz", minimum=0.0, strict_minimum=True)
     check_flag(gyroscopic, "gyroscopic")
-    return modes_of(linearize(box, operating, options), max_frequency, gyroscopic)
+    return modes_of(linearize(box, operating, options=options), max_frequency, gyroscopic)
 
 
 def modes_of(lin: Linearization, max_frequency: float = 10_000.0,

@@ -3,10 +3,16 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..namemap import NameMap
+
+if TYPE_CHECKING:
+    from ..components.excitation import OperatingPoint
+    from ..exudyn_model import BuildOptions
+    from ..gearbox import Gearbox
 
 
 @dataclass(frozen=True)
@@ -142,7 +148,8 @@ class StaticResult:
         return plot_deflections(self, ax)
 
 
-def static(box, operating=None, options=None) -> StaticResult:
+def static(box: Gearbox, operating: OperatingPoint | None = None, *,
+           options: BuildOptions | None = None) -> StaticResult:
     """Static equilibrium under the operating torque, the output torsion held.
 
     Parameters
@@ -161,7 +168,8 @@ def static(box, operating=None, options=None) -> StaticResult:
         shaft deflection lines.
     """
     from ..exudyn_model import build
-    from .arguments import check_box
+    from .arguments import check_box, check_optional_operating
+    operating = check_optional_operating(operating, "static")
     model = build(check_box(box), operating, options)
     return static_result(model, model.solve_static())
 

@@ -8,19 +8,34 @@ import sys
 import time as _time
 import warnings
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .._validation import check_real
+from ..choices import HousingCoupling
 from ..errors import ModelError, ResolutionWarning
+from . import arguments as a
+from .arguments import Stations
 from .signals import steady_state_time
 from .time_response import TimeResponse
 from .time_step import CHECK_WINDOW, choose_step, compare_steps
 
+if TYPE_CHECKING:
+    from collections.abc import Callable
 
-def simulate(box, operating=None, duration: float = 0.1, step: float | None = None, housing=None,
-             probes=(), discard=0.0, ramp_to: float | None = None, options=None, progress=None,
-             spectral_radius: float = 0.9, damping=None, *, band: float | None = None,
-             check_step: bool | float = False) -> TimeResponse:
+    from ..components.excitation import OperatingPoint
+    from ..exudyn_model import BuildOptions
+    from ..gearbox import Gearbox
+    from .damping_spec import DampingSpec
+
+
+def simulate(box: Gearbox, operating: OperatingPoint | None = None, *, duration: float = 0.1,
+             step: float | None = None, housing: HousingCoupling | None = None,
+             stations: Stations = (), discard: float | str = 0.0, ramp_to: float | None = None,
+             options: BuildOptions | None = None, progress: bool | None = None,
+             spectral_radius: float = 0.9, damping: DampingSpec | str | None = None,
+             band: float | None = None, check_step: bool | float = False) -> TimeResponse:
     """Time-domain run of the gearbox model from its static equilibrium.
 
     The nonlinear mesh laws (time-varying stiffness, transmission-error excitation,
@@ -34,7 +49,7 @@ def simulate(box, operating=None, duration: float = 0.1, step: float | None = No
     operating : OperatingPoint, optional
         Speed, torque and engine orders; default the model's own.
     duration : float, optional
-        Simulated time (s).
+        Simulated time (s); keyword only, as every argument after ``operating``.
     step : float, optional
         Time step (s); default chosen from the content the run must resolve (the
         highest significant mesh harmonic, engine order at the highest speed, the
@@ -43,8 +58,9 @@ def simulate(box, operating=None, duration: float = 0.1, step: float | None = No
     housing : {"rigid", "series", "flexible"} or None, optional
         Housing coupling (see `BuildOptions.housing`); default the gearbox's. The
         flexible coupling adds the housing's measuring-point accelerations.
-    probes : sequence of (str, float), optional
-        (shaft, position) stations whose displacements are recorded (-, m).
+    stations : sequence of (str, float), optional
+        (shaft, position) stations whose displacements are recorded (-, m); their
+        signals are named ``probe:<shaft>@<mm>.u.x|y|z``.
     discard : float or "auto", optional
         Start-up time removed from the result (s); ``"auto"`` removes everything
         before the detected steady state.
@@ -76,13 +92,12 @@ def simulate(box, operating=None, duration: float = 0.1, step: float | None = No
         Gear, mesh and bearing signals.
     """
     from ..exudyn_model import build
-    from .arguments import check_box
-    check_box(box)
-    op = operating or box.operating
+    a.check_box(box)
+    op = a.check_optional_operating(operating, "simulate") or box.operating
     if op is None:
         raise ModelError("no operating point given and the model has none", "operating")
-    duration, probes, damping = _checked(box, op, duration, step, probes, discard, ramp_to,
-                                         spectral_radius, progress, damping)
+    duration, stations, damping = _checked(box, op, duration, step, stations, discard, ramp_to,
+                                           spectral_radius, progress, damping)
     if band is not None:
         band = check_real(band, "band", unit="Hz", minimum=0.0, strict_minimum=True)
     window = _check_window(check_step, duration)
@@ -93,9 +108,9 @@ def simulate(box, operating=None, duration: float = 0.1, step: float | None = No
     choice = choose_step(model, step, speed_factor=_speed_factor(op, ramp, duration),
                          band=band, spectral_radius=spectral_radius, max_step=duration / 100)
     step = choice.step
-    _check_step_count(box, duration, step, probes)
+    _check_step_count(box, duration, step, stations)
     bar = _Progress(duration) if (progress if progress is not None else sys.stderr.isatty()) else None
-    raw = model.integrate(duration, step, stations=probes, spectral_radius=spectral_radius,
+    raw = model.integrate(duration, step, stations=stations, spectral_radius=spectral_radius,
                           ramp=ramp, progress=bar, damping=damping)
     if bar is not None:
         bar.close()
@@ -134,24 +149,22 @@ def _half_step_run(box, op, window: float, step: float, options, spectral_radius
                         ramp_to=None if ramp == 0.0 else op.input_speed + ramp * window)
 
 
-def _checked(box, op, duration, step, probes, discard, ramp_to, spectral_radius, progress,
+def _checked(box, op, duration, step, stations, discard, ramp_to, spectral_radius, progress,
              damping):
     """The arguments of `simulate`, checked before any work (see `arguments`); a given step
     also against the memory its step count needs."""
-    from . import arguments as a
     a.check_operating(op)
-    duration, probes = a.check_run(box, duration, probes, discard, ramp_to, spectral_radius,
-                                   progress)
+    duration, stations = a.check_run(box, duration, stations, discard, ramp_to, spectral_radius,
+                                     progress)
     a.check_engine_orders(op)
     if step is not None:
-        _check_step_count(box, duration, a.check_step(step, duration), probes)
-    return duration, probes, a.check_damping(damping)
+        _check_step_count(box, duration, a.check_step(step, duration), stations)
+    return duration, stations, a.check_damping(damping)
 
 
-def _check_step_count(box, duration: float, step: float, probes) -> None:
+def _check_step_count(box, duration: float, step: float, stations) -> None:
     """Refuse a run whose stored signals would not fit in memory (given or chosen step)."""
-    from . import arguments as a
-    a.check_step_count(duration, step, a.stored_values(box, probes))
+    a.check_step_count(duration, step, a.stored_values(box, stations))
 
 
 def default_options(operating):
@@ -290,11 +303,10 @@ def compare(run_a: TimeResponse, run_b: TimeResponse, labels=("a", "b"), signals
     Comparison
         The table (the housing-coupling paper's Tables 5-7 style), with spectra.
     """
-    from .arguments import check_result
     from .comparison import Comparison
     for key, run in (("run_a", run_a), ("run_b", run_b)):
-        check_result(run, key, ("signals", "units", "max", "rms"), "a TimeResponse",
-                     "dm.simulate")
+        a.check_result(run, key, ("signals", "units", "max", "rms"), "a TimeResponse",
+                       "dm.simulate")
     names = list(signals) if signals is not None else [n for n in run_a.signals
                                                        if n in run_b.signals]
     rows = []

@@ -122,8 +122,8 @@ def decode_options(value: Any, path: str = "analysis.options"):
         raise _reroot(exc, "options", path) from None
 
 
-def decode_points(value: Any, path: str = "analysis.points") -> tuple:
-    """Response points from plain data: a list of [shaft, position (m)] pairs.
+def decode_stations(value: Any, path: str = "analysis.stations") -> tuple:
+    """Recorded stations from plain data: a list of [shaft, position (m)] pairs.
 
     Parameters
     ----------
@@ -135,7 +135,7 @@ def decode_points(value: Any, path: str = "analysis.points") -> tuple:
     Returns
     -------
     tuple of (str, float)
-        The points.
+        The stations.
     """
     if not isinstance(value, (list, tuple)):
         raise ModelError("must be a list of [shaft, position] pairs", path)

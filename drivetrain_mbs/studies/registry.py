@@ -215,7 +215,7 @@ def _register_builtins() -> None:
     from ..analyses import campbell, damping_study, forced_response, modal, static
     from .reports import damping_report
     damping = {"damping": arguments.decode_damping, "options": arguments.decode_options,
-               "points": arguments.decode_points}
+               "stations": arguments.decode_stations}
     options = {"options": arguments.decode_options}
     register_analysis("static", static, converters.static_arrays, options,
                       excluded=("operating",))

@@ -48,5 +48,5 @@ def register_simulate() -> None:
     from .registry import register_analysis
     register_analysis("simulate", simulate, time_response_arrays,
                       {"options": arguments.decode_options, "damping": arguments.decode_damping,
-                       "probes": arguments.decode_points},
+                       "stations": arguments.decode_stations},
                       excluded=("operating", "progress"))
