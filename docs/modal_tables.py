@@ -60,7 +60,7 @@ def friswell_table() -> str:
     for length in lengths:
         options = dm.BuildOptions(max_element_length=length, input_boundary="torque")
         results[length] = lateral(dm.modal(friswell_rotor(), dm.OperatingPoint(0.0, 0.0),
-                                           options))[:6] * 2 * math.pi
+                                           options=options))[:6] * 2 * math.pi
     finest = results[lengths[-1]]
     book = FRISWELL_0 * 2 * math.pi
     lines = ["| element length m | elements | w1 = w2 | w3 = w4 | w5 = w6 "

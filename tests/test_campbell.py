@@ -23,9 +23,9 @@ def test_reduced_campbell_matches_direct_solves():
     # from 100 rpm: at standstill the isotropic rotor's mode pairs are degenerate and any
     # basis of a pair is a mode, so the MAC to the whirling pair is 0.5 by construction
     speeds = np.linspace(100.0, 6000.0, 31) * rpm
-    result = dm.campbell(box, speeds, options=OPTIONS, n_modes=12)
+    result = dm.campbell(box, speeds=speeds, options=OPTIONS, n_modes=12)
     assert result.mac_min > 0.9
-    direct = dm.modal(box, dm.OperatingPoint(speeds[-1], 0.0), OPTIONS)
+    direct = dm.modal(box, dm.OperatingPoint(speeds[-1], 0.0), options=OPTIONS)
     lateral_direct = np.sort([f for f, k in zip(direct.frequencies, direct.kinds)
                               if k.startswith("bending")])[:6]
     top = np.sort(result.frequencies[-1])
@@ -36,7 +36,7 @@ def test_reduced_campbell_matches_direct_solves():
 def test_whirl_branches_split_with_speed():
     box = friswell_rotor()
     speeds = np.linspace(0.0, 4000.0, 21) * rpm
-    result = dm.campbell(box, speeds, options=OPTIONS, n_modes=8)
+    result = dm.campbell(box, speeds=speeds, options=OPTIONS, n_modes=8)
     first = [j for j in range(8) if abs(result.frequencies[0, j] - 86.66 / 2 / np.pi) < 0.1]
     assert len(first) == 2
     ends = sorted(result.frequencies[-1, first])
@@ -47,7 +47,7 @@ def test_whirl_branches_split_with_speed():
 def test_ev_campbell_orders_and_crossings():
     box = dm.examples.ev_two_stage()
     speeds = np.linspace(100, 10_000, 40) * rpm
-    result = dm.campbell(box, speeds, n_modes=10)
+    result = dm.campbell(box, speeds=speeds, n_modes=10)
     assert set(result.orders) == {"G1-G2 x1", "G1-G2 x2", "G3-G4 x1", "G3-G4 x2"}
     assert result.orders["G1-G2 x1"] == pytest.approx(23 / (2 * np.pi))
     assert result.crossings
@@ -78,8 +78,8 @@ def test_speed_dependent_bearings_change_the_campbell_like_a_direct_solve():
     box = dataclasses.replace(box, bearings=[dataclasses.replace(b, stiffness=law)
                                              for b in box.bearings.values()])
     speeds = np.array([0.0, 2000.0, 4000.0]) * rpm
-    result = dm.campbell(box, speeds, options=OPTIONS, n_modes=6)
-    direct = dm.modal(box, dm.OperatingPoint(speeds[-1], 0.0), OPTIONS)
+    result = dm.campbell(box, speeds=speeds, options=OPTIONS, n_modes=6)
+    direct = dm.modal(box, dm.OperatingPoint(speeds[-1], 0.0), options=OPTIONS)
     lateral = np.sort([f for f, k in zip(direct.frequencies, direct.kinds) if k.startswith("bending")])[:4]
     top = np.sort(result.frequencies[-1])
     for f in lateral:
@@ -90,6 +90,6 @@ def test_speed_dependent_bearings_change_the_campbell_like_a_direct_solve():
 
 def test_bad_speeds():
     with pytest.raises(dm.ModelError):
-        dm.campbell(friswell_rotor(), [1.0])
+        dm.campbell(friswell_rotor(), speeds=[1.0])
     with pytest.raises(dm.ModelError):
-        dm.campbell(friswell_rotor(), [3.0, 1.0])
+        dm.campbell(friswell_rotor(), speeds=[3.0, 1.0])

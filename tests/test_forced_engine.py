@@ -53,8 +53,8 @@ def test_speed_driven_input_carries_the_engine_order_as_a_torque_driven_one(vehi
     the largest, i.e. round-off, well inside the 1 % of issue 15), and the engine order is
     not zero: before, the held input gave it exactly 0 (dynamic factors 1.002 / 1.004;
     now 1.096 / 1.042 at 2,000 rpm)."""
-    default = dm.forced_response(vehicle, None, [VEHICLE_SPEED])
-    torque = dm.forced_response(vehicle, None, [VEHICLE_SPEED],
+    default = dm.forced_response(vehicle, speeds=[VEHICLE_SPEED])
+    torque = dm.forced_response(vehicle, speeds=[VEHICLE_SPEED],
                                 options=BuildOptions(input_boundary="torque"))
     assert default.linearization.model.options.input_boundary == "speed"
     assert default.linearization.released == ("input",)
@@ -156,7 +156,7 @@ def test_cli_forced_response_of_the_vehicle_shows_the_engine_order(vehicle, caps
     line = next(row for row in out.splitlines() if row.startswith("input order 6"))
     order, forces = line.split()[3], [float(v) for v in line.split()[4:]]
     assert order == "6"
-    library = dm.forced_response(vehicle, None, [VEHICLE_SPEED])
+    library = dm.forced_response(vehicle, speeds=[VEHICLE_SPEED])
     j = _engine_index(library)
     expected = [abs(f[0, j]) for f in library.mesh_force.values()]
     assert min(expected) > 100.0
@@ -185,8 +185,8 @@ def test_released_input_modal_solution_equals_direct_solves(vehicle):
     correction equals full direct solves: engine-order mesh forces within 0.5 % (measured
     at most 0.12 %), every source within 0.1 % of the largest force."""
     speeds = np.array([2000.0, 3400.0, 3660.0, 3900.0]) * rpm
-    modal = dm.forced_response(vehicle, None, speeds)
-    direct = dm.forced_response(vehicle, None, speeds, method="direct")
+    modal = dm.forced_response(vehicle, speeds=speeds)
+    direct = dm.forced_response(vehicle, speeds=speeds, method="direct")
     j = _engine_index(modal)
     for name, force in modal.mesh_force.items():
         reference = direct.mesh_force[name]

@@ -139,7 +139,7 @@ def test_engine_order_and_unbalance_sources():
     speeds = np.linspace(800, 2500, 20) * rpm
     fr = dm.forced_response(box, speeds=speeds, unbalance={"clutch": 1e-4},
                             options=BuildOptions(input_boundary="torque", output_boundary="speed"),
-                            points=[("output", 0.1)])
+                            stations=[("output", 0.1)])
     kinds = {s.kind for s in fr.sources}
     assert kinds == {"mesh", "engine", "unbalance"}
     engine = next(s for s in fr.sources if s.kind == "engine")
@@ -172,7 +172,7 @@ def test_damping_study_measures_and_table():
     for j, case in enumerate(study.cases[1:], start=1):
         assert np.allclose(study.measure(case), study.baseline - study.maximum[:, j, :])
     # the baseline is the undamped maximum on the article's 200-speed grid, not on this one
-    article = dm.forced_response(box, 320.0, np.linspace(100, 10_000, 200) * rpm,
+    article = dm.forced_response(box, torque=320.0, speeds=np.linspace(100, 10_000, 200) * rpm,
                                  damping=dm.DampingSpec.none(), resolve=False)
     assert study.baseline[1, 0] == pytest.approx(article.maximum_grid["G1-G2"], rel=1e-6)
     rows = study.table_rows(320.0)

@@ -37,7 +37,7 @@ def test_torsional_mesh_frequency_of_a_stiff_pair():
     box = stiff_pair()
     options = dm.BuildOptions(input_boundary="torque", output_boundary="torque",
                               max_element_length=0.005)
-    result = dm.modal(box, dm.OperatingPoint(0.0, 100.0), options)
+    result = dm.modal(box, dm.OperatingPoint(0.0, 100.0), options=options)
     model = result.linearization.model
     k = model.registry.meshes["G1-G2"].stiffness
     j = []

@@ -66,7 +66,7 @@ def ev():
 def light(ev):
     speeds = np.linspace(100, 10_000, 200) * rpm
     damping = dm.analyses.article_cases()["shaft 1e-06 s"]
-    return dm.forced_response(ev, 320.0, speeds, damping=damping)
+    return dm.forced_response(ev, torque=320.0, speeds=speeds, damping=damping)
 
 
 def test_resolved_peak_equals_a_very_fine_sweep(light):
@@ -101,7 +101,7 @@ def test_lightly_damped_peak_scales_with_one_over_the_damping_ratio(ev):
     speeds = np.linspace(1000, 2000, 50) * rpm
     rise = []
     for zeta in (2e-5, 1e-5):
-        r = dm.forced_response(ev, 320.0, speeds, damping=dm.DampingSpec(
+        r = dm.forced_response(ev, torque=320.0, speeds=speeds, damping=dm.DampingSpec(
             shaft=0.0, mesh=0.0, bearing=dm.BearingDamping((0.0,) * 3, (0.0,) * 3),
             modal_ratio=zeta))
         rise.append(r.maximum["G1-G2"] - 1)
@@ -111,7 +111,7 @@ def test_lightly_damped_peak_scales_with_one_over_the_damping_ratio(ev):
 
 def test_undamped_peaks_are_unbounded(ev):
     speeds = np.linspace(100, 10_000, 60) * rpm
-    r = dm.forced_response(ev, 320.0, speeds, damping=dm.DampingSpec.none())
+    r = dm.forced_response(ev, torque=320.0, speeds=speeds, damping=dm.DampingSpec.none())
     assert not r.bounded and r.refinement is None
     assert all(v == math.inf for v in r.maximum.values())
     assert all(v == math.inf for v in r.bearing_maximum.values())
@@ -126,7 +126,7 @@ def test_describe_says_how_and_lists_zero_sources(ev):
     """No torque: both meshes unloaded (no mesh excitation), an unbalance excites; the
     unloaded meshes are listed as zero at this point, not hidden."""
     speeds = np.linspace(1000, 3000, 20) * rpm
-    r = dm.forced_response(ev, 0.0, speeds, unbalance={"G1": 1e-4})
+    r = dm.forced_response(ev, torque=0.0, speeds=speeds, unbalance={"G1": 1e-4})
     text = r.describe()
     assert "20 speeds, 1,000 to 3,000 rpm" in text and "input boundary: speed" in text
     assert "G1-G2 (unloaded mesh): zero at this point" in text

@@ -43,13 +43,13 @@ def standstill(rolling):
 # ------------------------------------------------------------------ reproducers
 def test_nan_unbalance_is_refused_before_work(box):
     with pytest.raises(ModelError) as err:
-        dm.forced_response(box, 320.0, [100.0, 200.0], unbalance={"G1": float("nan")})
+        dm.forced_response(box, torque=320.0, speeds=[100.0, 200.0], unbalance={"G1": float("nan")})
     assert err.value.path == "unbalance.G1" and "finite" in err.value.reason
 
 
 def test_unbalance_of_an_unknown_body_suggests_the_close_name(box):
     with pytest.raises(ModelError, match="did you mean 'G1'") as err:
-        dm.forced_response(box, 320.0, [100.0], unbalance={"g1": 1e-4})
+        dm.forced_response(box, torque=320.0, speeds=[100.0], unbalance={"g1": 1e-4})
     assert err.value.path == "unbalance.g1"
 
 
@@ -146,22 +146,24 @@ def test_damping_words_of_study_files_work_in_the_api(box, lin):
 
 
 @pytest.mark.parametrize("call, path", [
-    (lambda b: dm.forced_response(b, 320.0, [100.0], damping="nope"), "damping"),
-    (lambda b: dm.forced_response(b, 320.0, [100.0], points=[("nope", 0.1)]), "points[0][0]"),
-    (lambda b: dm.forced_response(b, 320.0, [100.0], points=[("input", 9.0)]), "points[0][1]"),
-    (lambda b: dm.simulate(b, duration=1e-3, step=1e-4, probes=[("nope", 0.1)]),
-     "probes[0][0]"),
-    (lambda b: dm.damping_study(b, [320.0], []), "speeds"),
-    (lambda b: dm.damping_study(b, [], [100.0]), "torques"),
-    (lambda b: dm.damping_study(b, [0.0], [100.0]), "torques[0]"),
-    (lambda b: dm.damping_study(b, [320.0], [100.0], cases="nope"), "cases"),
-    (lambda b: dm.damping_study(b, [320.0], [100.0], cases={}), "cases"),
-    (lambda b: dm.campbell(b, [0.0, 100.0], torque="320"), "torque"),
-    (lambda b: dm.campbell(b, [-100.0, 100.0]), "speeds[0]"),
-    (lambda b: dm.forced_response(b, 320.0, [-100.0, -200.0]), "speeds[0]"),
-    (lambda b: dm.damping_study(b, [320.0], [100.0, -5.0]), "speeds[1]"),
-    (lambda b: dm.forced_response(b, 320.0, [100.0], n_modes=0), "n_modes"),
-    (lambda b: dm.forced_response(b, 320.0, [100.0], method="exact"), "method"),
+    (lambda b: dm.forced_response(b, torque=320.0, speeds=[100.0], damping="nope"), "damping"),
+    (lambda b: dm.forced_response(b, torque=320.0, speeds=[100.0], stations=[("nope", 0.1)]),
+     "stations[0][0]"),
+    (lambda b: dm.forced_response(b, torque=320.0, speeds=[100.0], stations=[("input", 9.0)]),
+     "stations[0][1]"),
+    (lambda b: dm.simulate(b, duration=1e-3, step=1e-4, stations=[("nope", 0.1)]),
+     "stations[0][0]"),
+    (lambda b: dm.damping_study(b, torques=[320.0], speeds=[]), "speeds"),
+    (lambda b: dm.damping_study(b, torques=[], speeds=[100.0]), "torques"),
+    (lambda b: dm.damping_study(b, torques=[0.0], speeds=[100.0]), "torques[0]"),
+    (lambda b: dm.damping_study(b, torques=[320.0], speeds=[100.0], cases="nope"), "cases"),
+    (lambda b: dm.damping_study(b, torques=[320.0], speeds=[100.0], cases={}), "cases"),
+    (lambda b: dm.campbell(b, speeds=[0.0, 100.0], torque="320"), "torque"),
+    (lambda b: dm.campbell(b, speeds=[-100.0, 100.0]), "speeds[0]"),
+    (lambda b: dm.forced_response(b, torque=320.0, speeds=[-100.0, -200.0]), "speeds[0]"),
+    (lambda b: dm.damping_study(b, torques=[320.0], speeds=[100.0, -5.0]), "speeds[1]"),
+    (lambda b: dm.forced_response(b, torque=320.0, speeds=[100.0], n_modes=0), "n_modes"),
+    (lambda b: dm.forced_response(b, torque=320.0, speeds=[100.0], method="exact"), "method"),
     (lambda b: dm.modal(b, gyroscopic="no"), "gyroscopic"),
     (lambda b: dm.simulate(b, duration=1e-3, step=1e-4, spectral_radius=2.0),
      "spectral_radius"),
@@ -204,9 +206,9 @@ def test_erp_spectrum_modes_must_be_a_whole_number(box):
 
 
 @pytest.mark.parametrize("analysis", [dm.static, dm.modal, dm.linearize, dm.simulate,
-                                      lambda b: dm.forced_response(b, 320.0, [100.0]),
-                                      lambda b: dm.campbell(b, [0.0, 10.0]),
-                                      lambda b: dm.damping_study(b, [320.0], [100.0])])
+                                      lambda b: dm.forced_response(b, torque=320.0, speeds=[100.0]),
+                                      lambda b: dm.campbell(b, speeds=[0.0, 10.0]),
+                                      lambda b: dm.damping_study(b, torques=[320.0], speeds=[100.0])])
 def test_the_gearbox_argument_is_checked(analysis):
     """Was AttributeError ('str' object has no attribute 'operating')."""
     with pytest.raises(ModelError) as err:
@@ -214,9 +216,9 @@ def test_the_gearbox_argument_is_checked(analysis):
     assert err.value.path == "box"
 
 
-def test_points_with_a_typo_suggest_the_shaft(box):
+def test_stations_with_a_typo_suggest_the_shaft(box):
     with pytest.raises(ModelError, match="did you mean 'input'"):
-        dm.forced_response(box, 320.0, [100.0], points=[("inptu", 0.1)])
+        dm.forced_response(box, torque=320.0, speeds=[100.0], stations=[("inptu", 0.1)])
 
 
 def test_corrupt_study_json_is_a_model_error_naming_it(tmp_path):
@@ -288,7 +290,7 @@ _SPEEDS = st.one_of(_GOOD_SPEEDS, _GOOD_SPEEDS, _JUNK, st.lists(_FLOATS, max_siz
 _VALID = {"torque": st.one_of(st.none(), st.floats(10.0, 400.0)),
           "harmonics": st.integers(1, 3),
           "damping": st.sampled_from([None, "default", "none", dm.DampingSpec()]),
-          "points": st.sampled_from([(), [("input", 0.0)]]),
+          "stations": st.sampled_from([(), [("input", 0.0)]]),
           "unbalance": st.sampled_from([None, {}, {"G1": 1e-4}]),
           "n_modes": st.one_of(st.none(), st.integers(1, 80)),
           "method": st.just("modal")}
@@ -296,7 +298,7 @@ _INVALID = {"torque": st.one_of(st.text(max_size=3), st.just(float("nan")), st.j
             "harmonics": st.one_of(st.integers(-3, 0), st.floats(1.0, 2.0), st.booleans()),
             "damping": st.one_of(st.text(min_size=1, max_size=4).filter(lambda w: w != "none"),
                                  st.just(1.0), st.just({})),
-            "points": st.one_of(st.just([("nope", 0.1)]), st.just([("input", -1.0)]),
+            "stations": st.one_of(st.just([("nope", 0.1)]), st.just([("input", -1.0)]),
                                 st.just(["input"]), st.just([("input", float("nan"))])),
             "unbalance": st.one_of(st.just({"G1": float("nan")}), st.just({"nope": 1e-4}),
                                    st.just({"G1": -1.0}), st.just([1.0])),
@@ -344,12 +346,13 @@ def test_fuzzed_forced_response_arguments(box, lin, case):
 _CHEAP_CALLS = {
     "damping_study": lambda b, v: dm.damping_study(b, torques=v, speeds=[100.0]),
     "damping_study speeds": lambda b, v: dm.damping_study(b, torques=[320.0], speeds=v),
-    "damping_study cases": lambda b, v: dm.damping_study(b, [320.0], [100.0], cases=v),
-    "campbell speeds": lambda b, v: dm.campbell(b, v),
-    "campbell torque": lambda b, v: dm.campbell(b, [0.0, 10.0], torque=v),
+    "damping_study cases": lambda b, v: dm.damping_study(b, torques=[320.0], speeds=[100.0],
+                                                        cases=v),
+    "campbell speeds": lambda b, v: dm.campbell(b, speeds=v),
+    "campbell torque": lambda b, v: dm.campbell(b, speeds=[0.0, 10.0], torque=v),
     "simulate duration": lambda b, v: dm.simulate(b, duration=v, step=1e-4),
     "simulate step": lambda b, v: dm.simulate(b, duration=1e-3, step=v),
-    "simulate probes": lambda b, v: dm.simulate(b, duration=1e-3, step=1e-4, probes=v),
+    "simulate stations": lambda b, v: dm.simulate(b, duration=1e-3, step=1e-4, stations=v),
     "modal max_frequency": lambda b, v: dm.modal(b, max_frequency=v),
 }
 _BAD_VALUES = st.one_of(
@@ -367,14 +370,14 @@ def _refused(call: str, value) -> bool:
         return not (isinstance(value, float) and 1e-4 <= value <= 1e3)
     if call == "modal max_frequency":
         return not (isinstance(value, float) and 0.0 < value < math.inf)
-    if call == "simulate probes":
+    if call == "simulate stations":
         return value != []
     if call == "damping_study":   # torques: negative ones (coasting) are valid, zero is not
         return not (isinstance(value, list) and value and all(
             isinstance(t, float) and t != 0.0 and abs(t) <= 1e8 for t in value))
     if call == "campbell torque":
         return not (isinstance(value, float) and abs(value) <= 1e8)
-    return True   # the lists above are all bad for sweeps, studies and probes
+    return True   # the lists above are all bad for sweeps, studies and stations
 
 
 @settings(max_examples=80, deadline=None)

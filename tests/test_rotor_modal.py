@@ -47,14 +47,14 @@ def lateral(result):
 @pytest.mark.parametrize("speed, expected", [(0.0, FRISWELL_0), (4000.0, FRISWELL_4000)])
 def test_friswell_example_5_9_1(speed, expected):
     options = dm.BuildOptions(max_element_length=0.25, input_boundary="torque")
-    result = dm.modal(friswell_rotor(), dm.OperatingPoint(speed * rpm, 0.0), options)
+    result = dm.modal(friswell_rotor(), dm.OperatingPoint(speed * rpm, 0.0), options=options)
     assert lateral(result)[:6] == pytest.approx(expected, rel=0.01)
     assert np.max(np.abs(lateral(result)[:6] / expected - 1)) < 1e-3  # in fact the book's digits
 
 
 def test_forward_and_backward_whirl_are_identified():
     result = dm.modal(friswell_rotor(), dm.OperatingPoint(4000 * rpm, 0.0),
-                      dm.BuildOptions(max_element_length=0.25, input_boundary="torque"))
+                      options=dm.BuildOptions(max_element_length=0.25, input_boundary="torque"))
     whirl = [w for w, k in zip(result.whirl, result.kinds) if k.startswith("bending")]
     assert whirl[:6] == ["backward", "forward"] * 3
 
@@ -63,7 +63,7 @@ def test_shaft_discretization_converges():
     errors = []
     for length in (0.5, 0.25, 0.125, 0.0625):
         options = dm.BuildOptions(max_element_length=length, input_boundary="torque")
-        f = lateral(dm.modal(friswell_rotor(), dm.OperatingPoint(0.0, 0.0), options))[:6]
+        f = lateral(dm.modal(friswell_rotor(), dm.OperatingPoint(0.0, 0.0), options=options))[:6]
         errors.append(f)
     reference = errors[-1]
     diffs = [np.max(np.abs(f / reference - 1)) for f in errors[:-1]]
@@ -76,6 +76,6 @@ def test_exudyn_beam_elements_agree_when_refined():
     fine = dm.BuildOptions(max_element_length=0.03, shaft_elements="beam3d", input_boundary="torque")
     ref = dm.BuildOptions(max_element_length=0.25, input_boundary="torque")
     op = dm.OperatingPoint(0.0, 0.0)
-    f_beam = lateral(dm.modal(friswell_rotor(), op, fine))[:6]
-    f_timo = lateral(dm.modal(friswell_rotor(), op, ref))[:6]
+    f_beam = lateral(dm.modal(friswell_rotor(), op, options=fine))[:6]
+    f_timo = lateral(dm.modal(friswell_rotor(), op, options=ref))[:6]
     assert f_beam == pytest.approx(f_timo, rel=5e-3)

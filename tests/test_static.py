@@ -34,7 +34,8 @@ def test_spur_pair_bearing_loads_and_mesh_force():
 
 def test_gear_deflection_matches_beam_theory():
     box = single_stage()
-    result = dm.static(box, dm.OperatingPoint(0.0, 100.0), dm.BuildOptions(max_element_length=0.005))
+    result = dm.static(box, dm.OperatingPoint(0.0, 100.0),
+                       options=dm.BuildOptions(max_element_length=0.005))
     gear = box.gears["G1"]
     shaft = box.shafts["in"]
     seg = shaft.segments[0]

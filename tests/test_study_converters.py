@@ -55,7 +55,7 @@ def test_modal_arrays(ev):
 
 def test_campbell_arrays(ev):
     speeds = np.linspace(1000, 8000, 4) * rpm
-    result = dm.campbell(ev, speeds, n_modes=6)
+    result = dm.campbell(ev, speeds=speeds, n_modes=6)
     ds = campbell_arrays(result).to_dataset()
     np.testing.assert_array_equal(ds["frequency"].values, result.frequencies)
     assert list(ds["order"].values) == list(result.orders)

@@ -222,12 +222,12 @@ def test_bad_input():
         dm.simulate(box, engine, duration=0.01, options=BuildOptions(mesh_model="nonlinear"))
 
 
-def test_probes_and_automatic_discard():
+def test_stations_and_automatic_discard():
     """A probe at a gear's station moves about the gear's static displacement; 'auto'
     discards the start-up up to the detected steady state."""
     box = dm.examples.ev_two_stage()
     g1 = box.gears["G1"]
-    run = dm.simulate(box, duration=0.12, step=2e-5, probes=[("input", g1.position)],
+    run = dm.simulate(box, duration=0.12, step=2e-5, stations=[("input", g1.position)],
                       discard="auto", progress=False)
     assert 0.0 < run.info["discarded"] == run.info["steady_from"] < 0.12
     assert run.time[0] == pytest.approx(run.info["discarded"], abs=2e-5)

@@ -221,9 +221,9 @@ def _register_builtins() -> None:
                       excluded=("operating",))
     register_analysis("modal", modal, converters.modal_arrays, options, excluded=("operating",))
     register_analysis("campbell", campbell, converters.campbell_arrays, options,
-                      sweeps={"speeds": "speed"})
+                      sweeps={"speeds": "speed"}, excluded=("operating",))
     register_analysis("forced_response", forced_response, converters.forced_response_arrays,
-                      damping, sweeps={"speeds": "speed"}, excluded=("linearization",))
+                      damping, sweeps={"speeds": "speed"}, excluded=("operating", "linearization"))
     register_analysis("damping_study", damping_study, converters.damping_study_arrays,
                       dict(options, cases=arguments.decode_cases),
                       sweeps={"torques": "torque", "speeds": "speed"}, excluded=("progress",),
