@@ -20,7 +20,7 @@ from .errors import ModelError, SolverError
 _RPM = 3.141592653589793 / 30.0
 
 
-def load_model(spec: str | None):
+def load_model(spec: str | None) -> Gearbox:
     """Load a model from a file path or a bundled example name.
 
     Parameters

@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
+
+if TYPE_CHECKING:
+    import argparse
 
 _RPM = math.pi / 30.0
 
 
-def add_erp_arguments(p) -> None:
+def add_erp_arguments(p: argparse.ArgumentParser) -> None:
     """Options of ``run erp``.
 
     Parameters
@@ -30,7 +35,7 @@ def add_erp_arguments(p) -> None:
                    help="time step in s (default chosen from the mesh harmonics)")
 
 
-def run_erp(args) -> int:
+def run_erp(args: argparse.Namespace) -> int:
     """Run ``run erp``: ERP against speed (damped and undamped), its maxima, contours, files.
 
     The maxima are printed on the grid and resolved between the grid speeds

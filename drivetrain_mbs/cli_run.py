@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import csv
 import math
 from pathlib import Path
 
 import numpy as np
 
+if TYPE_CHECKING:
+    import argparse
+
 _RPM = math.pi / 30.0
 
 
-def add_run_parser(sub) -> None:
+def add_run_parser(sub: argparse._SubParsersAction) -> None:
     """Register the ``run`` sub-command and its analyses.
 
     Parameters

@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import signal
 import sys
 from pathlib import Path
 
+if TYPE_CHECKING:
+    import argparse
 
-def add_study_parser(sub) -> None:
+
+def add_study_parser(sub: argparse._SubParsersAction) -> None:
     """Register the ``study`` sub-command.
 
     Parameters
@@ -51,7 +56,7 @@ def _terminate(signum, frame):  # noqa: ARG001  (signal handler signature)
     raise _Terminated(signal.Signals(signum).name)
 
 
-def run_study_command(args) -> int:
+def run_study_command(args: argparse.Namespace) -> int:
     """Run the ``study`` sub-command.
 
     Parameters

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 import re
 import sys
@@ -10,12 +12,15 @@ from pathlib import Path
 from .choices import HousingCoupling, SeriesCoupling, values
 from .signal_names import SignalName, of_kind, parse_signal
 
+if TYPE_CHECKING:
+    import argparse
+
 _RPM = math.pi / 30.0
 COUPLING_CHOICES = values(HousingCoupling)
 """Housing couplings offered on the command line."""
 
 
-def add_transient_arguments(p) -> None:
+def add_transient_arguments(p: argparse.ArgumentParser) -> None:
     """Options of ``run transient``.
 
     Parameters
@@ -50,7 +55,7 @@ def add_transient_arguments(p) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def run_transient(args) -> int:
+def run_transient(args: argparse.Namespace) -> int:
     """Run ``run transient``: summary table, files and figures under ``--out``.
 
     Parameters

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -19,6 +21,11 @@ from .gearbox_checks import check_gearbox
 from .namemap import NameMap
 from .operating_state import OperatingState, compute_operating_state
 from .topology import Topology
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 HOUSING_COUPLINGS = values(HousingCoupling)
 """Housing couplings (`drivetrain_mbs.choices.HousingCoupling`)."""
@@ -223,7 +230,7 @@ class Gearbox:
         from .io import load_gearbox
         return load_gearbox(path)
 
-    def plot(self, axes=None):
+    def plot(self, axes: Sequence[Axes] | None = None) -> Figure:
         """Draw the layout: end view of the gears, developed side view of the shafts.
 
         Parameters

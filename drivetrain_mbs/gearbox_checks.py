@@ -8,12 +8,18 @@ torque path.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
 
 from .errors import ModelError
 from .topology import Topology
+
+if TYPE_CHECKING:
+    from .components.gear_pair import GearPair
+    from .gearbox import Gearbox
 
 CENTER_DISTANCE_TOLERANCE = 1e-5
 """Largest accepted difference between shaft distance and center distance (m)."""
@@ -24,7 +30,7 @@ FIT_TOLERANCE = 1e-4
 _MM = 1e-3
 
 
-def check_gearbox(box) -> Topology:
+def check_gearbox(box: Gearbox) -> Topology:
     """Run every consistency check on a gearbox.
 
     Parameters
@@ -171,7 +177,7 @@ def _check_bearing_seat(shaft, bearing) -> None:
                          f"bearings.{bearing.name}.catalog.bore")
 
 
-def mesh_frame(box, mesh) -> dict[str, np.ndarray | float]:
+def mesh_frame(box: Gearbox, mesh: GearPair) -> dict[str, np.ndarray | float]:
     """Geometry of a mesh in the housing frame.
 
     Parameters

@@ -7,6 +7,8 @@ the path (idler branches without load) carry no torque.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass
 
@@ -14,6 +16,10 @@ import numpy as np
 
 from .gearbox_checks import mesh_frame
 from .namemap import NameMap
+
+if TYPE_CHECKING:
+    from .components.excitation import OperatingPoint
+    from .gearbox import Gearbox
 
 
 @dataclass(frozen=True)
@@ -86,7 +92,7 @@ class OperatingState:
     output_torque: float
 
 
-def compute_operating_state(box, op) -> OperatingState:
+def compute_operating_state(box: Gearbox, op: OperatingPoint) -> OperatingState:
     """Derive shaft speeds and torques and mesh loads.
 
     Parameters

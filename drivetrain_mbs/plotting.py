@@ -6,7 +6,21 @@ matplotlib.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from .analyses.campbell import CampbellResult
+    from .analyses.damping_study import DampingStudy
+    from .analyses.harmonic import ForcedResponse
+    from .analyses.modal import ModalResult
+    from .analyses.static import StaticResult
+    from .components.periodic import PeriodicCurve
+    from .gearbox import Gearbox
 
 _MM = 1e-3
 
@@ -20,7 +34,7 @@ def _frame(box) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return e_x, np.cross(e_z, e_x), e_z
 
 
-def plot_layout(box, axes=None):
+def plot_layout(box: Gearbox, axes: Sequence[Axes] | None = None) -> Figure:
     """Draw a gearbox: end view of the gears and shafts, developed side view.
 
     Parameters
@@ -101,7 +115,7 @@ def _axes_per_shaft(names, axes, height=2.2):
     return list(axes)
 
 
-def plot_mode(result, index: int, axes=None):
+def plot_mode(result: ModalResult, index: int, axes: Sequence[Axes] | None = None) -> Figure:
     """Mode shape along each shaft: both lateral directions, axial and torsion.
 
     Parameters
@@ -142,7 +156,7 @@ def plot_mode(result, index: int, axes=None):
     return axes[0].figure
 
 
-def plot_deflections(result, ax=None):
+def plot_deflections(result: StaticResult, ax: Axes | None = None) -> Figure:
     """Static radial deflection of every shaft against position.
 
     Parameters
@@ -169,7 +183,7 @@ def plot_deflections(result, ax=None):
     return ax.figure
 
 
-def plot_campbell(result, ax=None):
+def plot_campbell(result: CampbellResult, ax: Axes | None = None) -> Figure:
     """Campbell diagram: tracked branches, excitation order lines, crossings.
 
     Parameters
@@ -204,7 +218,7 @@ def plot_campbell(result, ax=None):
 _CURVE_SCALES = {"N/m": (1e-6, "N/um"), "m": (1e6, "um"), "N s/m": (1.0, "N s/m")}
 
 
-def plot_periodic_curve(curve, ax=None):
+def plot_periodic_curve(curve: PeriodicCurve, ax: Axes | None = None) -> Axes:
     """Plot a mesh-periodic result (stiffness, transmission error, damping) over one period.
 
     Parameters
@@ -235,7 +249,7 @@ def plot_periodic_curve(curve, ax=None):
     return ax
 
 
-def plot_dynamic_factor(responses: dict, axes=None):
+def plot_dynamic_factor(responses: dict, axes: Sequence[Axes] | None = None) -> Figure:
     """Dynamic factor against input speed, one panel per mesh, one curve per response.
 
     The curves are on the response's grid; a triangle marks each resolved maximum
@@ -295,7 +309,7 @@ def _mark_peaks(ax, marks) -> None:
     ax.set_ylim(low, top + 0.03 * (high - low))
 
 
-def plot_bearing_p2p(response, ax=None):
+def plot_bearing_p2p(response: ForcedResponse, ax: Axes | None = None) -> Figure:
     """Peak-to-peak bearing forces against input speed.
 
     Parameters
@@ -322,7 +336,8 @@ def plot_bearing_p2p(response, ax=None):
     return ax.figure
 
 
-def plot_damping_measure(study, cases, axes=None):
+def plot_damping_measure(study: DampingStudy, cases: Sequence[str],
+                         axes: Sequence[Axes] | None = None) -> Figure:
     """Damping measure of some cases against input torque, one panel per mesh.
 
     Parameters
@@ -354,7 +369,8 @@ def plot_damping_measure(study, cases, axes=None):
     return axes[0].figure
 
 
-def plot_study_cases(study, torque_index: int, cases, axes=None):
+def plot_study_cases(study: DampingStudy, torque_index: int, cases: Sequence[str],
+                     axes: Sequence[Axes] | None = None) -> Figure:
     """Dynamic factor against speed for some cases of a damping study at one torque.
 
     The curves are on the study's grid; a triangle marks each case's resolved maximum,

@@ -2,12 +2,23 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from .analyses.erp_field import ErpField
+    from .analyses.nvh import ErpSpectrum
+    from .analyses.nvh_time import ErpHistory
 
-def plot_erp_spectrum(spectra, ax=None, db: bool = True):
+
+def plot_erp_spectrum(spectra: Sequence[ErpSpectrum], ax: Axes | None = None,
+                      db: bool = True) -> Figure:
     """ERP against input speed for one or more cases; the first also per source.
 
     Parameters
@@ -50,7 +61,8 @@ def plot_erp_spectrum(spectra, ax=None, db: bool = True):
     return ax.figure
 
 
-def plot_erp_history(histories, ax=None, log: bool | None = None):
+def plot_erp_history(histories: Sequence[ErpHistory], ax: Axes | None = None,
+                     log: bool | None = None) -> Figure:
     """ERP(t) of one or more time-domain cases (the damping article's Figure 15 style).
 
     Parameters
@@ -88,8 +100,8 @@ def plot_erp_history(histories, ax=None, log: bool | None = None):
     return ax.figure
 
 
-def plot_erp_fields(fields, axes=None, vmax: float | None = None, db: bool = True,
-                    span: float = 60.0):
+def plot_erp_fields(fields: Sequence[ErpField], axes: Sequence[Axes] | None = None,
+                    vmax: float | None = None, db: bool = True, span: float = 60.0) -> Figure:
     """ERP density contours on the housing surface, side by side on one colour scale.
 
     Parameters

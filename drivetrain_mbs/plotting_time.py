@@ -2,11 +2,19 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from .analyses.signals import Waterfall
 
-def plot_signals(runs: dict, names, spectrum: bool = False, axes=None,
-                 max_frequency: float | None = None):
+
+def plot_signals(runs: dict, names: Sequence[str], spectrum: bool = False,
+                 axes: Sequence[Axes] | None = None, max_frequency: float | None = None) -> Figure:
     """Time histories or amplitude spectra of signals of one or more runs.
 
     Parameters
@@ -58,7 +66,8 @@ def plot_signals(runs: dict, names, spectrum: bool = False, axes=None,
     return axes[0].figure
 
 
-def plot_waterfall(result, ax=None, orders=()):
+def plot_waterfall(result: Waterfall, ax: Axes | None = None, orders: Sequence[tuple[str,
+                   float]] = ()) -> Figure:
     """Colour map of slice spectra against input speed, with order lines.
 
     Parameters

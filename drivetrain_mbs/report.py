@@ -2,8 +2,14 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from collections.abc import Sequence
+
+if TYPE_CHECKING:
+    from .components.excitation import OperatingPoint
+    from .gearbox import Gearbox
 
 _MM = 1e-3
 _RPM = math.pi / 30.0
@@ -91,7 +97,7 @@ def _bearings(box) -> str:
                   "k_r / k_a N/m", "damping"], rows)
 
 
-def describe(box, operating=None) -> str:
+def describe(box: Gearbox, operating: OperatingPoint | None = None) -> str:
     """Summary of a gearbox: shafts, gears, meshes, bearings, operating state.
 
     Parameters

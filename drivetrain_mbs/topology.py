@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from collections import deque
 from dataclasses import dataclass
 
 from .errors import ModelError
 from .namemap import NameMap
+
+if TYPE_CHECKING:
+    from .gearbox import Gearbox
 
 
 @dataclass(frozen=True)
@@ -32,7 +37,7 @@ class Topology:
     upstream_gear: NameMap[str]
 
     @classmethod
-    def of(cls, box) -> "Topology":
+    def of(cls, box: Gearbox) -> "Topology":
         """Analyse the shaft graph of a gearbox.
 
         Parameters

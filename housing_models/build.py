@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from collections.abc import Mapping
 
 import numpy as np
@@ -19,14 +21,18 @@ from .reduced import ReducedHousing, SurfaceShapes
 from .reduction import fit_rows, housing_basis
 from .surface import exterior_flags, patch_layout, surface_triangles
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from .interfaces import Bore, Foot
+
 SNAP_TOLERANCE = 0.01
 """Largest accepted distance from a requested measuring point to the surface node used (m)."""
 
 
-def reduce_housing(fe: FEModel, bores, feet, n_modes: int = 20, *, name: str = "housing",
-                   method: str = "native", measuring_points: Mapping | None = None,
-                   patch_size: float = 0.04, interior_patches: bool = False,
-                   n_shapes: int = 20,
+def reduce_housing(fe: FEModel, bores: Sequence[Bore], feet: Sequence[Foot], n_modes: int = 20, *,
+                   name: str = "housing", method: str = "native",
+                   measuring_points: Mapping | None = None, patch_size: float = 0.04,
+                   interior_patches: bool = False, n_shapes: int = 20,
                    damping: HousingDamping | None = None,
                    metadata: Mapping | None = None) -> ReducedHousing:
     """Reduce a housing FE model: rigid-ring bores, fixed feet, Craig-Bampton interior.

@@ -15,6 +15,8 @@ dynamic analyses", AIAA Journal 6 (1968) 1313-1319.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +26,11 @@ from drivetrain_mbs._validation import check_int
 from drivetrain_mbs.errors import ModelError
 
 from .solvers import factorize, lowest_modes
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from numpy.typing import ArrayLike
+    from scipy.sparse import spmatrix
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,7 +81,8 @@ def _as_matrix(A, path: str, n: int | None = None):
     return A
 
 
-def craig_bampton(M, K, boundary_dofs, n_modes: int) -> CraigBamptonResult:
+def craig_bampton(M: ArrayLike | spmatrix, K: ArrayLike | spmatrix, boundary_dofs: Sequence[int],
+                  n_modes: int) -> CraigBamptonResult:
     """Craig-Bampton reduction: boundary DOFs kept, interior by constraint + fixed-interface modes.
 
     Parameters

@@ -9,6 +9,8 @@ points) and summed into scipy CSR matrices. Degrees of freedom are node-major:
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,6 +21,9 @@ from drivetrain_mbs.components.material import Material
 
 from .elements import ELEMENTS
 from .mesh import HousingMesh
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 CHUNK = 4000
 """Elements per vectorised batch: bounds the memory of the element matrices."""
@@ -66,7 +71,7 @@ class FEModel:
         u[0::3] = 1.0
         return float(u @ (self.mass @ u))
 
-    def rigid_body_modes(self, center=None) -> np.ndarray:
+    def rigid_body_modes(self, center: ArrayLike | None = None) -> np.ndarray:
         """The six rigid-body displacement fields (translations, rotations about ``center``).
 
         Parameters
@@ -83,7 +88,7 @@ class FEModel:
         return rigid_body_modes(self.mesh.nodes, center)
 
 
-def rigid_body_modes(nodes, center=None) -> np.ndarray:
+def rigid_body_modes(nodes: ArrayLike, center: ArrayLike | None = None) -> np.ndarray:
     """Rigid-body displacement fields u = t + theta x (p - center) of a point set.
 
     Parameters

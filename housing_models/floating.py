@@ -28,6 +28,8 @@ d-components of the basis and X_d the node coordinates (`ffrf_invariants`).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,6 +39,11 @@ from drivetrain_mbs.errors import ModelError
 
 from .fe import rigid_body_modes
 from .parts import _array
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+    from .fe import FEModel
+    from .reduced import ReducedHousing
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,7 +125,7 @@ class FloatingTerms:
         return FloatingTerms(self.rigid_mass, self.coupling[:, :k],
                              self.mode_products[:, :, :k, :k], self.position_products[:, :, :k])
 
-    def rotated(self, rotation) -> "FloatingTerms":
+    def rotated(self, rotation: ArrayLike) -> "FloatingTerms":
         """The same terms in a rotated frame (v_new = rotation @ v, same origin).
 
         Parameters
@@ -138,7 +145,7 @@ class FloatingTerms:
                              np.einsum("da,eb,abk->dek", R, R, self.position_products))
 
 
-def floating_terms(fe, basis: np.ndarray) -> FloatingTerms:
+def floating_terms(fe: FEModel, basis: np.ndarray) -> FloatingTerms:
     """Compute the floating-frame inertia terms of an FE model and its basis.
 
     Parameters
@@ -227,7 +234,7 @@ def ffrf_invariants(terms: FloatingTerms) -> dict[str, np.ndarray | float]:
             "mXRefTildePsiTilde": x_tilde}
 
 
-def floating_housing(housing):
+def floating_housing(housing: ReducedHousing) -> ReducedHousing:
     """A housing with floating terms as a free body, in coordinates w = (b, r, e).
 
     b: the bores' absolute rigid motions (six per bore, housing frame, as in the

@@ -2,11 +2,17 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from drivetrain_mbs.errors import ModelError
 
 from .interfaces import Bore
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from .spec import HousingSpec
 
 
 def bore_name(bearing) -> str:
@@ -57,7 +63,7 @@ def bores_of(box) -> list[Bore]:
     return list(out.values())
 
 
-def keep_outs_of(box, clearance: float, axial_clearance: float):
+def keep_outs_of(box, clearance: float, axial_clearance: float) -> list[KeepOut]:
     """Clearance cylinders around every shaft and every gear's tip circle.
 
     Parameters
@@ -89,7 +95,8 @@ def keep_outs_of(box, clearance: float, axial_clearance: float):
     return out
 
 
-def envelope(box, bores, boss: float, clearance: float, wall: float):
+def envelope(box, bores: Sequence[Bore], boss: float, clearance: float,
+             wall: float) -> tuple[tuple, tuple]:
     """Outer box corners enclosing gear tips, shafts and bosses with clearance.
 
     Parameters
@@ -126,7 +133,7 @@ def envelope(box, bores, boss: float, clearance: float, wall: float):
                                                           float(z1))
 
 
-def check_clearances(spec) -> None:
+def check_clearances(spec: HousingSpec) -> None:
     """Refuse bosses that cut into another shaft's or gear's clearance, or lose their wall.
 
     Parameters

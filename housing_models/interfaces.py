@@ -11,12 +11,19 @@ refer to (``Bearing.bore``).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass
 
 import numpy as np
 
 from drivetrain_mbs._validation import check_name, check_real, check_vector
 from drivetrain_mbs.errors import ModelError
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from numpy.typing import ArrayLike
+    from .mesh import HousingMesh
 
 MIN_NODES = 6
 """Fewest nodes an interface may have (a rigid fit needs three non-collinear points)."""
@@ -76,7 +83,7 @@ class Bore:
             return self.tolerance
         return float(np.clip(0.01 * self.radius, 1e-5, 1e-3))
 
-    def select(self, nodes: np.ndarray, candidates=None) -> np.ndarray:
+    def select(self, nodes: np.ndarray, candidates: ArrayLike | None = None) -> np.ndarray:
         """Indices of the nodes on the seat cylinder.
 
         Parameters
@@ -159,7 +166,8 @@ class Foot:
         object.__setattr__(self, "upper", hi)
 
     @classmethod
-    def face(cls, name: str, center, normal_axis: int, size, tolerance: float = 1e-5) -> "Foot":
+    def face(cls, name: str, center: tuple[float, float, float], normal_axis: int,
+             size: tuple[float, float], tolerance: float = 1e-5) -> "Foot":
         """A foot on a face normal to a coordinate axis.
 
         Parameters
@@ -191,7 +199,7 @@ class Foot:
         """Centre of the selection box (m)."""
         return tuple((np.array(self.lower) + np.array(self.upper)) / 2)
 
-    def select(self, nodes: np.ndarray, candidates=None) -> np.ndarray:
+    def select(self, nodes: np.ndarray, candidates: ArrayLike | None = None) -> np.ndarray:
         """Indices of the nodes inside the box.
 
         Parameters
@@ -217,7 +225,8 @@ class Foot:
         return hit
 
 
-def select_interfaces(mesh, bores, feet) -> dict[str, np.ndarray]:
+def select_interfaces(mesh: HousingMesh, bores: Sequence[Bore], feet: Sequence[Foot]) -> dict[str,
+                      np.ndarray]:
     """Surface-node sets of all interfaces, checked for unique names and disjoint sets.
 
     Parameters

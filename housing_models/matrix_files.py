@@ -11,6 +11,8 @@ triangle is mirrored (its diagonal once), a full one is checked for symmetry.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from pathlib import Path
 
 import numpy as np
@@ -18,11 +20,15 @@ import scipy.sparse as sp
 
 from drivetrain_mbs.errors import ModelError
 
+if TYPE_CHECKING:
+    from scipy.sparse import csr_matrix
+
 FORMATS = ("abaqus", "ansys_mmf")
 """Matrix file formats `read_fe_matrix` reads."""
 
 
-def read_fe_matrix(path: str | Path, format: str = "abaqus", size: int | None = None):
+def read_fe_matrix(path: str | Path, format: str = "abaqus",
+                   size: int | None = None) -> csr_matrix:
     """A symmetric FE matrix from an Abaqus coordinate or Ansys Matrix Market file.
 
     Parameters

@@ -11,6 +11,8 @@ indices in file order among the kept solid cells).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import hashlib
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +23,11 @@ from drivetrain_mbs._validation import check_real
 from drivetrain_mbs.errors import ModelError
 
 from .elements import ELEMENTS
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    import meshio
+    from numpy.typing import ArrayLike
 
 PLAUSIBLE_EXTENT = (5e-3, 20.0)
 """Range of the largest bounding-box side of a housing mesh in metres (m)."""
@@ -112,7 +119,7 @@ class HousingMesh:
         """
         return self.nodes.min(axis=0), self.nodes.max(axis=0)
 
-    def to_meshio(self):
+    def to_meshio(self) -> meshio.Mesh:
         """The mesh as a `meshio.Mesh` (SI coordinates).
 
         Returns
@@ -171,7 +178,8 @@ def read_mesh(path: str | Path, scale: float | None = None, check: bool = True) 
         raise exc.under(str(file)) from None
 
 
-def mesh_from_arrays(points, cells, scale: float | None = None, check: bool = True) -> HousingMesh:
+def mesh_from_arrays(points: ArrayLike, cells: Sequence[tuple[str, ArrayLike]],
+                     scale: float | None = None, check: bool = True) -> HousingMesh:
     """Build a `HousingMesh` from points and cell blocks of any types.
 
     Cells of other types (triangles, lines, vertices) are dropped, and so are

@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from pathlib import Path
 
 import numpy as np
 
 from drivetrain_mbs._validation import check_int
 from drivetrain_mbs.errors import ModelError
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from .reduced import ReducedHousing
 
 
 def _shapes(housing):
@@ -16,7 +23,8 @@ def _shapes(housing):
     return housing.surface
 
 
-def plot_mode(housing, index: int, ax=None, scale: float | None = None):
+def plot_mode(housing: ReducedHousing, index: int, ax: Axes | None = None,
+              scale: float | None = None) -> Figure:
     """Draw one stored mode shape on the deformed surface, coloured by displacement.
 
     Drawn with the housing's y axis up (the feet of generated housings point to -y) and
@@ -68,7 +76,7 @@ def plot_mode(housing, index: int, ax=None, scale: float | None = None):
     return fig
 
 
-def export_vtu(housing, path: str | Path, count: int | None = None) -> Path:
+def export_vtu(housing: ReducedHousing, path: str | Path, count: int | None = None) -> Path:
     """Write the surface and its mode shapes (point data ``mode_<i>_<f>Hz``) as VTU.
 
     Parameters

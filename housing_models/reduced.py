@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import scipy.linalg as la
@@ -29,6 +29,10 @@ from drivetrain_mbs.namemap import NameMap
 
 from .floating import FloatingTerms
 from .parts import HousingDamping, InterfacePoint, MeasuringPoint, SurfacePatches, _array
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 
 def _frequencies(K: np.ndarray, M: np.ndarray, count: int | None) -> np.ndarray:
@@ -392,7 +396,7 @@ class ReducedHousing:
         return R @ np.linalg.solve(A, R.T.astype(complex))
 
     # ------------------------------------------------------------------ output
-    def plot_mode(self, index: int, ax=None, scale: float | None = None):
+    def plot_mode(self, index: int, ax: Axes | None = None, scale: float | None = None) -> Figure:
         """Draw eigenmode ``index`` (0 = lowest) on the housing surface.
 
         Parameters

@@ -20,6 +20,8 @@ rigid motion.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -30,11 +32,18 @@ from .craig_bampton import craig_bampton
 from .fe import FEModel, rigid_body_modes
 from .interfaces import Bore, Foot, select_interfaces
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from exudyn.FEM import FEMinterface
+    from numpy.typing import ArrayLike
+
 METHODS = ("native", "exudyn")
 """Available reduction implementations."""
 
 
-def housing_basis(fe: FEModel, bores, feet, n_modes: int, method: str = "native"):
+def housing_basis(fe: FEModel, bores: Sequence[Bore], feet: Sequence[Foot], n_modes: int,
+                  method: str = "native") -> tuple[np.ndarray, dict]:
     """Craig-Bampton basis of a grounded housing, in normalised interface coordinates.
 
     Parameters
@@ -73,7 +82,8 @@ def housing_basis(fe: FEModel, bores, feet, n_modes: int, method: str = "native"
     return _normalise(phi, fe.mesh.nodes, sets, bores), sets
 
 
-def ring_constraints(nodes: np.ndarray, sets: dict, bores, feet) -> tuple[sp.csr_matrix, np.ndarray]:
+def ring_constraints(nodes: np.ndarray, sets: dict, bores: Sequence[Bore],
+                     feet: Sequence[Foot]) -> tuple[sp.csr_matrix, np.ndarray]:
     """Sparse T with u = T q: free nodes keep their DOFs, rings follow their centres, feet fixed.
 
     Parameters
@@ -135,7 +145,7 @@ def _exudyn_basis(fe: FEModel, sets, bores, feet, n_modes: int) -> np.ndarray:
     return np.asarray(fem.modeBasis["matrix"])
 
 
-def fit_rows(phi: np.ndarray, nodes: np.ndarray, ids: np.ndarray, center) -> np.ndarray:
+def fit_rows(phi: np.ndarray, nodes: np.ndarray, ids: np.ndarray, center: ArrayLike) -> np.ndarray:
     """Least-squares rigid motion (t, theta) about ``center`` of node rows of a basis.
 
     Parameters
@@ -173,7 +183,8 @@ def _normalise(phi: np.ndarray, nodes: np.ndarray, sets, bores) -> np.ndarray:
     return phi @ C
 
 
-def fem_interface(fe: FEModel, bores, feet, n_modes: int, method: str = "native"):
+def fem_interface(fe: FEModel, bores: Sequence[Bore], feet: Sequence[Foot], n_modes: int,
+                  method: str = "native") -> FEMinterface:
     """An `exudyn.FEM.FEMinterface` with the mesh, the FE matrices and the housing basis.
 
     For a floating housing (elastic mounts) through Exudyn's

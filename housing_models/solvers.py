@@ -9,7 +9,7 @@ the minimum-degree ordering of A^T + A (several times slower on 3-D meshes).
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 import scipy.linalg as la
@@ -18,11 +18,15 @@ import scipy.sparse.linalg as sla
 
 from drivetrain_mbs.errors import SolverError
 
+if TYPE_CHECKING:
+    from typing import Any
+    from scipy.sparse import spmatrix
+
 DENSE_LIMIT = 600
 """Matrices up to this size are solved densely (LAPACK)."""
 
 
-def factorize(A) -> Callable[[np.ndarray], np.ndarray]:
+def factorize(A: spmatrix | np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
     """Factorise a symmetric positive-definite matrix.
 
     Parameters
@@ -69,7 +73,8 @@ def factorize(A) -> Callable[[np.ndarray], np.ndarray]:
     return solve
 
 
-def lowest_modes(K, M, count: int, solve=None) -> tuple[np.ndarray, np.ndarray]:
+def lowest_modes(K: spmatrix | np.ndarray, M: spmatrix | np.ndarray, count: int,
+                 solve: Callable[..., Any] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Lowest eigenpairs of K phi = omega^2 M phi, mass-normalised.
 
     Parameters

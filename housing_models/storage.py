@@ -48,7 +48,7 @@ PHYSICS_RTOL = 1e-8
 _ZIP, _NPY = b"PK\x03\x04", b"\x93NUMPY"
 
 
-def housing_arrays(housing) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+def housing_arrays(housing: ReducedHousing) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """The arrays and the JSON-ready header of a housing (without checksum).
 
     Parameters
@@ -102,7 +102,7 @@ def _checksum(arrays: dict[str, np.ndarray], header: dict[str, Any]) -> str:
     return h.hexdigest()
 
 
-def save_housing(housing, path: str | Path) -> Path:
+def save_housing(housing: ReducedHousing, path: str | Path) -> Path:
     """Write a housing file.
 
     Parameters
@@ -208,7 +208,7 @@ def _check_header(header: Any, where: str) -> None:
                          f"{where}: schema_version")
 
 
-def load_housing(path: str | Path):
+def load_housing(path: str | Path) -> ReducedHousing:
     """Read a housing file written by `save_housing`.
 
     Parameters
@@ -271,7 +271,7 @@ def _check_counts(header: dict, arrays: dict, where: str) -> None:
                              f"{where}: {section}")
 
 
-def check_physics(housing, where: str) -> None:
+def check_physics(housing: ReducedHousing, where: str) -> None:
     """Mass positive definite, stiffness positive semi-definite with the implied rigid modes.
 
     Parameters

@@ -8,6 +8,8 @@ nodes sit at the straight-edge midpoints.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import itertools
 
 import numpy as np
@@ -17,11 +19,18 @@ from drivetrain_mbs.errors import ModelError
 from .elements import ELEMENTS, HEX20_EDGES, TET10_EDGES
 from .mesh import HousingMesh, mesh_from_arrays
 
+if TYPE_CHECKING:
+    from collections.abc import Callable
+    from typing import Any
+    from numpy.typing import ArrayLike
+
 _CUBE = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0],
                   [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]])
 
 
-def grid_mesh(x, y, z, element: str = "tetra10", keep=None, mapping=None) -> HousingMesh:
+def grid_mesh(x: ArrayLike, y: ArrayLike, z: ArrayLike, element: str = "tetra10",
+              keep: ArrayLike | None = None, mapping: Callable[...,
+              Any] | None = None) -> HousingMesh:
     """Mesh of the tensor grid of cells between coordinate lines.
 
     Parameters
@@ -106,7 +115,9 @@ def _add_midnodes(points: np.ndarray, conn: np.ndarray, edges) -> tuple[np.ndarr
     return np.vstack([points, mid]), np.hstack([conn, ids])
 
 
-def box_mesh(lengths, divisions, element: str = "tetra10", origin=(0.0, 0.0, 0.0)) -> HousingMesh:
+def box_mesh(lengths: tuple[float, float, float], divisions: tuple[int, int, int],
+             element: str = "tetra10", origin: tuple[float, float, float] = (0.0, 0.0,
+             0.0)) -> HousingMesh:
     """Mesh of a solid rectangular box.
 
     Parameters

@@ -12,6 +12,8 @@ by flood-filling a voxel image of the housing with its bores plugged.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,6 +21,11 @@ import scipy.ndimage as ndi
 import scipy.sparse as sp
 
 from .mesh import HousingMesh
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from numpy.typing import ArrayLike
+    from .interfaces import Bore
 
 # outward faces (VTK local numbering): corners first, then mid-edge nodes
 _FACES = {
@@ -90,7 +97,7 @@ def surface_triangles(mesh: HousingMesh, corners_only: bool = False) -> np.ndarr
     return np.vstack(tris)
 
 
-def triangle_geometry(points: np.ndarray, tris: np.ndarray):
+def triangle_geometry(points: np.ndarray, tris: np.ndarray) -> tuple[np.ndarray, ...]:
     """Areas (t,) (m^2), unit normals (t, 3) and centroids (t, 3) (m) of triangles.
 
     Parameters
@@ -135,7 +142,7 @@ class PatchLayout:
     centroids: np.ndarray
 
 
-def patch_layout(mesh: HousingMesh, size: float, exclude_nodes=()) -> PatchLayout:
+def patch_layout(mesh: HousingMesh, size: float, exclude_nodes: ArrayLike = ()) -> PatchLayout:
     """Group the boundary triangles into patches of about ``size``.
 
     Parameters
@@ -175,8 +182,8 @@ def patch_layout(mesh: HousingMesh, size: float, exclude_nodes=()) -> PatchLayou
     return PatchLayout(W, A, normals, W @ mesh.nodes)
 
 
-def exterior_flags(mesh: HousingMesh, centroids: np.ndarray, normals: np.ndarray, bores,
-                   voxel: float) -> np.ndarray:
+def exterior_flags(mesh: HousingMesh, centroids: np.ndarray, normals: np.ndarray,
+                   bores: Sequence[Bore], voxel: float) -> np.ndarray:
     """Whether each outward patch looks into the outside air.
 
     The surface is drawn into a voxel image (grown by one voxel), the bore

@@ -24,6 +24,9 @@ from ..components.excitation import OperatingPoint
 from ..errors import ModelError
 
 if TYPE_CHECKING:
+    from collections.abc import Iterable
+    from typing import Any
+    from numpy.typing import ArrayLike
     from ..gearbox import Gearbox
 
 Stations = Sequence[tuple[str, float]]
@@ -50,7 +53,7 @@ it is collected into and the named, housing-frame signals derived from them. Mea
 the bound keeps a margin of about 3."""
 
 
-def check_box(box, path: str = "box"):
+def check_box(box: Gearbox, path: str = "box") -> Gearbox:
     """The gearbox of an analysis.
 
     Parameters
@@ -72,7 +75,7 @@ def check_box(box, path: str = "box"):
     return box
 
 
-def check_operating(operating, path: str = "operating"):
+def check_operating(operating: OperatingPoint, path: str = "operating") -> OperatingPoint:
     """An `OperatingPoint`.
 
     Parameters
@@ -124,7 +127,7 @@ def check_optional_operating(operating: object, function: str,
     return operating
 
 
-def check_speeds(speeds, path: str = "speeds", *, at_least: int = 1,
+def check_speeds(speeds: Sequence[float], path: str = "speeds", *, at_least: int = 1,
                  ascending: bool = False) -> np.ndarray:
     """Input speeds of a sweep: finite, 0 to `MAX_SPEED` rad/s.
 
@@ -167,7 +170,7 @@ def check_speeds(speeds, path: str = "speeds", *, at_least: int = 1,
     return values
 
 
-def check_torque(torque, path: str = "torque") -> float | None:
+def check_torque(torque: float | None, path: str = "torque") -> float | None:
     """An input torque (N m), or None for the model's operating one.
 
     Parameters
@@ -187,7 +190,8 @@ def check_torque(torque, path: str = "torque") -> float | None:
     return check_real(torque, path, unit="N m", minimum=-MAX_TORQUE, maximum=MAX_TORQUE)
 
 
-def check_torques(torques, path: str = "torques", *, loaded: bool = False) -> np.ndarray:
+def check_torques(torques: Sequence[float], path: str = "torques", *,
+                  loaded: bool = False) -> np.ndarray:
     """Input torques of a study: at least one, each as `check_torque`.
 
     Parameters
@@ -213,7 +217,7 @@ def check_torques(torques, path: str = "torques", *, loaded: bool = False) -> np
     return np.array(values, dtype=float)
 
 
-def check_modes(n_modes, path: str = "n_modes") -> int | None:
+def check_modes(n_modes: int | None, path: str = "n_modes") -> int | None:
     """A number of modes: None (automatic) or at least 1.
 
     Parameters
@@ -231,7 +235,7 @@ def check_modes(n_modes, path: str = "n_modes") -> int | None:
     return None if n_modes is None else check_int(n_modes, path, minimum=1)
 
 
-def check_damping(damping, path: str = "damping"):
+def check_damping(damping: DampingSpec | str | None, path: str = "damping") -> DampingSpec:
     """A `DampingSpec`, or a study-file word: ``"default"`` (or None) or ``"none"``.
 
     Parameters
@@ -257,7 +261,7 @@ def check_damping(damping, path: str = "damping"):
     return damping
 
 
-def check_cases(cases, path: str = "cases") -> dict:
+def check_cases(cases: Mapping[str, Any] | str | None, path: str = "cases") -> dict:
     """Damping-study cases: None or ``"article"`` (`article_cases`), or a table
     case name -> damping (as `check_damping`), the undamped reference first.
 
@@ -337,7 +341,8 @@ def check_stations(box: Gearbox, stations: object, path: str = "stations") -> tu
     return tuple(out)
 
 
-def check_unbalance(box, unbalance, path: str = "unbalance") -> dict:
+def check_unbalance(box: Gearbox, unbalance: Mapping[str, float] | None,
+                    path: str = "unbalance") -> dict:
     """Unbalances U = m e (kg m) of named gears or disks: finite, >= 0.
 
     Parameters
@@ -365,7 +370,7 @@ def check_unbalance(box, unbalance, path: str = "unbalance") -> dict:
             for name, u in unbalance.items()}
 
 
-def known_name(name, names, path: str, what: str) -> str:
+def known_name(name: Any, names: Iterable[str], path: str, what: str) -> str:
     """A name among ``names``, with the closest ones suggested otherwise.
 
     Parameters
@@ -394,7 +399,7 @@ def known_name(name, names, path: str, what: str) -> str:
     raise ModelError(f"unknown {what} {name!r} (known: {', '.join(known)}){hint}", path)
 
 
-def check_engine_orders(operating, mean_torque: float | None = None,
+def check_engine_orders(operating: OperatingPoint | None, mean_torque: float | None = None,
                         path: str = "operating.excitation") -> None:
     """Engine-order amplitudes plausible against the mean input torque.
 
@@ -425,7 +430,7 @@ def check_engine_orders(operating, mean_torque: float | None = None,
                              f"{path}.amplitudes[{i}]")
 
 
-def check_array(value, path: str, *, complex_values: bool = False) -> np.ndarray:
+def check_array(value: ArrayLike, path: str, *, complex_values: bool = False) -> np.ndarray:
     """A numeric array of finite values (real, or complex when allowed).
 
     Parameters
@@ -454,7 +459,7 @@ def check_array(value, path: str, *, complex_values: bool = False) -> np.ndarray
     return out
 
 
-def check_result(value, path: str, needs: tuple[str, ...], what: str, make: str):
+def check_result(value: Any, path: str, needs: tuple[str, ...], what: str, make: str) -> Any:
     """An analysis result passed on to another analysis (e.g. a `ForcedResponse`).
 
     Duck-typed: any object with the attributes the analysis reads will do.
@@ -484,7 +489,7 @@ def check_result(value, path: str, needs: tuple[str, ...], what: str, make: str)
     return value
 
 
-def check_housing(housing, path: str = "housing"):
+def check_housing(housing: ReducedHousing | None, path: str = "housing") -> ReducedHousing | None:
     """A `ReducedHousing`, or None for the model's own.
 
     Parameters
@@ -506,7 +511,7 @@ def check_housing(housing, path: str = "housing"):
     return housing
 
 
-def check_flag(value, path: str) -> bool:
+def check_flag(value: Any, path: str) -> bool:
     """A true/false switch (numbers and text are refused).
 
     Parameters
@@ -566,7 +571,7 @@ def check_run(box: Gearbox, duration: object, stations: object = (), discard: ob
     return duration, check_stations(box, stations)
 
 
-def check_step(step, duration: float, path: str = "step") -> float:
+def check_step(step: float, duration: float, path: str = "step") -> float:
     """A time step: > 0 and at most the duration (s).
 
     Parameters

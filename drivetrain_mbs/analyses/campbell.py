@@ -19,6 +19,8 @@ from .linearization import Linearization, linearize
 from .modal import _complex_modes
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
     from ..components.excitation import OperatingPoint
     from ..exudyn_model import BuildOptions
     from ..gearbox import Gearbox
@@ -76,7 +78,7 @@ class CampbellResult:
     crossings: list
     mac_min: float
 
-    def plot(self, ax=None):
+    def plot(self, ax: Axes | None = None) -> Figure:
         """Campbell diagram with the order lines and crossings.
 
         Parameters

@@ -2,9 +2,16 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import csv
 from dataclasses import dataclass
 from pathlib import Path
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -71,7 +78,7 @@ class Comparison:
             writer.writerow(self._header())
             writer.writerows([list(r) for r in self.rows])
 
-    def plot_spectra(self, names, axes=None):
+    def plot_spectra(self, names: Sequence[str], axes: Sequence[Axes] | None = None) -> Figure:
         """Spectra of both runs overlaid (the paper's Figures 21-23 style).
 
         Parameters

@@ -21,6 +21,8 @@ damped response analysis (Figures 11-13) takes bearing case D3 instead: that is
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,6 +30,9 @@ import numpy as np
 from .._validation import check_instance, check_real
 from ..components.bearing import BearingDamping
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from .linearization import Linearization
 
 
 @dataclass(frozen=True)
@@ -101,7 +106,7 @@ class DampingSpec:
         return cls(shaft=0.0, mesh=0.0, bearing=BearingDamping((0.0,) * 3, (0.0,) * 3),
                    housing=False)
 
-    def matrix(self, lin) -> np.ndarray:
+    def matrix(self, lin: Linearization) -> np.ndarray:
         """The viscous damping matrix of this specification on a linearization.
 
         Parameters

@@ -35,6 +35,9 @@ from .damping_spec import DampingSpec
 from .peaks import TOLERANCE
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
     from ..exudyn_model import BuildOptions
     from ..gearbox import Gearbox
 
@@ -256,7 +259,7 @@ class DampingStudy:
                              "reduction_percent"])
             writer.writerows(self.table_rows(torque))
 
-    def plot_measure(self, group: str, axes=None):
+    def plot_measure(self, group: str, axes: Sequence[Axes] | None = None) -> Figure:
         """Damping measure against torque for the cases of a group (Figures 8-10 style).
 
         Parameters
@@ -274,7 +277,7 @@ class DampingStudy:
         from ..plotting import plot_damping_measure
         return plot_damping_measure(self, [c for c in self.cases if _group(c) == group], axes)
 
-    def plot_cases(self, torque: float, group: str, axes=None):
+    def plot_cases(self, torque: float, group: str, axes: Sequence[Axes] | None = None) -> Figure:
         """Dynamic factor against speed for the undamped and a group's cases (Figures 5-7).
 
         Parameters

@@ -8,12 +8,20 @@ patches facing the same way (normals within 45 degrees).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from numpy.typing import ArrayLike
+    from housing_models.reduced import ReducedHousing
 
 
 @dataclass(frozen=True)
@@ -88,7 +96,7 @@ class ErpField:
                     cell_data={"erp_density_W_m2": [dens], "erp_dB_m2": [level]}).write(str(file))
         return file
 
-    def plot(self, ax=None, vmax: float | None = None, db: bool = True):
+    def plot(self, ax: Axes | None = None, vmax: float | None = None, db: bool = True) -> Figure:
         """Contour of the ERP density on the housing surface (Figure 14 style).
 
         Parameters
@@ -115,7 +123,8 @@ def _surface(housing):
     return housing.surface
 
 
-def triangle_patches(housing, candidates=None) -> tuple[np.ndarray, np.ndarray]:
+def triangle_patches(housing: ReducedHousing,
+                     candidates: ArrayLike | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The patch each drawing-surface triangle belongs to.
 
     Parameters

@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass
 
 import numpy as np
 
 from .._validation import check_real, check_vector
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from housing_models.reduced import ReducedHousing
+    from ..gearbox import Gearbox
 
 
 @dataclass(frozen=True)
@@ -57,7 +64,7 @@ class Region:
             raise ModelError("must be true or false", "region.exterior_only")
 
     @classmethod
-    def near_bearings(cls, box, bearings, radius: float) -> "Region":
+    def near_bearings(cls, box: Gearbox, bearings: Sequence[str], radius: float) -> "Region":
         """Patches within ``radius`` of any of some bearings' centres.
 
         Parameters
@@ -81,7 +88,7 @@ class Region:
         return cls(center=tuple(tuple(float(v) for v in p) for p in points), radius=radius)
 
 
-def patch_mask(housing, region: Region | None) -> np.ndarray:
+def patch_mask(housing: ReducedHousing, region: Region | None) -> np.ndarray:
     """Which patches of a housing a region takes.
 
     Parameters

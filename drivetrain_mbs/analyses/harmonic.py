@@ -24,6 +24,9 @@ from .peaks import (TOLERANCE, Refinement, ResolvedPeak, grid_line, labelled_pea
                     local_maxima, refine_maxima)
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
     from ..components.excitation import OperatingPoint
     from ..exudyn_model import BuildOptions
     from ..gearbox import Gearbox
@@ -292,7 +295,7 @@ class ForcedResponse:
         lines += [f"source {name}: zero at this point" for name in self.zero_sources]
         return "\n".join(lines)
 
-    def plot(self, axes=None):
+    def plot(self, axes: Sequence[Axes] | None = None) -> Figure:
         """Dynamic factor of every mesh against input speed (the damping article's Figure 4).
 
         Parameters
@@ -308,7 +311,7 @@ class ForcedResponse:
         from ..plotting import plot_dynamic_factor
         return plot_dynamic_factor({"": self}, axes)
 
-    def plot_bearings(self, ax=None):
+    def plot_bearings(self, ax: Axes | None = None) -> Figure:
         """Peak-to-peak bearing forces against input speed (the article's Figures 12-13).
 
         Parameters
@@ -526,7 +529,8 @@ def _quantities(result: ForcedResponse) -> np.ndarray:
     return np.array(rows).reshape(len(rows), len(result.speeds))
 
 
-def critical_speeds(solver: ModalSolver, sources: list[Source], speeds) -> np.ndarray:
+def critical_speeds(solver: ModalSolver, sources: list[Source],
+                    speeds: Sequence[float]) -> np.ndarray:
     """Speeds in the range of ``speeds`` where a source meets an undamped eigenfrequency.
 
     Parameters

@@ -8,6 +8,8 @@ added back (mode-acceleration correction), or directly (``method="direct"``).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass
 
@@ -15,6 +17,11 @@ import numpy as np
 from scipy.linalg import eig, eigh
 
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping, Sequence
+    from .harmonic import ForcedResponse
+    from .linearization import Linearization
 
 
 @dataclass(frozen=True)
@@ -60,7 +67,8 @@ ZERO_HARMONIC = 1e-9
 (mean or harmonic) is zero (-)."""
 
 
-def zero_sources(result, lin=None) -> list[str]:
+def zero_sources(result: ForcedResponse | Sequence[Source],
+                 lin: Linearization | None = None) -> list[str]:
     """Names of the excitations that are zero at the operating point, to report rather than hide.
 
     Parameters
@@ -88,7 +96,7 @@ def zero_sources(result, lin=None) -> list[str]:
     return out + [s.name for s in sources if s.zero or np.abs(s.load).max() <= 1e-12 * scale]
 
 
-def mesh_sources(lin, harmonics: int, points: int = 180) -> list[Source]:
+def mesh_sources(lin: Linearization, harmonics: int, points: int = 180) -> list[Source]:
     """Mesh excitation k_m e_h c for the first harmonics of each loaded mesh.
 
     e_h are the harmonics of the loaded static transmission error at the
@@ -133,7 +141,7 @@ def mesh_sources(lin, harmonics: int, points: int = 180) -> list[Source]:
     return out
 
 
-def engine_sources(lin) -> list[Source]:
+def engine_sources(lin: Linearization) -> list[Source]:
     """Input torque harmonics of the operating point's `EngineExcitation`, at the input station.
 
     The torque A_k e^{i phase_k} acts on the input station's torsion, which the
@@ -179,7 +187,7 @@ def engine_sources(lin) -> list[Source]:
     return out
 
 
-def unbalance_sources(lin, unbalance) -> list[Source]:
+def unbalance_sources(lin: Linearization, unbalance: Mapping[str, float]) -> list[Source]:
     """Rotating forces U Omega_s^2 of unbalanced gears or disks at their shaft speed.
 
     Parameters
@@ -254,7 +262,7 @@ class ModalSolver:
         Ritz vectors per coupling (-); 0 gives the plain modal basis.
     """
 
-    def __init__(self, lin, n_modes: int | None = None, max_frequency: float = 1e4,
+    def __init__(self, lin: Linearization, n_modes: int | None = None, max_frequency: float = 1e4,
                  speed: float | None = None, enrichment: int = ENRICHMENT) -> None:
         self.lin = lin
         w2, phi = eigh(lin.stiffness, lin.mass)
@@ -524,8 +532,8 @@ def _chunks(count: int, entries: int, budget: int = 250_000):
     return [slice(i, min(i + size, count)) for i in range(0, count, size)]
 
 
-def direct_solve(lin, damping: np.ndarray, speeds: np.ndarray, sources: list[Source],
-                 outputs: np.ndarray) -> np.ndarray:
+def direct_solve(lin: Linearization, damping: np.ndarray, speeds: np.ndarray,
+                 sources: list[Source], outputs: np.ndarray) -> np.ndarray:
     """The same amplitudes by a full solve per speed and source (reference, slow).
 
     Parameters

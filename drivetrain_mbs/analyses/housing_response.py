@@ -16,12 +16,18 @@ does not act back on the shafts.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from housing_models.reduced import ReducedHousing
+    from .harmonic import ForcedResponse
 
 
 @dataclass(frozen=True)
@@ -54,7 +60,8 @@ class HousingResponse:
         return np.outer(np.abs(self.speeds), self.factors) / (2 * math.pi)
 
 
-def housing_response(response, housing=None, damping: bool = True) -> HousingResponse:
+def housing_response(response: ForcedResponse, housing: ReducedHousing | None = None,
+                     damping: bool = True) -> HousingResponse:
     """Apply a forced response's bearing forces to the reduced housing alone.
 
     Parameters

@@ -18,6 +18,7 @@ from ..choices import DriveRole, values
 if TYPE_CHECKING:
     from ..components.excitation import OperatingPoint
     from ..exudyn_model import BuildOptions
+    from ..exudyn_model.model import BuiltModel
     from ..gearbox import Gearbox
 
 
@@ -215,7 +216,7 @@ def linearize(box: Gearbox, operating: OperatingPoint | None = None, *,
     return linearize_model(model, release=release)
 
 
-def linearize_model(model, *, release: tuple[DriveRole, ...] = ()) -> Linearization:
+def linearize_model(model: BuiltModel, *, release: tuple[DriveRole, ...] = ()) -> Linearization:
     """Static solve and linearization of an already built model.
 
     Parameters

@@ -15,6 +15,9 @@ from .linearization import Linearization, linearize
 from .mode_energy import classify
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
     from ..components.excitation import OperatingPoint
     from ..exudyn_model import BuildOptions
     from ..gearbox import Gearbox
@@ -119,7 +122,7 @@ class ModalResult:
             rows.append([i + 1, f"{f:.1f}", f"{n:.1f}", label, f"{100 * share:.1f}"])
         return table(["mode", "frequency Hz", "speed rpm", "description", "mesh energy %"], rows)
 
-    def plot_mode(self, index: int, axes=None):
+    def plot_mode(self, index: int, axes: Sequence[Axes] | None = None) -> Figure:
         """Draw one mode shape along the shafts.
 
         Parameters

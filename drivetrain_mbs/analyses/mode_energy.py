@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from .linearization import Linearization
 
 # model coordinates of a station: ux, uy, uz, rx, ry, rz (x = shaft axis)
 GROUPS = {"axial": (0,), "torsion": (3,), "bending XY": (1, 5), "bending YZ": (2, 4)}
@@ -38,7 +43,8 @@ def _whirl(model, shape: np.ndarray, spinning: bool) -> str:
     return "forward" if total < 0 else "backward"
 
 
-def classify(lin, shapes: np.ndarray, frequencies: np.ndarray, rigid_limit: float):
+def classify(lin: Linearization, shapes: np.ndarray, frequencies: np.ndarray,
+             rigid_limit: float) -> tuple[list, ...]:
     """Kind, dominant shaft, energy fractions, mesh energy share and whirl of each mode.
 
     Parameters

@@ -17,6 +17,8 @@ v_n = i omega N q with N = `SurfacePatches.normal_rows()`.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass, field
 
@@ -31,6 +33,13 @@ from .harmonic import ForcedResponse, critical_speeds, response_of
 from .peaks import (TOLERANCE, Refinement, ResolvedPeak, grid_line, labelled_peak,
                     local_maxima, refine_maxima)
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from numpy.typing import ArrayLike
+    from .housing_response import HousingResponse
+
 RHO_AIR = 1.204
 """Density of air at 20 degC, 101.325 kPa (kg/m^3)."""
 C_AIR = 343.0
@@ -39,8 +48,8 @@ ERP_REFERENCE = 1e-12
 """Reference power of ERP levels (W)."""
 
 
-def erp(areas, normal_velocity, rho: float = RHO_AIR, c: float = C_AIR,
-        loss_factor: float = 1.0):
+def erp(areas: ArrayLike, normal_velocity: ArrayLike, rho: float = RHO_AIR, c: float = C_AIR,
+        loss_factor: float = 1.0) -> float | np.ndarray:
     """Equivalent radiated power of patches vibrating with given normal velocity amplitudes.
 
     Parameters
@@ -100,8 +109,8 @@ def erp_factor(rho: float = RHO_AIR, c: float = C_AIR, loss_factor: float = 1.0)
         loss_factor, "loss_factor", unit="-", minimum=0.0)
 
 
-def surface_erp(areas, normals, velocity, rho: float = RHO_AIR, c: float = C_AIR,
-                loss_factor: float = 1.0) -> np.ndarray:
+def surface_erp(areas: ArrayLike, normals: ArrayLike, velocity: ArrayLike, rho: float = RHO_AIR,
+                c: float = C_AIR, loss_factor: float = 1.0) -> np.ndarray:
     """ERP of each patch from the velocity vectors of its centroid.
 
     Parameters
@@ -136,7 +145,7 @@ def surface_erp(areas, normals, velocity, rho: float = RHO_AIR, c: float = C_AIR
     return erp_factor(rho, c, loss_factor) * np.abs(v_n) ** 2 * a
 
 
-def erp_db(power, reference: float = ERP_REFERENCE):
+def erp_db(power: float | ArrayLike, reference: float = ERP_REFERENCE) -> float | np.ndarray:
     """ERP level in decibels: 10 log10(ERP / reference).
 
     Parameters
@@ -354,7 +363,7 @@ class ErpSpectrum:
                          f"(last change {p.tolerance:.1e})")
         return "\n".join(lines)
 
-    def field_at(self, speed: float):
+    def field_at(self, speed: float) -> ErpField:
         """ERP per patch at the sweep speed nearest to ``speed``, summed over sources.
 
         Parameters
@@ -374,7 +383,8 @@ class ErpSpectrum:
         return ErpField(self.housing, values, self.patches,
                         f"{self.label} {self.speeds[i] * 30 / math.pi:.0f} rpm".strip())
 
-    def plot(self, ax=None, db: bool = True, others=()):
+    def plot(self, ax: Axes | None = None, db: bool = True,
+             others: Sequence[ErpSpectrum] = ()) -> Figure:
         """ERP against input speed: summed and per source (and other cases overlaid).
 
         Parameters
@@ -396,10 +406,11 @@ class ErpSpectrum:
 
 
 @single_blas
-def erp_spectrum(response, region: Region | None = None, modes: int | None = None,
-                 rho: float = RHO_AIR, c: float = C_AIR, loss_factor: float = 1.0,
-                 label: str = "", *, resolve: bool = True, tolerance: float = TOLERANCE,
-                 speeds=None) -> ErpSpectrum:
+def erp_spectrum(response: ForcedResponse | HousingResponse, region: Region | None = None,
+                 modes: int | None = None, rho: float = RHO_AIR, c: float = C_AIR,
+                 loss_factor: float = 1.0, label: str = "", *, resolve: bool = True,
+                 tolerance: float = TOLERANCE,
+                 speeds: Sequence[float] | None = None) -> ErpSpectrum:
     """ERP per speed and source from a forced response with a flexible housing.
 
     Parameters

@@ -9,6 +9,8 @@ applies eq. 3 literally to v(t) (half of it), as some FE solvers report ERP(t).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -18,6 +20,12 @@ from ..choices import ErpConvention, values
 from ..errors import ModelError
 from .erp_region import Region, patch_mask
 from .nvh import C_AIR, RHO_AIR, _mode_mask, erp_factor
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from .time_response import TimeResponse
 
 
 @dataclass(frozen=True)
@@ -70,7 +78,7 @@ class ErpHistory:
         i = int(np.argmax(total))
         return float(self.time[i]), float(total[i])
 
-    def field_at(self, time: float | None = None):
+    def field_at(self, time: float | None = None) -> ErpField:
         """ERP per patch at an instant (default T_max).
 
         Parameters
@@ -92,7 +100,8 @@ class ErpHistory:
         return ErpField(self.housing, values, self.patches,
                         f"{self.label} t = {self.time[i]:.4f} s".strip())
 
-    def plot(self, ax=None, others=(), log: bool | None = None):
+    def plot(self, ax: Axes | None = None, others: Sequence[ErpHistory] = (),
+             log: bool | None = None) -> Figure:
         """ERP(t), with T_max marked (and other cases overlaid).
 
         Parameters
@@ -113,9 +122,10 @@ class ErpHistory:
         return plot_erp_history([self, *others], ax, log)
 
 
-def erp_history(run, housing=None, region: Region | None = None, modes: int | None = None,
-                rho: float = RHO_AIR, c: float = C_AIR, loss_factor: float = 1.0,
-                convention: ErpConvention = "power", label: str = "") -> ErpHistory:
+def erp_history(run: TimeResponse, housing: ReducedHousing | None = None,
+                region: Region | None = None, modes: int | None = None, rho: float = RHO_AIR,
+                c: float = C_AIR, loss_factor: float = 1.0, convention: ErpConvention = "power",
+                label: str = "") -> ErpHistory:
     """ERP(t) from a `TimeResponse` with a flexible housing.
 
     Parameters

@@ -14,10 +14,17 @@ sections, until the peak value changes by less than the tolerance.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+    from typing import Any
+    from .modal import ModalResult
 
 TOLERANCE = 1e-3
 """Relative change of a peak value at which its refinement stops (-), relative to the value
@@ -141,8 +148,9 @@ class Refinement:
         return max((p[0].change for p in self.peaks if p), default=0.0)
 
 
-def refine_maxima(evaluate, speeds: np.ndarray, values: np.ndarray, floors: np.ndarray,
-                  seeds=(), *, tolerance: float = TOLERANCE, count: int = 6,
+def refine_maxima(evaluate: Callable[..., Any], speeds: np.ndarray, values: np.ndarray,
+                  floors: np.ndarray, seeds: Sequence[float] = (), *,
+                  tolerance: float = TOLERANCE, count: int = 6,
                   max_steps: int = MAX_STEPS) -> Refinement:
     """Resolved maxima of quantities sampled on a speed grid.
 
@@ -313,7 +321,8 @@ def _collect(brackets: list, s, v, evaluations: int, tolerance: float) -> Refine
 
 
 def labelled_peak(speed: float, value: float, grid_value: float, converged: bool, change: float,
-                  evaluations: int, *, factors, names, modes, bounded: bool) -> ResolvedPeak:
+                  evaluations: int, *, factors: Sequence[float], names: Sequence[str],
+                  modes: ModalResult, bounded: bool) -> ResolvedPeak:
     """A `ResolvedPeak` with the source and mode that meet nearest at its speed.
 
     Parameters
@@ -352,7 +361,7 @@ def labelled_peak(speed: float, value: float, grid_value: float, converged: bool
                         float(change), int(evaluations), bounded)
 
 
-def grid_line(speeds) -> str:
+def grid_line(speeds: Sequence[float]) -> str:
     """One line naming a speed grid: count and range (rpm), or the single speed.
 
     Parameters

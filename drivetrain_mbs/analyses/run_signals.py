@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..signal_names import SignalName
 
+if TYPE_CHECKING:
+    from ..exudyn_model.model import BuiltModel
+    from ..exudyn_model.transient import TransientSolution
 
-def named_signals(model, raw) -> tuple[dict, dict]:
+
+def named_signals(model: BuiltModel, raw: TransientSolution) -> tuple[dict, dict]:
     """Gear, mesh, bearing, probe, housing-point and mount signals with their units.
 
     Parameters

@@ -2,11 +2,18 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -164,7 +171,7 @@ class Waterfall:
     frequency: np.ndarray
     amplitude: np.ndarray
 
-    def plot(self, ax=None, orders=()):
+    def plot(self, ax: Axes | None = None, orders: Sequence[tuple[str, float]] = ()) -> Figure:
         """Colour map of the slice spectra against input speed, with order lines.
 
         Parameters

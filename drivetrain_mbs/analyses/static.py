@@ -10,8 +10,11 @@ import numpy as np
 from ..namemap import NameMap
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
     from ..components.excitation import OperatingPoint
     from ..exudyn_model import BuildOptions
+    from ..exudyn_model.model import BuiltModel, StaticSolution
     from ..gearbox import Gearbox
 
 
@@ -131,7 +134,7 @@ class StaticResult:
     deflections: NameMap[np.ndarray]
     mounts: NameMap[MountLoad] = field(default_factory=NameMap)
 
-    def plot(self, ax=None):
+    def plot(self, ax: Axes | None = None) -> Figure:
         """Deflection lines of the shafts (radial translation vs position).
 
         Parameters
@@ -174,7 +177,7 @@ def static(box: Gearbox, operating: OperatingPoint | None = None, *,
     return static_result(model, model.solve_static())
 
 
-def static_result(model, solution) -> StaticResult:
+def static_result(model: BuiltModel, solution: StaticSolution) -> StaticResult:
     """Named static results from a built model and its static solution.
 
     Parameters

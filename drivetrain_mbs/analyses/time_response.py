@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -12,6 +14,11 @@ import numpy as np
 from ..errors import ModelError
 from ..signal_names import of_kind, parse_signal
 from .signals import Spectrum, Waterfall, amplitude_spectrum, order_spectrum, waterfall
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 SCHEMA_VERSION = 1
 """Version of the time-response file layout."""
@@ -250,7 +257,7 @@ class TimeResponse:
                 for n, x in self.signals.items()]
         return table(["signal", "unit", "mean", "max |x|", "RMS (dynamic)", "p2p"], rows)
 
-    def step_convergence(self):
+    def step_convergence(self) -> StepConvergence | None:
         """The step-convergence estimate of the run (``simulate(check_step=True)``).
 
         Returns
@@ -274,7 +281,8 @@ class TimeResponse:
         from .time_step import describe_run
         return describe_run(self.info, self.step_convergence())
 
-    def plot(self, names=None, spectrum: bool = False, axes=None):
+    def plot(self, names: Sequence[str] | None = None, spectrum: bool = False,
+             axes: Sequence[Axes] | None = None) -> Figure:
         """Time histories (or spectra) of some signals, one panel each.
 
         Parameters

@@ -29,12 +29,17 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from ..errors import ModelError, ResolutionWarning
 from ..signal_names import of_kind
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+    from ..exudyn_model.model import BuiltModel
+    from .time_response import TimeResponse
 
 PERIOD_ERROR = 0.005
 """Frequency (period) error of the integrator at the highest resolved frequency, auto step."""
@@ -118,7 +123,8 @@ def _error_text(error: float, digits: int = 1) -> str:
     return f"frequency error {100 * error:.{digits}f} %"
 
 
-def frequency_error(omega_h, spectral_radius: float = 0.9):
+def frequency_error(omega_h: float | ArrayLike,
+                    spectral_radius: float = 0.9) -> float | np.ndarray:
     """Relative frequency error of generalized-alpha at Omega = 2 pi f h.
 
     Parameters
@@ -175,7 +181,8 @@ def resolving_step(frequency: float, spectral_radius: float = 0.9,
     return lo / (2 * math.pi * frequency)
 
 
-def content_frequency(model, speed_factor: float = 1.0, band: float | None = None):
+def content_frequency(model: BuiltModel, speed_factor: float = 1.0,
+                      band: float | None = None) -> tuple[float, str]:
     """Highest frequency a run of a built model must resolve, and what it is.
 
     Parameters
@@ -218,7 +225,7 @@ def _highest_harmonic(law) -> int:
     return top
 
 
-def choose_step(model, step: float | None, *, speed_factor: float = 1.0,
+def choose_step(model: BuiltModel, step: float | None, *, speed_factor: float = 1.0,
                 band: float | None = None, spectral_radius: float = 0.9,
                 max_step: float = math.inf) -> StepChoice:
     """The run's step: chosen from the content, or the user's checked against it.
@@ -375,7 +382,7 @@ class StepConvergence:
                    tuple(info["rms"]), tuple(info["rms_half"]))
 
 
-def acceleration_signals(run) -> list[str]:
+def acceleration_signals(run: TimeResponse) -> list[str]:
     """Signals a step check compares: gear bending and housing-point normal accelerations.
 
     Parameters
@@ -393,7 +400,7 @@ def acceleration_signals(run) -> list[str]:
     return [n for n in run.signals if n in keep]
 
 
-def compare_steps(run, half, window: float) -> StepConvergence:
+def compare_steps(run: TimeResponse, half: TimeResponse, window: float) -> StepConvergence:
     """Step convergence from a run and a rerun at half its step over ``[0, window]``.
 
     Parameters

@@ -28,6 +28,7 @@ if TYPE_CHECKING:
     from ..exudyn_model import BuildOptions
     from ..gearbox import Gearbox
     from .damping_spec import DampingSpec
+    from collections.abc import Sequence
 
 
 def simulate(box: Gearbox, operating: OperatingPoint | None = None, *, duration: float = 0.1,
@@ -167,7 +168,7 @@ def _check_step_count(box, duration: float, step: float, stations) -> None:
     a.check_step_count(duration, step, a.stored_values(box, stations))
 
 
-def default_options(operating):
+def default_options(operating: OperatingPoint) -> BuildOptions:
     """Build options of a time-domain run at an operating point.
 
     The nonlinear mesh model; with engine orders a torque-driven input and a
@@ -286,7 +287,8 @@ def _discarded(run: TimeResponse, discard) -> TimeResponse:
                         run.input_speed[keep], run.input_angle[keep], info, velocity)
 
 
-def compare(run_a: TimeResponse, run_b: TimeResponse, labels=("a", "b"), signals=None):
+def compare(run_a: TimeResponse, run_b: TimeResponse, labels: tuple[str, str] = ("a", "b"),
+            signals: Sequence[str] | None = None) -> Comparison:
     """Maximum and RMS of each signal in two runs and their percent change.
 
     Parameters

@@ -26,7 +26,7 @@ def _rebuild(cls, value: Any, path: str, exclude=()):
         raise ModelError(f"not {cls.__name__} fields: {exc}", path) from None
 
 
-def decode_damping(value: Any, path: str = "analysis.damping"):
+def decode_damping(value: Any, path: str = "analysis.damping") -> DampingSpec:
     """A `DampingSpec` from plain data.
 
     Parameters
@@ -98,7 +98,7 @@ def decode_cases(value: Any, path: str = "analysis.cases") -> dict:
     return {str(name): decode_damping(spec, f"{path}.{name}") for name, spec in value.items()}
 
 
-def decode_options(value: Any, path: str = "analysis.options"):
+def decode_options(value: Any, path: str = "analysis.options") -> BuildOptions | None:
     """`BuildOptions` from a table of its fields (``mesh_laws`` excluded).
 
     Parameters

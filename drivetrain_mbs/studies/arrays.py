@@ -9,11 +9,17 @@ text, so it goes into an ``.npz`` file without pickle, and it becomes an
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Mapping
+    import xarray as xr
 
 
 @dataclass(frozen=True)
@@ -66,7 +72,7 @@ class Arrays:
         object.__setattr__(self, "coords", coords)
         object.__setattr__(self, "table", tuple(self.table))
 
-    def squeeze(self, dims) -> "Arrays":
+    def squeeze(self, dims: Iterable[str]) -> "Arrays":
         """Drop length-1 dimensions, keeping their labels as scalar coordinates.
 
         Parameters
@@ -91,7 +97,7 @@ class Arrays:
                   for name, (dim, v, u) in self.coords.items()}
         return Arrays(data, coords, self.table)
 
-    def to_dataset(self):
+    def to_dataset(self) -> xr.Dataset:
         """This result as an `xarray.Dataset` (units in each variable's ``attrs``).
 
         Returns
@@ -122,7 +128,7 @@ class Arrays:
         return arrays, layout
 
     @classmethod
-    def from_npz(cls, arrays, layout: dict) -> "Arrays":
+    def from_npz(cls, arrays: Mapping[str, np.ndarray], layout: dict) -> "Arrays":
         """Rebuild from the arrays of an npz file and its layout (see `to_npz`).
 
         Parameters

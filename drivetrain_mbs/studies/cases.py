@@ -14,7 +14,7 @@ import itertools
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -22,6 +22,9 @@ from .._version import __version__
 from ..errors import ModelError
 from .paths import (ANALYSIS_PREFIX, apply_overrides, digest, file_digest, set_path, split_path,
                     to_plain)
+
+if TYPE_CHECKING:
+    from .registry import AnalysisEntry
 
 CASE_DIM = "case"
 """Dimension of the explicit cases in collected results."""
@@ -134,7 +137,8 @@ def _labels(values: tuple) -> tuple:
     return tuple(t if len(t) <= 32 else f"#{i}" for i, t in enumerate(texts))
 
 
-def explicit_cases(cases) -> list[tuple[str, dict]]:
+def explicit_cases(cases: Sequence[Mapping] | Mapping[str, Mapping] | None,
+                   ) -> list[tuple[str, dict]]:
     """(label, overrides) of explicit cases.
 
     Parameters
@@ -176,8 +180,8 @@ def _short(overrides: dict) -> str:
     return text if len(text) <= 60 else ""
 
 
-def build_cases(entry, base_doc: dict, axes: list[Axis], explicit: list[tuple[str, dict]],
-                arguments: dict) -> list[Case]:
+def build_cases(entry: AnalysisEntry, base_doc: dict, axes: list[Axis], explicit: list[tuple[str,
+                dict]], arguments: dict) -> list[Case]:
     """Every case of a study: explicit cases x grid points.
 
     Parameters

@@ -11,12 +11,19 @@ pandas) is the one added dependency for it.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    import pandas as pd
+    import xarray as xr
+    from .study import Study
 
 _STACK = "_case"
 
 
-def finished(study) -> list:
+def finished(study: Study) -> list:
     """(case, metadata, Arrays) of every finished case, in case order.
 
     Parameters
@@ -37,7 +44,7 @@ def finished(study) -> list:
     return out
 
 
-def collect(study):
+def collect(study: Study) -> xr.Dataset:
     """Every finished case's arrays over the study's dimensions.
 
     Parameters
@@ -83,7 +90,7 @@ def _unstack(ds, study):
     return ds.reindex(order).transpose(*dims, ...)
 
 
-def table_variables(study) -> list[str]:
+def table_variables(study: Study) -> list[str]:
     """Variables the analysis marks for tables, over the finished cases.
 
     Parameters
@@ -103,7 +110,7 @@ def table_variables(study) -> list[str]:
     return list(names)
 
 
-def case_table(study):
+def case_table(study: Study) -> pd.DataFrame:
     """One row per case: index, label, study coordinates, status, time, error.
 
     Parameters

@@ -12,11 +12,20 @@ out, named quantities (meshes, bearings, gears, modes, sources) are kept.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
 
 from .arrays import Arrays
+
+if TYPE_CHECKING:
+    from ..analyses.campbell import CampbellResult
+    from ..analyses.damping_study import DampingStudy
+    from ..analyses.harmonic import ForcedResponse
+    from ..analyses.modal import ModalResult
+    from ..analyses.static import StaticResult
 
 _AXES = np.array(["x", "y", "z"])
 _DOFS = np.array(["ux", "uy", "uz", "rx", "ry", "rz"])
@@ -32,7 +41,7 @@ def _speed_coords(speeds) -> dict:
     return {"speed": ("speed", speeds, "rad/s"), "speed_rpm": ("speed", speeds / _RPM, "rpm")}
 
 
-def static_arrays(result) -> Arrays:
+def static_arrays(result: StaticResult) -> Arrays:
     """Bearing loads, mesh loads, gear displacements and shaft deflection lines.
 
     Parameters
@@ -72,7 +81,7 @@ def static_arrays(result) -> Arrays:
     return Arrays(data, coords, table)
 
 
-def modal_arrays(result) -> Arrays:
+def modal_arrays(result: ModalResult) -> Arrays:
     """Eigenfrequencies, mode descriptions, mesh energy shares and critical speeds.
 
     Parameters
@@ -104,7 +113,7 @@ def modal_arrays(result) -> Arrays:
     return Arrays(data, coords, tuple(data))
 
 
-def forced_response_arrays(result) -> Arrays:
+def forced_response_arrays(result: ForcedResponse) -> Arrays:
     """Dynamic factors, complex mesh and bearing forces, peak-to-peak bearing forces.
 
     Parameters
@@ -174,7 +183,7 @@ def _erp_variables(result) -> dict:
             "erp_db": (("speed",), spectrum.db(), "dB re 1e-12 W")}
 
 
-def damping_study_arrays(result) -> Arrays:
+def damping_study_arrays(result: DampingStudy) -> Arrays:
     """Dynamic factors of every damping case, their resolved maxima and damping measures.
 
     Parameters
@@ -216,7 +225,7 @@ def damping_study_arrays(result) -> Arrays:
     return Arrays(data, coords, table)
 
 
-def campbell_arrays(result) -> Arrays:
+def campbell_arrays(result: CampbellResult) -> Arrays:
     """Tracked eigenfrequencies against speed, order lines and their crossings.
 
     Parameters

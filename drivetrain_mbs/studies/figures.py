@@ -15,9 +15,16 @@ their last value (the title says which).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from pathlib import Path
+    from matplotlib.figure import Figure
+    import xarray as xr
 
 MAX_LINES = 16
 """Lines per panel before further study dimensions are held fixed (-)."""
@@ -25,7 +32,7 @@ MAX_LINES = 16
 _PANEL_DIMS = ("mesh", "bearing", "gear")
 
 
-def save_figure(fig, path):
+def save_figure(fig: Figure, path: Path) -> Path:
     """Save a figure as PNG (tight layout) and close it.
 
     Parameters
@@ -116,7 +123,7 @@ def _lines(da, line_dims):
     return out
 
 
-def curve_figure(da, study_dims: tuple, x_dim: str = "speed"):
+def curve_figure(da: xr.DataArray, study_dims: tuple, x_dim: str = "speed") -> Figure:
     """A variable over speed: panels by mesh or bearing, one line per case.
 
     Parameters
@@ -153,7 +160,7 @@ def curve_figure(da, study_dims: tuple, x_dim: str = "speed"):
     return fig
 
 
-def trend_figure(da, study_dims: tuple):
+def trend_figure(da: xr.DataArray, study_dims: tuple) -> Figure | None:
     """A per-case quantity against the first numeric study dimension.
 
     Parameters

@@ -28,6 +28,7 @@ import logging
 import os
 import socket
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 from ..errors import ModelError
@@ -175,7 +176,7 @@ def _acquire(lock: Path, record: str) -> int:
 
 
 @contextlib.contextmanager
-def run_lock(root):
+def run_lock(root: str | Path) -> Iterator[None]:
     """Hold the store's run lock while the block runs.
 
     Parameters

@@ -15,12 +15,18 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from pathlib import Path
 
 import numpy as np
 
+if TYPE_CHECKING:
+    import xarray as xr
+    from .study import Study
 
-def write_tables(study, ds, folder: Path) -> list[Path]:
+
+def write_tables(study: Study, ds: xr.Dataset, folder: Path) -> list[Path]:
     """Write ``cases.csv`` and the long-form CSV tables of the table variables.
 
     Variables over the same dimensions share one table, named after those
@@ -59,7 +65,7 @@ def write_tables(study, ds, folder: Path) -> list[Path]:
     return out
 
 
-def write_figures(study, ds, folder: Path) -> list[Path]:
+def write_figures(study: Study, ds: xr.Dataset, folder: Path) -> list[Path]:
     """Write the generic figures of the table variables.
 
     Parameters
@@ -90,7 +96,7 @@ def write_figures(study, ds, folder: Path) -> list[Path]:
     return out
 
 
-def write_outputs(study, folder: Path) -> list[Path]:
+def write_outputs(study: Study, folder: Path) -> list[Path]:
     """Tables, figures and the analysis's own report of a study.
 
     Parameters

@@ -230,7 +230,7 @@ def digest(value: Any, length: int = 16) -> str:
 _FILE_DIGESTS: dict = {}
 
 
-def file_digest(path, length: int = 16) -> str:
+def file_digest(path: str | Path, length: int = 16) -> str:
     """Hex SHA-256 prefix of a file's bytes, cached per path, size and modification time.
 
     Parameters

@@ -113,7 +113,7 @@ class AnalysisEntry:
             kwargs[name] = decoder(value, f"analysis.{name}") if decoder else value
         return kwargs, tuple(squeeze)
 
-    def arrays(self, result, squeeze: tuple[str, ...] = ()) -> Arrays:
+    def arrays(self, result: object, squeeze: tuple[str, ...] = ()) -> Arrays:
         """The labelled arrays of a result.
 
         Parameters

@@ -8,14 +8,20 @@ its cases (grid ``analysis.torques``) is put back together as one
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from pathlib import Path
 
 import numpy as np
 
+if TYPE_CHECKING:
+    import xarray as xr
+    from .study import Study
+
 _OWN = ("damping", "mesh", "speed")
 
 
-def damping_study_of(ds, seconds: float = 0.0):
+def damping_study_of(ds: xr.Dataset, seconds: float = 0.0) -> DampingStudy | None:
     """The `DampingStudy` of collected damping-study results over one torque dimension.
 
     Parameters
@@ -59,7 +65,7 @@ def damping_study_of(ds, seconds: float = 0.0):
                         tuple(zero), float(values("tolerance")[0]))
 
 
-def damping_report(study, ds, folder: Path) -> list[Path]:
+def damping_report(study: Study, ds: xr.Dataset, folder: Path) -> list[Path]:
     """Table 6 analogue (CSV, Markdown) and the article's figures of a damping study.
 
     Parameters

@@ -13,6 +13,8 @@ ends (``kill -9`` included): on Linux the kernel sends them SIGKILL
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import concurrent.futures as cf
 import ctypes
 import ctypes.util
@@ -29,6 +31,24 @@ import traceback
 from .._threads import ThreadLimit  # noqa: F401  (re-exported: studies import it from here)
 from .._version import __version__
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+    from concurrent.futures import Executor
+    from typing import Any, Literal, Protocol
+
+    from .study import RunReport
+
+    class ProgressBar(Protocol):
+        """What `run_tasks` needs of a progress bar (tqdm or the quiet stand-in)."""
+
+        def update(self, n: int = 1) -> object:
+            """Count finished cases."""
+
+    from distributed import Client
+
+    ExecutorChoice = Literal["serial", "processes"] | int | Executor | Client | None
+    """What a study runs on: a word, a process count, an executor or a dask Client."""
 
 # errors of the executor rather than of a case: workers or the connection lost
 _INTERRUPTIONS = (cf.BrokenExecutor, cf.CancelledError, OSError, EOFError)
@@ -78,7 +98,7 @@ class StudyInterrupted(RuntimeError):
         Counts of the run up to the interruption.
     """
 
-    def __init__(self, message: str, report) -> None:
+    def __init__(self, message: str, report: RunReport) -> None:
         super().__init__(message)
         self.report = report
 
@@ -176,7 +196,7 @@ def worker_count(workers: int | None) -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def open_executor(executor, workers: int | None, n_tasks: int):
+def open_executor(executor: ExecutorChoice, workers: int | None, n_tasks: int) -> tuple:
     """The executor to use: (executor or None for serial, owned by this run, description).
 
     Parameters
@@ -211,7 +231,8 @@ def open_executor(executor, workers: int | None, n_tasks: int):
                      f"concurrent.futures executor or a Dask Client, got {executor!r}", "executor")
 
 
-def run_tasks(tasks: list[tuple[str, str]], executor, owned: bool, handle, bar) -> bool:
+def run_tasks(tasks: list[tuple[str, str]], executor: Executor | None, owned: bool,
+              handle: Callable[..., Any], bar: ProgressBar) -> bool:
     """Run tasks, handing each result to ``handle`` as it arrives.
 
     Parameters

@@ -30,6 +30,7 @@ import os
 import zipfile
 import zlib
 from pathlib import Path
+from typing import BinaryIO
 
 import numpy as np
 
@@ -83,7 +84,7 @@ def encode_case(meta: dict, arrays: Arrays) -> bytes:
     return buffer.getvalue()
 
 
-def decode_case(source) -> tuple[dict, Arrays]:
+def decode_case(source: str | Path | BinaryIO) -> tuple[dict, Arrays]:
     """Metadata and arrays of a finished case file.
 
     Parameters
@@ -129,7 +130,7 @@ class ResultStore:
         Store folder (created when missing).
     """
 
-    def __init__(self, root) -> None:
+    def __init__(self, root: str | Path) -> None:
         self.root = Path(root)
         self.cases = self.root / "cases"
         self.cases.mkdir(parents=True, exist_ok=True)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import json
 import sys
 import tempfile
@@ -19,6 +21,16 @@ from .registry import analysis_entry
 from .runner import (StudyInterrupted, ThreadLimit, failure_record, open_executor,
                      run_tasks)
 from .store import ResultStore
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+    from typing import Any
+
+    import pandas as pd
+    import xarray as xr
+
+    from ..gearbox import Gearbox
+    from .runner import ExecutorChoice
 
 
 @dataclass(frozen=True)
@@ -111,9 +123,11 @@ class Study:
     ['operating.input_torque=100.0', 'operating.input_torque=320.0']
     """
 
-    def __init__(self, analysis, base_model, grid: Mapping | None = None, cases=None, *,
-                 store=None, name: str | None = None, arguments: Mapping | None = None,
-                 **analysis_kwargs) -> None:
+    def __init__(self, analysis: str | Callable[..., Any],
+                 base_model: Gearbox | Mapping | str | Path, grid: Mapping | None = None,
+                 cases: Sequence[Mapping] | Mapping[str, Mapping] | None = None, *,
+                 store: str | Path | None = None, name: str | None = None,
+                 arguments: Mapping | None = None, **analysis_kwargs: Any) -> None:
         self.entry = analysis_entry(analysis)
         self.base_model = _model_dict(base_model)
         given = dict(arguments or {})
@@ -157,7 +171,7 @@ class Study:
             out["missing" if state == "damaged" else state] += 1
         return out
 
-    def run(self, executor=None, *, workers: int | None = None, retry_failed: bool = False,
+    def run(self, executor: ExecutorChoice = None, *, workers: int | None = None, retry_failed: bool = False,
             progress: bool | None = None, threads: int = 1) -> RunReport:
         """Run every case the store does not hold yet.
 
@@ -250,7 +264,7 @@ class Study:
         return [self.store.read_failure(c.key) for c in self.cases
                 if self.store.status(c.key) == "failed"]
 
-    def results(self):
+    def results(self) -> xr.Dataset:
         """The finished cases' results as one labelled dataset.
 
         Returns
@@ -263,7 +277,7 @@ class Study:
         from .collect import collect
         return collect(self)
 
-    def table(self):
+    def table(self) -> pd.DataFrame:
         """One row per case: label, coordinates, status, time, error.
 
         Returns
@@ -274,7 +288,7 @@ class Study:
         from .collect import case_table
         return case_table(self)
 
-    def write_outputs(self, folder) -> list[Path]:
+    def write_outputs(self, folder: str | Path) -> list[Path]:
         """Write the study's CSV tables and PNG figures.
 
         Parameters
@@ -307,7 +321,7 @@ class Study:
                 "arguments": self.arguments, "keys": [c.key for c in self.cases]}
 
     @classmethod
-    def open(cls, store) -> "Study":
+    def open(cls, store: str | Path) -> "Study":
         """Reopen the study of a result store folder (to resume it or read results).
 
         Parameters

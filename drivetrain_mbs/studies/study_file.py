@@ -102,7 +102,8 @@ def _resolve(source: str | Path) -> Path:
     return path
 
 
-def load_study(source: str | Path, store=None, grid=None, **overrides):
+def load_study(source: str | Path, store: str | Path | None = None, grid: Mapping[str,
+               Any] | None = None, **overrides: Any) -> Study:
     """Read a study file (or a bundled study by name) into a `Study`.
 
     Parameters

@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .arrays import Arrays
 
+if TYPE_CHECKING:
+    from ..analyses.time_response import TimeResponse
 
-def time_response_arrays(run) -> Arrays:
+
+def time_response_arrays(run: TimeResponse) -> Arrays:
     """Statistics of every signal of a run, their histories, and the run's figures.
 
     Parameters

@@ -15,11 +15,16 @@ of a housing file without loading its matrices (the `Gearbox` checks use it).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
 from drivetrain_mbs.errors import ModelError
+
+if TYPE_CHECKING:
+    from ..mesh import HousingMesh
 
 NAMES = ("ev_two_stage", "vehicle_3axis")
 """Names of the bundled housings (the example gearboxes they belong to)."""
@@ -101,7 +106,7 @@ def resolve(reference: str | Path) -> Path:
     return file
 
 
-def load(name: str):
+def load(name: str) -> ReducedHousing:
     """Load a bundled reduced housing.
 
     Parameters
@@ -118,7 +123,7 @@ def load(name: str):
     return ReducedHousing.load(path(name))
 
 
-def load_mesh(name: str):
+def load_mesh(name: str) -> HousingMesh:
     """Load a bundled housing mesh.
 
     Parameters
