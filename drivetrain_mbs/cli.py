@@ -10,12 +10,17 @@ file (resumable) and writes its tables and figures.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import argparse
 import sys
 from pathlib import Path
 
 from ._version import __version__
 from .errors import ModelError, SolverError
+
+if TYPE_CHECKING:
+    from .gearbox import Gearbox
 
 _RPM = 3.141592653589793 / 30.0
 

@@ -12,7 +12,7 @@ from .interfaces import Bore
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
-    from .spec import HousingSpec
+    from .spec import HousingSpec, KeepOut
 
 
 def bore_name(bearing) -> str:

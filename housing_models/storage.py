@@ -26,7 +26,7 @@ import json
 import zipfile
 import zlib
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -35,6 +35,9 @@ from drivetrain_mbs.errors import ModelError
 
 from .floating import FloatingTerms
 from .parts import HousingDamping, InterfacePoint, MeasuringPoint, SurfacePatches
+
+if TYPE_CHECKING:
+    from .reduced import ReducedHousing
 
 SCHEMA_VERSION = 2
 """Version of the housing file layout written by this library (2: optional floating-frame

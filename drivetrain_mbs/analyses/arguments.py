@@ -27,7 +27,9 @@ if TYPE_CHECKING:
     from collections.abc import Iterable
     from typing import Any
     from numpy.typing import ArrayLike
+    from housing_models.reduced import ReducedHousing
     from ..gearbox import Gearbox
+    from .damping_spec import DampingSpec
 
 Stations = Sequence[tuple[str, float]]
 """Recorded stations of an analysis: (shaft name, axial position in m) pairs."""

@@ -38,6 +38,7 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
     from numpy.typing import ArrayLike
+    from .erp_field import ErpField
     from .housing_response import HousingResponse
 
 RHO_AIR = 1.204

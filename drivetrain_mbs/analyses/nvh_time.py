@@ -25,6 +25,8 @@ if TYPE_CHECKING:
     from collections.abc import Sequence
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
+    from housing_models.reduced import ReducedHousing
+    from .erp_field import ErpField
     from .time_response import TimeResponse
 
 

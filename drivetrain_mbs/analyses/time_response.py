@@ -19,6 +19,7 @@ if TYPE_CHECKING:
     from collections.abc import Sequence
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
+    from .time_step import StepConvergence
 
 SCHEMA_VERSION = 1
 """Version of the time-response file layout."""

@@ -29,6 +29,7 @@ if TYPE_CHECKING:
     from ..gearbox import Gearbox
     from .damping_spec import DampingSpec
     from collections.abc import Sequence
+    from .comparison import Comparison
 
 
 def simulate(box: Gearbox, operating: OperatingPoint | None = None, *, duration: float = 0.1,

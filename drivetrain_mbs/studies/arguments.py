@@ -9,9 +9,13 @@ value and its key path (``analysis.damping``) and raise `ModelError` there.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from ..analyses.damping_spec import DampingSpec
+    from ..exudyn_model.options import BuildOptions
 
 
 def _rebuild(cls, value: Any, path: str, exclude=()):

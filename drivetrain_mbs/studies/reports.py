@@ -16,6 +16,7 @@ import numpy as np
 
 if TYPE_CHECKING:
     import xarray as xr
+    from ..analyses.damping_study import DampingStudy
     from .study import Study
 
 _OWN = ("damping", "mesh", "speed")

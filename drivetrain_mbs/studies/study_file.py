@@ -29,11 +29,14 @@ import tomllib
 from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from .study import Study
 
 STUDY_SCHEMA = 1
 """Version of the study-file layout read by this library."""

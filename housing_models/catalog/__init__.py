@@ -25,6 +25,7 @@ from drivetrain_mbs.errors import ModelError
 
 if TYPE_CHECKING:
     from ..mesh import HousingMesh
+    from ..reduced import ReducedHousing
 
 NAMES = ("ev_two_stage", "vehicle_3axis")
 """Names of the bundled housings (the example gearboxes they belong to)."""
