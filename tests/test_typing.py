@@ -103,7 +103,7 @@ def test_the_walk_finds_the_public_api():
     for expected in ("drivetrain_mbs.analyses.harmonic.forced_response",
                      "drivetrain_mbs.analyses.time_response.TimeResponse",
                      "drivetrain_mbs.signal_names.SignalName",
-                     "housing_models.reduction.reduce"):
+                     "housing_models.reduction.housing_basis"):
         assert any(n == expected for n in names), expected
     assert len(names) > 300
 
