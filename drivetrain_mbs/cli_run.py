@@ -128,7 +128,7 @@ def _campbell(args) -> int:
     box, op = _prepare(args)
     start, stop, n = args.range
     speeds = np.linspace(start, stop, int(n)) * _RPM
-    result = campbell(box, speeds, torque=op.input_torque if op else None)
+    result = campbell(box, speeds=speeds, torque=op.input_torque if op else None)
     from .report import table
     rows = [[c.order, c.mode + 1, f"{c.speed / _RPM:.1f}", f"{c.frequency:.1f}"]
             for c in result.crossings]
