@@ -10,11 +10,10 @@ file (resumable) and writes its tables and figures.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import argparse
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ._version import __version__
 from .errors import ModelError, SolverError

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 import re
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .choices import HousingCoupling, SeriesCoupling, values
 from .signal_names import SignalName, of_kind, parse_signal

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from collections import deque
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from .errors import ModelError
 from .namemap import NameMap

@@ -15,9 +15,8 @@ dynamic analyses", AIAA Journal 6 (1968) 1313-1319.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp

@@ -9,9 +9,8 @@ points) and summed into scipy CSR matrices. Degrees of freedom are node-major:
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp

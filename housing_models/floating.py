@@ -28,9 +28,8 @@ d-components of the basis and X_d the node coordinates (`ffrf_invariants`).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp

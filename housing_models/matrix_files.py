@@ -11,9 +11,8 @@ triangle is mirrored (its diagonal once), a full one is checked for symmetry.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp

@@ -8,9 +8,8 @@ nodes sit at the straight-edge midpoints.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import itertools
+from typing import TYPE_CHECKING
 
 import numpy as np
 

@@ -12,9 +12,8 @@ by flood-filling a voxel image of the housing with its bores plugged.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.ndimage as ndi

@@ -21,9 +21,8 @@ damped response analysis (Figures 11-13) takes bearing case D3 instead: that is
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 

@@ -8,10 +8,9 @@ added back (mode-acceleration correction), or directly (``method="direct"``).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.linalg import eig, eigh

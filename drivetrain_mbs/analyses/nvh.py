@@ -17,10 +17,9 @@ v_n = i omega N q with N = `SurfacePatches.normal_rows()`.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 

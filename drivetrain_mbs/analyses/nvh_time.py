@@ -9,9 +9,8 @@ applies eq. 3 literally to v(t) (half of it), as some FE solvers report ERP(t).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 

@@ -14,10 +14,9 @@ sections, until the peak value changes by less than the tolerance.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 

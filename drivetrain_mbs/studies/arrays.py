@@ -9,9 +9,8 @@ text, so it goes into an ``.npz`` file without pickle, and it becomes an
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 

@@ -12,9 +12,8 @@ out, named quantities (meshes, bearings, gears, modes, sources) are kept.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 

@@ -8,9 +8,8 @@ its cases (grid ``analysis.torques``) is put back together as one
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 

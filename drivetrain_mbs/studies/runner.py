@@ -13,8 +13,6 @@ ends (``kill -9`` included): on Linux the kernel sends them SIGKILL
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import concurrent.futures as cf
 import ctypes
 import ctypes.util
@@ -27,6 +25,7 @@ import sys
 import threading
 import time
 import traceback
+from typing import TYPE_CHECKING
 
 from .._threads import ThreadLimit  # noqa: F401  (re-exported: studies import it from here)
 from .._version import __version__

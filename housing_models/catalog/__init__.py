@@ -15,11 +15,10 @@ of a housing file without loading its matrices (the `Gearbox` checks use it).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from drivetrain_mbs.errors import ModelError
 
