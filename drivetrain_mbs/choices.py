@@ -36,6 +36,8 @@ MeshDampingModel = Literal["constant", "proportional", "time_varying"]
 (proportional to the mean or to the time-varying mesh stiffness)."""
 Phase = Literal["static", "dynamic", "transient"]
 """Set-ups of a built model: statics, linearization (dynamic) and time integration."""
+GearHand = Literal["right", "left"]
+"""Helix hand of a gear."""
 DriveRole = Literal["input", "output"]
 """The two drive stations of a gearbox."""
 ResponseMethod = Literal["modal", "direct"]
