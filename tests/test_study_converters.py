@@ -97,11 +97,11 @@ def test_analysis_arguments_decode_to_the_objects(ev):
     kwargs, squeeze = entry.decode({"damping": {"shaft": [1e-5, 0.0, 0.0], "mesh": "model",
                                                 "bearing": {"translational": [1.0, 1.0, 2.0]}},
                                     "options": {"max_element_length": 0.02},
-                                    "points": [["input", 0.1]], "speeds": 300.0})
+                                    "stations": [["input", 0.1]], "speeds": 300.0})
     assert kwargs["damping"] == dm.DampingSpec(shaft=(1e-5, 0.0, 0.0), mesh=None,
                                                bearing=dm.BearingDamping((1.0, 1.0, 2.0)))
     assert kwargs["options"] == dm.BuildOptions(max_element_length=0.02)
-    assert kwargs["points"] == (("input", 0.1),) and kwargs["speeds"] == [300.0]
+    assert kwargs["stations"] == (("input", 0.1),) and kwargs["speeds"] == [300.0]
     assert squeeze == ("speed",)
     with pytest.raises(dm.ModelError, match="analysis.damping.shaft.1.: must be >= 0"):
         entry.decode({"damping": {"shaft": [1e-5, -1.0, 0.0]}})
