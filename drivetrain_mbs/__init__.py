@@ -11,7 +11,7 @@ analyses. All quantities are SI; `drivetrain_mbs.units` has ``mm``, ``deg``,
 """
 
 from . import units
-from ._version import __version__
+from drivetrain_base.version import __version__
 from .components import (Bearing, BearingCatalog, BearingDamping, BearingStiffness,
                          ConstantStiffness, Disk, EngineExcitation, Gear, GearPair, Material,
                          OperatingPoint, Shaft, ShaftSegment)
@@ -27,7 +27,7 @@ from .components import (ISO6336Result, ISO6336Stiffness, MeshDamping, MeshDampi
 from .components import HousingMounts, Mount
 from .errors import ModelError, ResolutionWarning, SolverError
 from .gearbox import Gearbox
-from .namemap import NameMap
+from drivetrain_base.namemap import NameMap
 from .operating_state import MeshState, OperatingState
 from . import examples  # noqa: E402  (needs Gearbox)
 from .analyses import (CampbellResult, DampingSpec, DampingStudy, ForcedResponse,  # noqa: E402

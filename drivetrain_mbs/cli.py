@@ -14,7 +14,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ._version import __version__
+from drivetrain_base.version import __version__
 from .errors import ModelError, SolverError
 
 _RPM = 3.141592653589793 / 30.0

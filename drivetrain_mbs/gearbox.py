@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
-from ._validation import check_choice, check_instance, check_name, check_sequence
+from drivetrain_base.validation import check_choice, check_instance, check_name, check_sequence
 from .components.bearing import Bearing
 from .components.excitation import OperatingPoint
 from .components.gear import Gear
@@ -15,7 +15,7 @@ from .components.mounts import HousingMounts
 from .components.shaft import Disk, Shaft
 from .errors import ModelError
 from .gearbox_checks import check_gearbox
-from .namemap import NameMap
+from drivetrain_base.namemap import NameMap
 from .operating_state import OperatingState, compute_operating_state
 from .topology import Topology
 

@@ -49,12 +49,12 @@ from pathlib import Path
 from typing import Any
 
 from . import components  # noqa: F401  (imports, and so registers, every stiffness law)
-from ._files import atomic_write
+from drivetrain_base.atomic_files import atomic_write
 from .components.bearing import Bearing, BearingCatalog, BearingDamping, BearingStiffness
 from .components.excitation import EngineExcitation, OperatingPoint
 from .components.gear import Gear
 from .components.gear_pair import GearPair
-from .components.material import Material
+from drivetrain_base.material import Material
 from .components.mesh_damping import MeshDamping
 from .components.mesh_models import MeshStiffnessModel
 from .components.microgeometry import PairModifications, ToothModification

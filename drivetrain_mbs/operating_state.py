@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .gearbox_checks import mesh_frame
-from .namemap import NameMap
+from drivetrain_base.namemap import NameMap
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ from collections import deque
 from dataclasses import dataclass
 
 from .errors import ModelError
-from .namemap import NameMap
+from drivetrain_base.namemap import NameMap
 
 
 @dataclass(frozen=True)

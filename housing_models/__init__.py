@@ -23,7 +23,7 @@ True
 """
 
 from . import structured
-from .build import reduce_housing
+from .reduction_pipeline import reduce_housing
 from .craig_bampton import CraigBamptonResult, craig_bampton
 from .fe import FEModel, assemble, rigid_body_modes
 from .interfaces import Bore, Foot, select_interfaces

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from drivetrain_mbs._validation import check_int
+from drivetrain_base.validation import check_int
 from drivetrain_mbs.errors import ModelError
 
 from .solvers import factorize, lowest_modes

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from drivetrain_mbs._validation import check_instance, check_int
-from drivetrain_mbs.components.material import Material
+from drivetrain_base.validation import check_instance, check_int
+from drivetrain_base.material import Material
 
 from .elements import ELEMENTS
 from .mesh import HousingMesh

@@ -14,7 +14,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
-from drivetrain_mbs._validation import check_real
+from drivetrain_base.validation import check_real
 from drivetrain_mbs.errors import ModelError
 
 from .gearbox_geometry import check_clearances

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drivetrain_mbs._validation import check_name, check_real, check_vector
+from drivetrain_base.validation import check_name, check_real, check_vector
 from drivetrain_mbs.errors import ModelError
 
 MIN_NODES = 6

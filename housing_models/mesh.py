@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drivetrain_mbs._validation import check_real
+from drivetrain_base.validation import check_real
 from drivetrain_mbs.errors import ModelError
 
 from .elements import ELEMENTS

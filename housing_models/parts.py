@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drivetrain_mbs._validation import check_choice, check_name, check_real
+from drivetrain_base.validation import check_choice, check_name, check_real
 from drivetrain_mbs.errors import ModelError
 
 

@@ -23,9 +23,9 @@ from typing import Any
 import numpy as np
 import scipy.linalg as la
 
-from drivetrain_mbs._validation import check_instance, check_name, check_real
+from drivetrain_base.validation import check_instance, check_name, check_real
 from drivetrain_mbs.errors import ModelError
-from drivetrain_mbs.namemap import NameMap
+from drivetrain_base.namemap import NameMap
 
 from .floating import FloatingTerms
 from .parts import HousingDamping, InterfacePoint, MeasuringPoint, SurfacePatches, _array
@@ -260,7 +260,7 @@ class ReducedHousing:
         """
         from dataclasses import replace
 
-        from drivetrain_mbs._validation import check_int
+        from drivetrain_base.validation import check_int
         if self.is_free:
             raise ModelError("truncate the grounded housing, then take its floating_housing()",
                              "n_modes")
@@ -409,7 +409,7 @@ class ReducedHousing:
         matplotlib.figure.Figure
             The figure.
         """
-        from .plotting import plot_mode
+        from .housing_plots import plot_mode
         return plot_mode(self, index, ax=ax, scale=scale)
 
     def export_vtu(self, path: str | Path, count: int | None = None) -> Path:
@@ -427,7 +427,7 @@ class ReducedHousing:
         Path
             The written file.
         """
-        from .plotting import export_vtu
+        from .housing_plots import export_vtu
         return export_vtu(self, path, count)
 
     def save(self, path: str | Path) -> Path:

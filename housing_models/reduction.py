@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from drivetrain_mbs._validation import check_choice, check_int
+from drivetrain_base.validation import check_choice, check_int
 from drivetrain_mbs.errors import ModelError
 
 from .craig_bampton import craig_bampton

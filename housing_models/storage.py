@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from drivetrain_mbs._files import atomic_write
+from drivetrain_base.atomic_files import atomic_write
 from drivetrain_mbs.errors import ModelError
 
 from .floating import FloatingTerms

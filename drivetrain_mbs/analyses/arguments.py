@@ -17,7 +17,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from .._validation import check_choice, check_int, check_real, check_sequence
+from drivetrain_base.validation import check_choice, check_int, check_real, check_sequence
 from ..errors import ModelError
 
 MAX_SPEED = 1e5

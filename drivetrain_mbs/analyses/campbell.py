@@ -10,7 +10,7 @@ from scipy.linalg import eigh
 from scipy.optimize import linear_sum_assignment
 
 from .._threads import single_blas
-from .._validation import check_int, check_sequence
+from drivetrain_base.validation import check_int, check_sequence
 from ..errors import ModelError
 from .linearization import Linearization, linearize
 from .modal import _complex_modes

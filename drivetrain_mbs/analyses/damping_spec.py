@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_instance, check_real
+from drivetrain_base.validation import check_instance, check_real
 from ..components.bearing import BearingDamping
 from ..errors import ModelError
 

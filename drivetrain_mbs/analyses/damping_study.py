@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from .._threads import single_blas
-from .._validation import check_int
+from drivetrain_base.validation import check_int
 from ..components.bearing import BearingDamping
 from ..errors import ModelError
 from .damping_spec import DampingSpec

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_real, check_vector
+from drivetrain_base.validation import check_real, check_vector
 from ..errors import ModelError
 
 

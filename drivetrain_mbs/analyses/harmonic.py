@@ -8,9 +8,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._threads import single_blas
-from .._validation import check_instance, check_int, check_sequence
+from drivetrain_base.validation import check_instance, check_int, check_sequence
 from ..errors import ModelError
-from ..namemap import NameMap
+from drivetrain_base.namemap import NameMap
 from .damping_spec import DampingSpec, _mesh_coefficient
 from .harmonic_solver import (ModalSolver, Source, direct_solve, engine_sources, mesh_sources,
                               unbalance_sources, zero_sources)

@@ -12,7 +12,7 @@ from typing import Literal
 
 import numpy as np
 
-from .._validation import check_choice, check_sequence
+from drivetrain_base.validation import check_choice, check_sequence
 
 DriveRole = Literal["input", "output"]
 """A drive station of the model: ``"input"`` or ``"output"``."""

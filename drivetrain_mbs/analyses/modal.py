@@ -155,7 +155,7 @@ def modal(box, operating=None, options=None, max_frequency: float = 10_000.0,
     ModalResult
         Modes up to ``max_frequency``.
     """
-    from .._validation import check_real
+    from drivetrain_base.validation import check_real
     from .arguments import check_flag
     check_real(max_frequency, "max_frequency", unit="Hz", minimum=0.0, strict_minimum=True)
     check_flag(gyroscopic, "gyroscopic")

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._threads import single_blas
-from .._validation import check_int, check_real
+from drivetrain_base.validation import check_int, check_real
 from ..errors import ModelError
 from .arguments import check_array
 from .erp_region import Region, patch_mask

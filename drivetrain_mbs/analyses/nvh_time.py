@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._validation import check_choice
+from drivetrain_base.validation import check_choice
 from ..errors import ModelError
 from .erp_region import Region, patch_mask
 from .nvh import C_AIR, RHO_AIR, _mode_mask, erp_factor

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..namemap import NameMap
+from drivetrain_base.namemap import NameMap
 
 
 @dataclass(frozen=True)

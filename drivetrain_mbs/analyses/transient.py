@@ -10,7 +10,7 @@ import warnings
 
 import numpy as np
 
-from .._validation import check_real
+from drivetrain_base.validation import check_real
 from ..errors import ModelError, ResolutionWarning
 from .signals import steady_state_time
 from .time_response import TimeResponse

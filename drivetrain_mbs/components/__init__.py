@@ -11,7 +11,7 @@ from .excitation import EngineExcitation, OperatingPoint
 from .gear import Gear
 from .gear_pair import GearPair
 from .iso6336 import ISO6336Result, iso6336_stiffness
-from .material import Material
+from drivetrain_base.material import Material
 from .mesh_damping import MeshDamping, MeshDampingCurve, mesh_damping
 from .mesh_models import (ISO6336Stiffness, MeshStiffnessModel, PotentialEnergyStiffness,
                           TableStiffness)

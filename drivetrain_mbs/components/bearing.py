@@ -15,7 +15,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_instance, check_name, check_real
+from drivetrain_base.validation import check_instance, check_name, check_real
 from ..errors import ModelError
 
 

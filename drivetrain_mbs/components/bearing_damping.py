@@ -7,7 +7,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_vector
+from drivetrain_base.validation import check_vector
 from ..errors import ModelError
 
 _DAMPING_PRESETS = {

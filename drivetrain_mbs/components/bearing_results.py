@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_choice
+from drivetrain_base.validation import check_choice
 
 _DIRECTIONS = {"radial": (0, 1.0), "axial": (2, 1.0), "tilting": (4, 1.0)}
 

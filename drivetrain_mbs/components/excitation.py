@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_instance, check_real, check_sequence
+from drivetrain_base.validation import check_instance, check_real, check_sequence
 from ..errors import ModelError
 
 

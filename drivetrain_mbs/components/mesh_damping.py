@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_choice, check_instance, check_int, check_real
+from drivetrain_base.validation import check_choice, check_instance, check_int, check_real
 from ..errors import ModelError
 from .periodic import PeriodicCurve
 

@@ -20,7 +20,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_instance, check_int, check_real, check_sequence
+from drivetrain_base.validation import check_instance, check_int, check_real, check_sequence
 from ..errors import ModelError
 
 

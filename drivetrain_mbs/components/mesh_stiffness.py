@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_instance, check_int, check_real
+from drivetrain_base.validation import check_instance, check_int, check_real
 from .iso6336 import iso6336_stiffness
 from .contact_solver import solve_period, unloaded_stiffness
 from .mesh_contact import build_grid, cell_gaps, contact_cells

@@ -15,9 +15,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._validation import check_instance, check_name, check_real, check_sequence
+from drivetrain_base.validation import check_instance, check_name, check_real, check_sequence
 from ..errors import ModelError
-from ..namemap import NameMap
+from drivetrain_base.namemap import NameMap
 
 _FIELDS = (("stiffness", "N/m", (1.0, 1e14)), ("rotational_stiffness", "N m/rad", (1e-3, 1e13)),
            ("damping", "N s/m", (1e-6, 1e10)), ("rotational_damping", "N m s/rad", (1e-9, 1e8)))

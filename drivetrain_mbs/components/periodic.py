@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from .._validation import check_int
+from drivetrain_base.validation import check_int
 from ..errors import ModelError
 
 

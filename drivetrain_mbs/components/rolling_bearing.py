@@ -18,7 +18,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_int, check_real
+from drivetrain_base.validation import check_int, check_real
 from ..errors import ModelError
 from .bearing import BearingStiffness
 from .bearing_solver import check_load, solve_displacement

@@ -22,7 +22,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_instance
+from drivetrain_base.validation import check_instance
 from ..errors import ModelError, SolverError
 from .bearing import BearingStiffness
 

@@ -6,10 +6,15 @@ import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
-from .._validation import (check_instance, check_name, check_real, check_sequence,
-                           check_vector)
+from drivetrain_base.validation import (
+    check_instance,
+    check_name,
+    check_real,
+    check_sequence,
+    check_vector,
+)
 from ..errors import ModelError
-from .material import Material
+from drivetrain_base.material import Material
 
 
 @dataclass(frozen=True)

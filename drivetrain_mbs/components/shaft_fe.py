@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
-from .material import Material
+from drivetrain_base.material import Material
 from .shaft import Shaft, ShaftSegment
 
 DOFS = ("ux", "uy", "uz", "rx", "ry", "rz")

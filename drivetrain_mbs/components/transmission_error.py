@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_instance, check_int, check_real
+from drivetrain_base.validation import check_instance, check_int, check_real
 from .contact_solver import solve_period
 from .mesh_contact import build_grid, cell_gaps
 from .mesh_models import PotentialEnergyStiffness

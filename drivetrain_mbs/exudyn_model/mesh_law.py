@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_real, check_sequence
+from drivetrain_base.validation import check_real, check_sequence
 
 
 @dataclass(frozen=True)

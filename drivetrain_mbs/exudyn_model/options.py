@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .._validation import check_choice, check_int, check_real
+from drivetrain_base.validation import check_choice, check_int, check_real
 from ..errors import ModelError
 
 SHAFT_ELEMENTS = ("timoshenko", "beam3d")

@@ -309,7 +309,7 @@ def time_per_step(model, n_steps: int = 500, step: float = 2e-5) -> float:
 
 
 def _transient_settings(model, duration: float, step: float, spectral_radius: float):
-    from .._validation import check_real
+    from drivetrain_base.validation import check_real
     check_real(duration, "duration", unit="s", minimum=0.0, strict_minimum=True)
     check_real(step, "step", unit="s", minimum=0.0, strict_minimum=True, maximum=duration)
     check_real(spectral_radius, "spectral_radius", unit="-", minimum=0.0, maximum=1.0)

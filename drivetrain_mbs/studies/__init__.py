@@ -16,7 +16,7 @@ tables. `load_study` reads a TOML study file. New analyses plug in with
 
 from .arrays import Arrays
 from .cases import Case
-from .registry import AnalysisEntry, analysis_entry, register_analysis, registered
+from .analysis_registry import AnalysisEntry, analysis_entry, register_analysis, registered
 from .lock import StoreLocked
 from .runner import StudyInterrupted, execute_case
 from .store import STORE_SCHEMA, ResultStore

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from .._version import __version__
+from drivetrain_base.version import __version__
 from ..errors import ModelError
 from .paths import (ANALYSIS_PREFIX, apply_overrides, digest, file_digest, set_path, split_path,
                     to_plain)

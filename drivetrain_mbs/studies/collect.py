@@ -53,7 +53,7 @@ def collect(study):
         ``library_version``.
     """
     import xarray as xr
-    from .._version import __version__
+    from drivetrain_base.version import __version__
     done = finished(study)
     parts = [arrays.to_dataset().expand_dims({_STACK: [case.index]}) for case, _, arrays in done]
     if parts:

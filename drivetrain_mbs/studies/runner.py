@@ -27,7 +27,7 @@ import time
 import traceback
 
 from .._threads import ThreadLimit  # noqa: F401  (re-exported: studies import it from here)
-from .._version import __version__
+from drivetrain_base.version import __version__
 from ..errors import ModelError
 
 # errors of the executor rather than of a case: workers or the connection lost
@@ -103,7 +103,7 @@ def execute_case(task: str) -> tuple[str, str, bytes | str]:
     try:
         with ThreadLimit(spec.get("threads", 1)):
             from ..io import gearbox_from_dict
-            from .registry import analysis_entry
+            from .analysis_registry import analysis_entry
             from .store import encode_case
             entry = analysis_entry(spec["analysis"], spec.get("module"))
             box = gearbox_from_dict(spec["model"])

@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._files import TMP_PREFIX, atomic_write
+from drivetrain_base.atomic_files import TMP_PREFIX, atomic_write
 from ..errors import ModelError
 from .arrays import Arrays
 

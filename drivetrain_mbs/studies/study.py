@@ -10,12 +10,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from .._version import __version__
+from drivetrain_base.version import __version__
 from ..errors import ModelError
 from .cases import CASE_DIM, build_cases, explicit_cases, grid_axes
 from .lock import run_lock
 from .paths import apply_overrides, to_plain
-from .registry import analysis_entry
+from .analysis_registry import analysis_entry
 from .runner import (StudyInterrupted, ThreadLimit, failure_record, open_executor,
                      run_tasks)
 from .store import ResultStore

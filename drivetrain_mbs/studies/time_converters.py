@@ -44,8 +44,8 @@ def time_response_arrays(run) -> Arrays:
 def register_simulate() -> None:
     """Register `simulate` for studies (arguments: duration, step, housing, discard, ...)."""
     from ..analyses.transient import simulate
-    from . import arguments
-    from .registry import register_analysis
+    from . import argument_decoders as arguments
+    from .analysis_registry import register_analysis
     register_analysis("simulate", simulate, time_response_arrays,
                       {"options": arguments.decode_options, "damping": arguments.decode_damping,
                        "probes": arguments.decode_points},

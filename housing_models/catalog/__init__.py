@@ -5,7 +5,7 @@
 
 Each ships as ``<name>_mesh.vtu`` (the Tet10 mesh, metres) and ``<name>.npz``
 (the `ReducedHousing`). Both are generated from the example gearboxes by
-`housing_models.catalog.build` (needs gmsh, the ``mesh`` extra)::
+`drivetrain_mbs.examples.housings` (needs gmsh, the ``mesh`` extra)::
 
     python -m housing_models.catalog
 

@@ -1,5 +1,5 @@
 """``python -m housing_models.catalog``: regenerate the bundled housings (needs gmsh)."""
 
-from .build import main
+from drivetrain_mbs.examples.housings import main
 
 main()

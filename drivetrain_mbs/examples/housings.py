@@ -18,10 +18,10 @@ import numpy as np
 
 from drivetrain_mbs import Material, examples
 
-from ..build import reduce_housing
-from ..fe import assemble
-from ..mesh import read_mesh
-from ..spec import HousingSpec
+from housing_models.reduction_pipeline import reduce_housing
+from housing_models.fe import assemble
+from housing_models.mesh import read_mesh
+from housing_models.spec import HousingSpec
 
 MESH_SIZE = 0.028
 """Target element size of the bundled meshes (m)."""
@@ -81,7 +81,7 @@ def build(name: str, folder: Path, mesh_size: float = MESH_SIZE, n_modes: int = 
     dict
         Timings (s) and sizes.
     """
-    from ..generate import generate
+    from housing_models.generate import generate
     spec = HousingSpec.for_gearbox(examples.BUILDERS[name]())
     t0 = time.perf_counter()
     mesh_file = folder / f"{name}_mesh.vtu"

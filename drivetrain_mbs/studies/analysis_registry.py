@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import ModelError
-from . import arguments, converters
+from . import argument_decoders as arguments, converters
 from .arrays import Arrays
 
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drivetrain_mbs._validation import check_int
+from drivetrain_base.validation import check_int
 from drivetrain_mbs.errors import ModelError
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .._validation import check_name, check_real
+from .validation import check_name, check_real
 
 
 @dataclass(frozen=True)

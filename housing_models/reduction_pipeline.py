@@ -8,8 +8,8 @@ import numpy as np
 import scipy.linalg as la
 from scipy.spatial import cKDTree
 
-from drivetrain_mbs._validation import check_int, check_name, check_real, check_vector
-from drivetrain_mbs._version import __version__
+from drivetrain_base.validation import check_int, check_name, check_real, check_vector
+from drivetrain_base.version import __version__
 from drivetrain_mbs.errors import ModelError
 
 from .fe import FEModel, rigid_body_modes
