@@ -14,7 +14,7 @@ import re
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
-from drivetrain_mbs.errors import ModelError
+from .errors import ModelError
 
 # Alternative units a user may have meant when an SI value is implausible:
 # SI unit -> ((name, factor to SI), ...).

@@ -21,7 +21,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from drivetrain_base.validation import check_int
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 from .solvers import factorize, lowest_modes
 

@@ -42,7 +42,7 @@ class FEModel:
     Examples
     --------
     >>> import numpy as np
-    >>> from drivetrain_mbs import Material
+    >>> from drivetrain_base.material import Material
     >>> from housing_models import assemble
     >>> from housing_models.structured import box_mesh
     >>> fe = assemble(box_mesh((0.1, 0.02, 0.01), (4, 2, 1), "tetra10"), Material.steel())

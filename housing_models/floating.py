@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 from .fe import rigid_body_modes
 from .parts import _array
@@ -251,7 +251,7 @@ def floating_housing(housing):
     """
     from dataclasses import replace
 
-    from drivetrain_mbs.components.mounts import rigid_transfer
+    from drivetrain_base.rigid_motion import rigid_transfer
     nb = 6 * len(housing.bores)
     m = housing.n_coordinates
     G = np.vstack([rigid_transfer(b.position) for b in housing.bores.values()]).reshape(nb, 6)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 from .interfaces import Bore
 

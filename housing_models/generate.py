@@ -15,7 +15,7 @@ from contextlib import contextmanager
 import numpy as np
 
 from drivetrain_base.validation import check_real
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 from .gearbox_geometry import check_clearances
 from .mesh import HousingMesh, mesh_from_arrays

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from drivetrain_base.validation import check_int
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 
 def _shapes(housing):

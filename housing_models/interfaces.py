@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drivetrain_base.validation import check_name, check_real, check_vector
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 MIN_NODES = 6
 """Fewest nodes an interface may have (a rigid fit needs three non-collinear points)."""

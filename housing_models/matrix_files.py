@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 FORMATS = ("abaqus", "ansys_mmf")
 """Matrix file formats `read_fe_matrix` reads."""

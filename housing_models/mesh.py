@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from drivetrain_base.validation import check_real
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 from .elements import ELEMENTS
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drivetrain_base.validation import check_choice, check_name, check_real
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 
 def _array(value, path: str, shape: tuple, dtype=float) -> np.ndarray:

@@ -24,7 +24,7 @@ import numpy as np
 import scipy.linalg as la
 
 from drivetrain_base.validation import check_instance, check_name, check_real
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 from drivetrain_base.namemap import NameMap
 
 from .floating import FloatingTerms

@@ -24,7 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from drivetrain_base.validation import check_choice, check_int
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 from .craig_bampton import craig_bampton
 from .fe import FEModel, rigid_body_modes

@@ -10,7 +10,7 @@ from scipy.spatial import cKDTree
 
 from drivetrain_base.validation import check_int, check_name, check_real, check_vector
 from drivetrain_base.version import __version__
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 from .fe import FEModel, rigid_body_modes
 from .floating import floating_terms

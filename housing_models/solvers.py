@@ -16,7 +16,7 @@ import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
-from drivetrain_mbs.errors import SolverError
+from drivetrain_base.errors import SolverError
 
 DENSE_LIMIT = 600
 """Matrices up to this size are solved densely (LAPACK)."""

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drivetrain_base.validation import check_name, check_real
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 from .interfaces import Bore, Foot
 

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from drivetrain_base.atomic_files import atomic_write
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 from .floating import FloatingTerms
 from .parts import HousingDamping, InterfacePoint, MeasuringPoint, SurfacePatches

@@ -12,7 +12,7 @@ import itertools
 
 import numpy as np
 
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 from .elements import ELEMENTS, HEX20_EDGES, TET10_EDGES
 from .mesh import HousingMesh, mesh_from_arrays

@@ -15,9 +15,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from drivetrain_base.validation import check_instance, check_name, check_real, check_sequence
-from ..errors import ModelError
+from drivetrain_base.errors import ModelError
 from drivetrain_base.namemap import NameMap
+from drivetrain_base.rigid_motion import rigid_transfer
+from drivetrain_base.validation import check_instance, check_name, check_real, check_sequence
 
 _FIELDS = (("stiffness", "N/m", (1.0, 1e14)), ("rotational_stiffness", "N m/rad", (1e-3, 1e13)),
            ("damping", "N s/m", (1e-6, 1e10)), ("rotational_damping", "N m s/rad", (1e-9, 1e8)))
@@ -85,24 +86,6 @@ class Mount:
             Diagonal (N s/m, N m s/rad).
         """
         return np.diag(self.damping + self.rotational_damping)
-
-
-def rigid_transfer(point) -> np.ndarray:
-    """Motion of a point rigidly attached to the frame, from the frame's motion.
-
-    Parameters
-    ----------
-    point : array_like, shape (3,)
-        Point in the frame (m).
-
-    Returns
-    -------
-    numpy.ndarray, shape (6, 6)
-        G with (u_p, theta) = G (t, theta): u_p = t + theta x p.
-    """
-    p = np.asarray(point, dtype=float)
-    skew = np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
-    return np.block([[np.eye(3), -skew], [np.zeros((3, 3)), np.eye(3)]])
 
 
 @dataclass(frozen=True)

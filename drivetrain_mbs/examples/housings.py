@@ -1,6 +1,6 @@
 """Regenerate the bundled housings from the example gearboxes (needs gmsh).
 
-Run ``python -m housing_models.catalog [--mesh-size M] [--modes N] [NAME ...]``.
+Run ``python -m drivetrain_mbs.examples.housings [--mesh-size M] [--modes N] [NAME ...]``.
 For each example: `HousingSpec.for_gearbox` with the defaults (8 mm walls,
 10 mm bosses, 8 mm radial clearance, 10 x 6 mm ribs, four 40 x 60 x 14 mm
 foot flanges), a Tet10 mesh of `MESH_SIZE`, die-cast aluminium
@@ -16,12 +16,15 @@ from pathlib import Path
 
 import numpy as np
 
-from drivetrain_mbs import Material, examples
-
-from housing_models.reduction_pipeline import reduce_housing
+from drivetrain_base.material import Material
+from housing_models.catalog import NAMES, folder
 from housing_models.fe import assemble
+from housing_models.generate import generate
 from housing_models.mesh import read_mesh
+from housing_models.reduction_pipeline import reduce_housing
 from housing_models.spec import HousingSpec
+
+from . import BUILDERS
 
 MESH_SIZE = 0.028
 """Target element size of the bundled meshes (m)."""
@@ -81,8 +84,7 @@ def build(name: str, folder: Path, mesh_size: float = MESH_SIZE, n_modes: int = 
     dict
         Timings (s) and sizes.
     """
-    from housing_models.generate import generate
-    spec = HousingSpec.for_gearbox(examples.BUILDERS[name]())
+    spec = HousingSpec.for_gearbox(BUILDERS[name]())
     t0 = time.perf_counter()
     mesh_file = folder / f"{name}_mesh.vtu"
     generate(spec, mesh_size).write(mesh_file)
@@ -112,13 +114,16 @@ def main(argv=None) -> None:
     argv : list of str, optional
         Arguments; default ``sys.argv[1:]``.
     """
-    from . import NAMES, _folder
-    parser = argparse.ArgumentParser(prog="python -m housing_models.catalog",
+    parser = argparse.ArgumentParser(prog="python -m drivetrain_mbs.examples.housings",
                                      description="Regenerate the bundled housings (needs gmsh).")
     parser.add_argument("names", nargs="*", default=list(NAMES))
     parser.add_argument("--mesh-size", type=float, default=MESH_SIZE, help="element size (m)")
     parser.add_argument("--modes", type=int, default=N_MODES, help="fixed-interface modes")
-    parser.add_argument("--folder", type=Path, default=_folder())
+    parser.add_argument("--folder", type=Path, default=folder())
     args = parser.parse_args(argv)
     for name in args.names:
         print(build(name, args.folder, args.mesh_size, args.modes), flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -5,9 +5,10 @@
 
 Each ships as ``<name>_mesh.vtu`` (the Tet10 mesh, metres) and ``<name>.npz``
 (the `ReducedHousing`). Both are generated from the example gearboxes by
-`drivetrain_mbs.examples.housings` (needs gmsh, the ``mesh`` extra)::
+`drivetrain_mbs.examples.housings` (needs gmsh, the ``mesh`` extra; it lives on
+the drivetrain_mbs side because it builds the example gearboxes)::
 
-    python -m housing_models.catalog
+    python -m drivetrain_mbs.examples.housings
 
 `housing_header` reads the names and bore positions of a catalog housing or
 of a housing file without loading its matrices (the `Gearbox` checks use it).
@@ -19,13 +20,20 @@ from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 NAMES = ("ev_two_stage", "vehicle_3axis")
 """Names of the bundled housings (the example gearboxes they belong to)."""
 
 
-def _folder() -> Path:
+def folder() -> Path:
+    """Folder of the bundled housing files.
+
+    Returns
+    -------
+    Path
+        The installed ``housing_models/catalog`` folder.
+    """
     return Path(str(resources.files(__name__)))
 
 
@@ -60,7 +68,7 @@ def path(name: str) -> Path:
     Path
         The ``.npz`` file.
     """
-    return _folder() / f"{_check(name)}.npz"
+    return folder() / f"{_check(name)}.npz"
 
 
 def mesh_path(name: str) -> Path:
@@ -76,7 +84,7 @@ def mesh_path(name: str) -> Path:
     Path
         The ``.vtu`` file.
     """
-    return _folder() / f"{_check(name)}_mesh.vtu"
+    return folder() / f"{_check(name)}_mesh.vtu"
 
 
 def resolve(reference: str | Path) -> Path:
