@@ -28,12 +28,13 @@ d-components of the basis and X_d the node coordinates (`ffrf_invariants`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
 
 from drivetrain_base.errors import ModelError
+from drivetrain_base.rigid_motion import rigid_transfer
 
 from .fe import rigid_body_modes
 from .parts import _array
@@ -249,9 +250,6 @@ def floating_housing(housing):
         modes), the housing's damping model, rows for the absolute motion, no surface
         shapes; ``metadata["floating_frame"]`` holds the range of r.
     """
-    from dataclasses import replace
-
-    from drivetrain_base.rigid_motion import rigid_transfer
     nb = 6 * len(housing.bores)
     m = housing.n_coordinates
     G = np.vstack([rigid_transfer(b.position) for b in housing.bores.values()]).reshape(nb, 6)

@@ -2,11 +2,39 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from drivetrain_base.errors import ModelError
 
 from .interfaces import Bore
+
+
+@dataclass(frozen=True)
+class KeepOut:
+    """A cylinder along z kept free of walls and webs (a shaft or gear envelope).
+
+    Parameters
+    ----------
+    name : str
+        What it clears, e.g. ``"gear G4"``.
+    center : (float, float)
+        Axis position (x, y) (m).
+    radius : float
+        Radius (m).
+    z_range : (float, float)
+        Axial extent, clearance included (m).
+    margin : float, optional
+        Axial clearance (m) included at each end of ``z_range``; a boss on the same
+        axis may reach into it (a bearing seat beside its shaft shoulder).
+    """
+
+    name: str
+    center: tuple[float, float]
+    radius: float
+    z_range: tuple[float, float]
+    margin: float = 0.0
 
 
 def bore_name(bearing) -> str:
@@ -74,7 +102,6 @@ def keep_outs_of(box, clearance: float, axial_clearance: float):
     list of KeepOut
         Shafts first, then gears.
     """
-    from .spec import KeepOut
     out = []
     for s in box.shafts.values():
         z = sorted([s.origin[2], s.origin[2] + s.axis[2] * s.length])

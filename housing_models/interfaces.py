@@ -18,6 +18,8 @@ import numpy as np
 from drivetrain_base.validation import check_name, check_real, check_vector
 from drivetrain_base.errors import ModelError
 
+from .surface import surface_triangles
+
 MIN_NODES = 6
 """Fewest nodes an interface may have (a rigid fit needs three non-collinear points)."""
 MAX_ANGULAR_GAP = np.pi / 2
@@ -234,7 +236,6 @@ def select_interfaces(mesh, bores, feet) -> dict[str, np.ndarray]:
     dict
         Interface name -> sorted node indices, bores first, in the given order.
     """
-    from .surface import surface_triangles
     nodes = mesh.nodes
     surface = np.unique(surface_triangles(mesh))
     out: dict[str, np.ndarray] = {}

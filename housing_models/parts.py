@@ -1,4 +1,5 @@
-"""Parts of a reduced housing: interface points, surface patches, measuring points, damping.
+"""Parts of a reduced housing: interface points, surface patches, measuring points, damping,
+the drawing surface.
 
 Every ``rows`` array maps the reduced coordinates q of a `ReducedHousing`
 to a physical motion: ``rows @ q``. Interface points have six rows
@@ -225,3 +226,49 @@ class HousingDamping:
             Mphi = mass @ phi
             D = D + (Mphi * (2.0 * self.modal_ratio * omega)) @ Mphi.T
         return D
+
+
+@dataclass(frozen=True, eq=False)
+class SurfaceShapes:
+    """Mode shapes of the reduced housing on a coarse copy of its surface, for drawing.
+
+    Parameters
+    ----------
+    points : array_like, shape (s, 3)
+        Surface corner nodes (m).
+    triangles : array_like, shape (t, 3)
+        Outward triangles of node indices.
+    frequencies : array_like, shape (k,)
+        Eigenfrequencies of the stored shapes (Hz).
+    shapes : array_like, shape (k, s, 3)
+        Mode displacements at the points, scaled to a largest displacement of 1 per
+        mode (-), kept in half precision (drawing only).
+    """
+
+    points: np.ndarray
+    triangles: np.ndarray
+    frequencies: np.ndarray
+    shapes: np.ndarray
+
+    def __post_init__(self) -> None:
+        pts = _array(self.points, "surface.points", (None, 3))
+        object.__setattr__(self, "points", pts)
+        tri = _array(self.triangles, "surface.triangles", (None, 3), dtype=np.int32)
+        if tri.size and (tri.min() < 0 or tri.max() >= len(pts)):
+            raise ModelError("triangles refer to missing points", "surface.triangles")
+        object.__setattr__(self, "triangles", tri)
+        freq = _array(self.frequencies, "surface.frequencies", (None,))
+        object.__setattr__(self, "frequencies", freq)
+        object.__setattr__(self, "shapes", _array(self.shapes, "surface.shapes",
+                                                  (len(freq), len(pts), 3), dtype=np.float16))
+
+    def geometry_only(self) -> "SurfaceShapes":
+        """The same drawing surface without mode shapes (for a housing whose modes differ:
+        a truncated or a free one); ERP contours need only the geometry.
+
+        Returns
+        -------
+        SurfaceShapes
+            Points and triangles, no shapes.
+        """
+        return SurfaceShapes(self.points, self.triangles, self.frequencies[:0], self.shapes[:0])

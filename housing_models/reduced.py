@@ -16,19 +16,22 @@ frame (`floating_matrices`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import scipy.linalg as la
 
-from drivetrain_base.validation import check_instance, check_name, check_real
+from drivetrain_base.validation import check_instance, check_int, check_name, check_real
 from drivetrain_base.errors import ModelError
 from drivetrain_base.namemap import NameMap
 
-from .floating import FloatingTerms
-from .parts import HousingDamping, InterfacePoint, MeasuringPoint, SurfacePatches, _array
+from .floating import FloatingTerms, floating_housing
+from .housing_plots import export_vtu, plot_mode
+from .parts import (HousingDamping, InterfacePoint, MeasuringPoint, SurfacePatches, SurfaceShapes,
+                    _array)
+from .storage import housing_arrays, load_housing, save_housing
 
 
 def _frequencies(K: np.ndarray, M: np.ndarray, count: int | None) -> np.ndarray:
@@ -41,52 +44,6 @@ def _frequencies(K: np.ndarray, M: np.ndarray, count: int | None) -> np.ndarray:
                          f"diagonal ratio {scale:.4g}): the stiffness matrix is not positive "
                          "semi-definite", "stiffness")
     return np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
-
-
-@dataclass(frozen=True, eq=False)
-class SurfaceShapes:
-    """Mode shapes of the reduced housing on a coarse copy of its surface, for drawing.
-
-    Parameters
-    ----------
-    points : array_like, shape (s, 3)
-        Surface corner nodes (m).
-    triangles : array_like, shape (t, 3)
-        Outward triangles of node indices.
-    frequencies : array_like, shape (k,)
-        Eigenfrequencies of the stored shapes (Hz).
-    shapes : array_like, shape (k, s, 3)
-        Mode displacements at the points, scaled to a largest displacement of 1 per
-        mode (-), kept in half precision (drawing only).
-    """
-
-    points: np.ndarray
-    triangles: np.ndarray
-    frequencies: np.ndarray
-    shapes: np.ndarray
-
-    def __post_init__(self) -> None:
-        pts = _array(self.points, "surface.points", (None, 3))
-        object.__setattr__(self, "points", pts)
-        tri = _array(self.triangles, "surface.triangles", (None, 3), dtype=np.int32)
-        if tri.size and (tri.min() < 0 or tri.max() >= len(pts)):
-            raise ModelError("triangles refer to missing points", "surface.triangles")
-        object.__setattr__(self, "triangles", tri)
-        freq = _array(self.frequencies, "surface.frequencies", (None,))
-        object.__setattr__(self, "frequencies", freq)
-        object.__setattr__(self, "shapes", _array(self.shapes, "surface.shapes",
-                                                  (len(freq), len(pts), 3), dtype=np.float16))
-
-    def geometry_only(self) -> "SurfaceShapes":
-        """The same drawing surface without mode shapes (for a housing whose modes differ:
-        a truncated or a free one); ERP contours need only the geometry.
-
-        Returns
-        -------
-        SurfaceShapes
-            Points and triangles, no shapes.
-        """
-        return SurfaceShapes(self.points, self.triangles, self.frequencies[:0], self.shapes[:0])
 
 
 @dataclass(frozen=True, eq=False)
@@ -258,9 +215,7 @@ class ReducedHousing:
         ReducedHousing
             The truncated housing.
         """
-        from dataclasses import replace
 
-        from drivetrain_base.validation import check_int
         if self.is_free:
             raise ModelError("truncate the grounded housing, then take its floating_housing()",
                              "n_modes")
@@ -341,7 +296,6 @@ class ReducedHousing:
         """
         if self.floating is None:
             self.floating_matrices()             # raises the explanation
-        from .floating import floating_housing
         return floating_housing(self)
 
     def free_frequencies(self, count: int | None = None) -> np.ndarray:
@@ -409,7 +363,6 @@ class ReducedHousing:
         matplotlib.figure.Figure
             The figure.
         """
-        from .housing_plots import plot_mode
         return plot_mode(self, index, ax=ax, scale=scale)
 
     def export_vtu(self, path: str | Path, count: int | None = None) -> Path:
@@ -427,7 +380,6 @@ class ReducedHousing:
         Path
             The written file.
         """
-        from .housing_plots import export_vtu
         return export_vtu(self, path, count)
 
     def save(self, path: str | Path) -> Path:
@@ -443,7 +395,6 @@ class ReducedHousing:
         Path
             The written file.
         """
-        from .storage import save_housing
         return save_housing(self, path)
 
     @classmethod
@@ -460,13 +411,11 @@ class ReducedHousing:
         ReducedHousing
             The housing; `ModelError` for a newer schema or a modified file.
         """
-        from .storage import load_housing
-        return load_housing(path)
+        return load_housing(path, cls)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, ReducedHousing):
             return NotImplemented
-        from .storage import housing_arrays
         a, b = housing_arrays(self), housing_arrays(other)
         return a[1] == b[1] and a[0].keys() == b[0].keys() and all(
             a[0][k].dtype == b[0][k].dtype and np.array_equal(a[0][k], b[0][k]) for k in a[0])

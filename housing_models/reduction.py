@@ -29,6 +29,7 @@ from drivetrain_base.errors import ModelError
 from .craig_bampton import craig_bampton
 from .fe import FEModel, rigid_body_modes
 from .interfaces import Bore, Foot, select_interfaces
+from .surface import surface_triangles
 
 METHODS = ("native", "exudyn")
 """Available reduction implementations."""
@@ -200,7 +201,6 @@ def fem_interface(fe: FEModel, bores, feet, n_modes: int, method: str = "native"
     """
     from exudyn.FEM import FEMinterface
 
-    from .surface import surface_triangles
     phi, sets = housing_basis(fe, bores, feet, n_modes, method)
     fem = FEMinterface()
     fem.nodes = {"Position": np.asarray(fe.mesh.nodes)}

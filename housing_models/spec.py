@@ -27,35 +27,10 @@ import numpy as np
 from drivetrain_base.validation import check_name, check_real
 from drivetrain_base.errors import ModelError
 
+from .gearbox_geometry import KeepOut, bores_of, envelope, keep_outs_of
 from .interfaces import Bore, Foot
 
 _MM = 1e-3
-
-
-@dataclass(frozen=True)
-class KeepOut:
-    """A cylinder along z kept free of walls and webs (a shaft or gear envelope).
-
-    Parameters
-    ----------
-    name : str
-        What it clears, e.g. ``"gear G4"``.
-    center : (float, float)
-        Axis position (x, y) (m).
-    radius : float
-        Radius (m).
-    z_range : (float, float)
-        Axial extent, clearance included (m).
-    margin : float, optional
-        Axial clearance (m) included at each end of ``z_range``; a boss on the same
-        axis may reach into it (a bearing seat beside its shaft shoulder).
-    """
-
-    name: str
-    center: tuple[float, float]
-    radius: float
-    z_range: tuple[float, float]
-    margin: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -187,7 +162,6 @@ class HousingSpec:
         HousingSpec
             The housing description.
         """
-        from .gearbox_geometry import bores_of, envelope, keep_outs_of
         bores = bores_of(box)
         keep_outs = keep_outs_of(box, clearance, axial_clearance)
         lo, hi = envelope(box, bores, boss, clearance, wall)

@@ -34,7 +34,7 @@ from drivetrain_base.atomic_files import atomic_write
 from drivetrain_base.errors import ModelError
 
 from .floating import FloatingTerms
-from .parts import HousingDamping, InterfacePoint, MeasuringPoint, SurfacePatches
+from .parts import HousingDamping, InterfacePoint, MeasuringPoint, SurfacePatches, SurfaceShapes
 
 SCHEMA_VERSION = 2
 """Version of the housing file layout written by this library (2: optional floating-frame
@@ -208,20 +208,22 @@ def _check_header(header: Any, where: str) -> None:
                          f"{where}: schema_version")
 
 
-def load_housing(path: str | Path):
+def load_housing(path: str | Path, housing_class: type):
     """Read a housing file written by `save_housing`.
 
     Parameters
     ----------
     path : str or Path
         Housing file.
+    housing_class : type
+        The class to build, `ReducedHousing` (passed in by ``ReducedHousing.load``:
+        this module sits below the class, which uses it to save and compare).
 
     Returns
     -------
     ReducedHousing
         The housing.
     """
-    from .reduced import ReducedHousing, SurfaceShapes
     file = Path(path)
     header, arrays = _read(file, with_arrays=True)
     stored = header.pop("checksum", None)
@@ -247,7 +249,7 @@ def load_housing(path: str | Path):
         floating = None
         if header.get("floating", False):
             floating = FloatingTerms(*(arrays[f"floating_{k}"] for k in _FLOATING))
-        housing = ReducedHousing(header["name"], arrays["mass"], arrays["stiffness"], ifs,
+        housing = housing_class(header["name"], arrays["mass"], arrays["stiffness"], ifs,
                                  patches, pts, surface, HousingDamping(**header["damping"]),
                                  header["metadata"], floating)
     except (KeyError, TypeError, IndexError) as exc:

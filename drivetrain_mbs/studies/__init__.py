@@ -17,6 +17,7 @@ tables. `load_study` reads a TOML study file. New analyses plug in with
 from .arrays import Arrays
 from .cases import Case
 from .analysis_registry import AnalysisEntry, analysis_entry, register_analysis, registered
+from . import builtin_analyses  # noqa: F401  (registers the built-in analyses)
 from .lock import StoreLocked
 from .runner import StudyInterrupted, execute_case
 from .store import STORE_SCHEMA, ResultStore

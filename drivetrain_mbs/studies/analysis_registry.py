@@ -10,7 +10,8 @@ one call, as ``simulate`` does (`time_converters.register_simulate`)::
 (or without ``to_arrays`` when its result has a ``to_arrays()`` method
 returning `Arrays`). Worker processes find an analysis by name: they import
 the module that defines its function, so that module must register it at
-import (the built-ins are registered by importing `drivetrain_mbs.studies`).
+import (the built-ins are registered by importing `drivetrain_mbs.studies`, in
+`builtin_analyses`).
 """
 
 from __future__ import annotations
@@ -22,7 +23,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import ModelError
-from . import argument_decoders as arguments, converters
 from .arrays import Arrays
 
 
@@ -209,27 +209,3 @@ def registered() -> tuple[str, ...]:
         In registration order.
     """
     return tuple(_REGISTRY)
-
-
-def _register_builtins() -> None:
-    from ..analyses import campbell, damping_study, forced_response, modal, static
-    from .reports import damping_report
-    damping = {"damping": arguments.decode_damping, "options": arguments.decode_options,
-               "points": arguments.decode_points}
-    options = {"options": arguments.decode_options}
-    register_analysis("static", static, converters.static_arrays, options,
-                      excluded=("operating",))
-    register_analysis("modal", modal, converters.modal_arrays, options, excluded=("operating",))
-    register_analysis("campbell", campbell, converters.campbell_arrays, options,
-                      sweeps={"speeds": "speed"})
-    register_analysis("forced_response", forced_response, converters.forced_response_arrays,
-                      damping, sweeps={"speeds": "speed"}, excluded=("linearization",))
-    register_analysis("damping_study", damping_study, converters.damping_study_arrays,
-                      dict(options, cases=arguments.decode_cases),
-                      sweeps={"torques": "torque", "speeds": "speed"}, excluded=("progress",),
-                      report=damping_report)
-    from .time_converters import register_simulate
-    register_simulate()
-
-
-_register_builtins()

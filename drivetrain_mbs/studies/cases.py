@@ -18,6 +18,8 @@ from typing import Any
 
 import numpy as np
 
+from housing_models.catalog import resolve
+
 from drivetrain_base.version import __version__
 from ..errors import ModelError
 from .paths import (ANALYSIS_PREFIX, apply_overrides, digest, file_digest, set_path, split_path,
@@ -256,7 +258,6 @@ def inputs_beyond_the_model(doc: Mapping[str, Any]) -> dict:
     out = {"library": __version__}
     reference = doc.get("housing_model")
     if reference is not None:
-        from housing_models.catalog import resolve
         try:
             out["housing_file"] = file_digest(resolve(reference))
         except (ModelError, OSError):

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from drivetrain_base.version import __version__
+
 _STACK = "_case"
 
 
@@ -53,7 +55,6 @@ def collect(study):
         ``library_version``.
     """
     import xarray as xr
-    from drivetrain_base.version import __version__
     done = finished(study)
     parts = [arrays.to_dataset().expand_dims({_STACK: [case.index]}) for case, _, arrays in done]
     if parts:

@@ -19,6 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .collect import table_variables
+from .figures import curve_figure, save_figure, trend_figure
+
 
 def write_tables(study, ds, folder: Path) -> list[Path]:
     """Write ``cases.csv`` and the long-form CSV tables of the table variables.
@@ -41,7 +44,6 @@ def write_tables(study, ds, folder: Path) -> list[Path]:
     list of Path
         Files written.
     """
-    from .collect import table_variables
     out = [folder / "cases.csv"]
     study.table().to_csv(out[0])
     groups: dict[tuple, list[str]] = {}
@@ -76,8 +78,6 @@ def write_figures(study, ds, folder: Path) -> list[Path]:
     list of Path
         Files written.
     """
-    from .collect import table_variables
-    from .figures import curve_figure, save_figure, trend_figure
     out = []
     for name in table_variables(study):
         da = ds[name]

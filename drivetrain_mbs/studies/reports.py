@@ -12,6 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..analyses.damping_study import DampingStudy
+from .figures import save_figure as _save
+
 _OWN = ("damping", "mesh", "speed")
 
 
@@ -32,7 +35,6 @@ def damping_study_of(ds, seconds: float = 0.0):
         damping, mesh and speed (the torque, as the analysis's own ``torque``
         or as the study's grid dimension), with at least one finished torque.
     """
-    from ..analyses.damping_study import DampingStudy
     df = ds["dynamic_factor"]
     extra = [d for d in df.dims if d not in _OWN]
     if len(extra) != 1 or df[extra[0]].dtype.kind not in "iuf":
@@ -76,7 +78,6 @@ def damping_report(study, ds, folder: Path) -> list[Path]:
     list of Path
         Files written (none when the results do not form one damping study).
     """
-    from .figures import save_figure as _save
     table = study.table()
     result = damping_study_of(ds, float(np.nansum(table["seconds"].astype(float))))
     if result is None:

@@ -11,11 +11,16 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from drivetrain_base.version import __version__
+from .. import examples
 from ..errors import ModelError
+from ..gearbox import Gearbox
+from ..io import gearbox_from_dict, gearbox_to_dict
+from . import outputs
+from .analysis_registry import analysis_entry
 from .cases import CASE_DIM, build_cases, explicit_cases, grid_axes
+from .collect import case_table, collect
 from .lock import run_lock
 from .paths import apply_overrides, to_plain
-from .analysis_registry import analysis_entry
 from .runner import (StudyInterrupted, ThreadLimit, failure_record, open_executor,
                      run_tasks)
 from .store import ResultStore
@@ -260,7 +265,6 @@ class Study:
             grid paths) and its own; unfinished cases are NaN; ``status``
             tells done / failed / missing per case.
         """
-        from .collect import collect
         return collect(self)
 
     def table(self):
@@ -271,7 +275,6 @@ class Study:
         pandas.DataFrame
             The case table.
         """
-        from .collect import case_table
         return case_table(self)
 
     def write_outputs(self, folder) -> list[Path]:
@@ -287,8 +290,7 @@ class Study:
         list of Path
             Files written.
         """
-        from .outputs import write_outputs
-        return write_outputs(self, Path(folder))
+        return outputs.write_outputs(self, Path(folder))
 
     # ------------------------------------------------------------ persistence
     def manifest(self) -> dict:
@@ -341,10 +343,7 @@ def _manifest(store) -> dict:
 
 def _model_dict(model) -> dict:
     """Validated, plain model-file dict of a gearbox, dict, model file or example name."""
-    from ..gearbox import Gearbox
-    from ..io import gearbox_from_dict, gearbox_to_dict
     if isinstance(model, (str, Path)):
-        from .. import examples
         name = str(model)
         model = (examples.BUILDERS[name]() if name in examples.BUILDERS and not Path(name).exists()
                  else Gearbox.load(name))

@@ -34,6 +34,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import ModelError
+from .. import examples, units
+from .study import Study
 
 STUDY_SCHEMA = 1
 """Version of the study-file layout read by this library."""
@@ -121,7 +123,6 @@ def load_study(source: str | Path, store=None, grid=None, **overrides):
     Study
         The study.
     """
-    from .study import Study
     path = _resolve(source)
     try:
         doc = tomllib.loads(path.read_text(encoding="utf-8"))
@@ -154,7 +155,6 @@ def _parse(doc: Mapping, folder: Path):
     model = doc.get("model", "ev_two_stage")
     if not isinstance(model, str):
         raise ModelError("must name an example or a model file", "model")
-    from .. import examples
     if model not in examples.BUILDERS:
         model = str((folder / model).resolve())
     grid = doc.get("grid", {})
@@ -228,7 +228,6 @@ def quantity(value: Any, path: str) -> Any:
 
 
 def _unit(name: Any, path: str) -> float:
-    from .. import units
     if name is None:
         return 1.0
     if not isinstance(name, str) or name not in units.__all__:

@@ -22,6 +22,10 @@ from pathlib import Path
 
 from drivetrain_base.errors import ModelError
 
+from ..mesh import read_mesh
+from ..reduced import ReducedHousing
+from ..storage import read_header
+
 NAMES = ("ev_two_stage", "vehicle_3axis")
 """Names of the bundled housings (the example gearboxes they belong to)."""
 
@@ -122,7 +126,6 @@ def load(name: str):
     ReducedHousing
         The housing.
     """
-    from ..reduced import ReducedHousing
     return ReducedHousing.load(path(name))
 
 
@@ -139,7 +142,6 @@ def load_mesh(name: str):
     HousingMesh
         The Tet10 mesh.
     """
-    from ..mesh import read_mesh
     return read_mesh(mesh_path(name))
 
 
@@ -165,5 +167,4 @@ def housing_header(reference: str | Path) -> dict:
 
 @lru_cache(maxsize=32)
 def _header(file: str, mtime: int) -> dict:
-    from ..storage import read_header
     return read_header(file)

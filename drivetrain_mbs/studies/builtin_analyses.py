@@ -1,0 +1,38 @@
+"""Registration of the built-in analyses of studies (imported by `drivetrain_mbs.studies`).
+
+``static``, ``modal``, ``campbell``, ``forced_response``, ``damping_study`` and
+``simulate``, in that order (`registered` lists them so). This module sits above
+the registry, the converters and the analyses, so none of them imports another
+to register.
+"""
+
+from __future__ import annotations
+
+from ..analyses import campbell, damping_study, forced_response, modal, static
+from . import argument_decoders as arguments
+from . import converters
+from .analysis_registry import register_analysis
+from .reports import damping_report
+from .time_converters import register_simulate
+
+
+def register_builtins() -> None:
+    """Register the built-in analyses (done once, when `drivetrain_mbs.studies` is imported)."""
+    damping = {"damping": arguments.decode_damping, "options": arguments.decode_options,
+               "points": arguments.decode_points}
+    options = {"options": arguments.decode_options}
+    register_analysis("static", static, converters.static_arrays, options,
+                      excluded=("operating",))
+    register_analysis("modal", modal, converters.modal_arrays, options, excluded=("operating",))
+    register_analysis("campbell", campbell, converters.campbell_arrays, options,
+                      sweeps={"speeds": "speed"})
+    register_analysis("forced_response", forced_response, converters.forced_response_arrays,
+                      damping, sweeps={"speeds": "speed"}, excluded=("linearization",))
+    register_analysis("damping_study", damping_study, converters.damping_study_arrays,
+                      dict(options, cases=arguments.decode_cases),
+                      sweeps={"torques": "torque", "speeds": "speed"}, excluded=("progress",),
+                      report=damping_report)
+    register_simulate()
+
+
+register_builtins()
