@@ -17,6 +17,7 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
+from ..errors import ModelError
 from ..gearbox import Gearbox
 from .ev_axle import ev_two_stage
 from .vehicle_gearbox import vehicle_3axis
@@ -54,7 +55,6 @@ def model_file(name: str) -> Path:
         The file inside the installed package.
     """
     if name not in BUILDERS:
-        from ..errors import ModelError
         raise ModelError(f"unknown example {name!r}; known: {', '.join(BUILDERS)}", "example")
     return Path(str(resources.files(__name__).joinpath(f"{name}.toml")))
 
