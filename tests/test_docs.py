@@ -9,11 +9,12 @@ import typing
 
 import pytest
 
+import drivetrain_base
 import drivetrain_mbs
 import housing_models
 
 MODULES = sorted(
-    name for package in (drivetrain_mbs, housing_models)
+    name for package in (drivetrain_base, drivetrain_mbs, housing_models)
     for _, name, _ in pkgutil.walk_packages(package.__path__, package.__name__ + ".")
     if not name.endswith("__main__"))
 
