@@ -18,7 +18,7 @@ TMP_PREFIX = ".tmp-"
 """Prefix of the temporary files (a folder's leftovers can be cleaned by it)."""
 
 
-def atomic_write(path, content: bytes, *, mode: int | None = None) -> None:
+def atomic_write(path: str | Path, content: bytes, *, mode: int | None = None) -> None:
     """Replace ``path`` by ``content`` atomically and durably.
 
     Parameters

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from typing import Generic, TypeVar
 
 T = TypeVar("T")
@@ -25,7 +25,7 @@ class NameMap(Mapping[str, T], Generic[T]):
 
     __slots__ = ("_data",)
 
-    def __init__(self, items=()) -> None:
+    def __init__(self, items: Iterable[tuple[str, T]] = ()) -> None:
         self._data: dict[str, T] = dict(items)
 
     def __getitem__(self, key: str) -> T:

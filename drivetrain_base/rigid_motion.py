@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
-def rigid_transfer(point) -> np.ndarray:
+def rigid_transfer(point: ArrayLike) -> np.ndarray:
     """Motion of a point rigidly attached to the frame, from the frame's motion.
 
     Parameters

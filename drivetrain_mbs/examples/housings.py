@@ -106,7 +106,7 @@ def build(name: str, folder: Path, mesh_size: float = MESH_SIZE, n_modes: int = 
             "mass_kg": round(fe.total_mass(), 3)}
 
 
-def main(argv=None) -> None:
+def main(argv: list[str] | None = None) -> None:
     """Command line: regenerate the catalog.
 
     Parameters

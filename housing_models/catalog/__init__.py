@@ -22,7 +22,7 @@ from pathlib import Path
 
 from drivetrain_base.errors import ModelError
 
-from ..mesh import read_mesh
+from ..mesh import HousingMesh, read_mesh
 from ..reduced import ReducedHousing
 from ..storage import read_header
 
@@ -113,7 +113,7 @@ def resolve(reference: str | Path) -> Path:
     return file
 
 
-def load(name: str):
+def load(name: str) -> ReducedHousing:
     """Load a bundled reduced housing.
 
     Parameters
@@ -129,7 +129,7 @@ def load(name: str):
     return ReducedHousing.load(path(name))
 
 
-def load_mesh(name: str):
+def load_mesh(name: str) -> HousingMesh:
     """Load a bundled housing mesh.
 
     Parameters
