@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from drivetrain_mbs._validation import check_instance, check_int
-from drivetrain_mbs.components.material import Material
+from drivetrain_base.validation import check_instance, check_int
+from drivetrain_base.material import Material
 
 from .elements import ELEMENTS
 from .mesh import HousingMesh
@@ -42,7 +42,7 @@ class FEModel:
     Examples
     --------
     >>> import numpy as np
-    >>> from drivetrain_mbs import Material
+    >>> from drivetrain_base.material import Material
     >>> from housing_models import assemble
     >>> from housing_models.structured import box_mesh
     >>> fe = assemble(box_mesh((0.1, 0.02, 0.01), (4, 2, 1), "tetra10"), Material.steel())
