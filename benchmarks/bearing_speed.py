@@ -28,7 +28,7 @@ import numpy as np
 
 import drivetrain_mbs as dm
 from drivetrain_mbs import _jit
-from drivetrain_mbs.components import ball_kernel, roller_kernel
+from drivetrain_mbs.components.bearings import ball_kernel, roller_kernel
 from drivetrain_mbs.units import deg, mm, rpm
 
 SPEED = 6000 * rpm

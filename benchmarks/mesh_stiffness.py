@@ -19,9 +19,12 @@ import time
 import numpy as np
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.components.mesh_contact import contact_path
-from drivetrain_mbs.components.tooth_compliance import (SHEAR_FACTOR, ToothCompliance,
-                                                        hertz_compliance)
+from drivetrain_mbs.components.gearing.mesh_contact import contact_path
+from drivetrain_mbs.components.gearing.tooth_compliance import (
+    SHEAR_FACTOR,
+    ToothCompliance,
+    hertz_compliance,
+)
 
 SLICES, POINTS = 20, 360
 

@@ -37,7 +37,7 @@ from .analyses import (ErpField, ErpHistory, ErpSpectrum, HousingResponse, Regio
                        erp, erp_db, erp_history, erp_spectrum, housing_response,
                        surface_erp)
 from .analyses.time_step import StepChoice, StepConvergence  # noqa: E402
-from .components.series_stiffness import SeriesStiffness  # noqa: E402
+from .components.bearings.series_stiffness import SeriesStiffness  # noqa: E402
 from .exudyn_model import BuildOptions  # noqa: E402
 from .studies import Study, StudyInterrupted, load_study, register_analysis  # noqa: E402
 

@@ -7,10 +7,10 @@ from functools import cached_property
 from pathlib import Path
 
 from ._validation import check_choice, check_instance, check_name, check_sequence
-from .components.bearing import Bearing
+from .components.bearings.bearing import Bearing
 from .components.excitation import OperatingPoint
-from .components.gear import Gear
-from .components.gear_pair import GearPair
+from .components.gearing.gear import Gear
+from .components.gearing.gear_pair import GearPair
 from .components.mounts import HousingMounts
 from .components.shaft import Disk, Shaft
 from .errors import ModelError

@@ -19,10 +19,14 @@ import math
 
 import pytest
 
-from drivetrain_mbs.components.hertz import (PointContact, ball_raceway_contacts,
-                                             line_contact_constant, reduced_modulus,
-                                             series_constant)
-from drivetrain_mbs.components.rolling_geometry import ball_geometry, roller_geometry
+from drivetrain_mbs.components.bearings.hertz import (
+    PointContact,
+    ball_raceway_contacts,
+    line_contact_constant,
+    reduced_modulus,
+    series_constant,
+)
+from drivetrain_mbs.components.bearings.rolling_geometry import ball_geometry, roller_geometry
 from drivetrain_mbs.errors import ModelError
 
 E207 = reduced_modulus(207e9, 0.3)

@@ -15,7 +15,7 @@ import math
 import pytest
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.components.gear_pair import tip_diameters_for_contact_ratio
+from drivetrain_mbs.components.gearing.gear_pair import tip_diameters_for_contact_ratio
 from drivetrain_mbs.examples import ev_axle as ev_module
 from drivetrain_mbs.units import mm, rpm
 

@@ -18,7 +18,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from drivetrain_mbs import Gear, GearPair, ModelError
-from drivetrain_mbs.components.involute import inv, inv_inverse
+from drivetrain_mbs.components.gearing.involute import inv, inv_inverse
 from drivetrain_mbs.units import deg, mm
 from geometry_tools import path_of_contact_by_intersection
 
@@ -52,7 +52,7 @@ def test_khk_spur_example(khk_spur):
 
 
 def test_khk_spur_tips_follow_equal_clearance_rule():
-    from drivetrain_mbs.components.gear_pair import tip_diameters_for_contact_ratio
+    from drivetrain_mbs.components.gearing.gear_pair import tip_diameters_for_contact_ratio
     pinion = Gear("P", 12, 3 * mm, 20 * deg, 20 * mm, profile_shift=0.6)
     wheel = Gear("W", 24, 3 * mm, 20 * deg, 20 * mm, profile_shift=0.36)
     pair = GearPair(pinion, wheel)

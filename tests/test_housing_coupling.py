@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.components.series_stiffness import SeriesStiffness
+from drivetrain_mbs.components.bearings.series_stiffness import SeriesStiffness
 from drivetrain_mbs.exudyn_model import BuildOptions, build
 from drivetrain_mbs.exudyn_model.housing import housing_coordinates, load_housing, offset_transform
 from drivetrain_mbs.exudyn_model.laws import BEARING_TO_MODEL

@@ -26,8 +26,12 @@ import math
 import pytest
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.components.iso6336 import (Q_COEFFICIENTS, basic_rack_factor,
-                                               flexibility_q, gear_blank_factor)
+from drivetrain_mbs.components.gearing.iso6336 import (
+    Q_COEFFICIENTS,
+    basic_rack_factor,
+    flexibility_q,
+    gear_blank_factor,
+)
 from drivetrain_mbs.units import deg, mm
 
 N_MM_UM = 1e9

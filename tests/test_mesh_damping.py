@@ -4,7 +4,7 @@ References
 ----------
 The damping article (Ebrahimi), eq. 2: C = 2 xi sqrt(k m_e) with the equivalent mass
 m_e = J_p J_g / (J_p r_g^2 + J_g r_p^2) of pinion and gear on their base radii (the
-printed equation is dimensionally garbled; see drivetrain_mbs.components.mesh_damping).
+printed equation is dimensionally garbled; see drivetrain_mbs.components.gearing.mesh_damping).
 Its three models: constant, proportional to the mean and to the time-varying stiffness.
 """
 
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.components.mesh_damping import equivalent_mass, ratio_damping
+from drivetrain_mbs.components.gearing.mesh_damping import equivalent_mass, ratio_damping
 from drivetrain_mbs.exudyn_model.mesh_law import mesh_law_for
 
 
@@ -78,7 +78,7 @@ def test_pair_damping_slot_and_errors(pair):
 def test_a_precomputed_loaded_stiffness_gives_the_same_damping(model):
     """`mesh_damping(..., stiffness=transmission_error(pair, T))` equals the damping computed
     from `mesh_stiffness(pair, T)`, exactly: both are the tangent stiffness of the same loaded
-    contact solution (`drivetrain_mbs.components.mesh_stiffness`, module docstring), and the
+    contact solution (`drivetrain_mbs.components.gearing.mesh_stiffness`, module docstring), and the
     damping reads the curve's ``stiffness`` (a `TransmissionError`'s own ``mean`` is the STE's).
     `mesh_law_for` passes its loaded curve so: the law's damping is the directly computed one.
     The crowned EV pair at its operating torque, whose loaded stiffness differs from the

@@ -20,8 +20,11 @@ import pytest
 from scipy.integrate import quad
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.components.tooth_compliance import ToothCompliance, sainsot_coefficients
-from drivetrain_mbs.components.tooth_profile import ToothProfile
+from drivetrain_mbs.components.gearing.tooth_compliance import (
+    ToothCompliance,
+    sainsot_coefficients,
+)
+from drivetrain_mbs.components.gearing.tooth_profile import ToothProfile
 from drivetrain_mbs.units import deg, mm
 
 SPUR = dict(normal_module=3 * mm, pressure_angle=20 * deg, face_width=20 * mm)

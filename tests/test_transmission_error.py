@@ -20,11 +20,15 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.components.contact_solver import solve_contact
-from drivetrain_mbs.components.mesh_contact import (build_grid, cell_compliance, cell_gaps,
-                                                    contact_path)
-from drivetrain_mbs.components.mesh_stiffness import normal_force
-from drivetrain_mbs.components.microgeometry import flank_gap
+from drivetrain_mbs.components.gearing.contact_solver import solve_contact
+from drivetrain_mbs.components.gearing.mesh_contact import (
+    build_grid,
+    cell_compliance,
+    cell_gaps,
+    contact_path,
+)
+from drivetrain_mbs.components.gearing.mesh_stiffness import normal_force
+from drivetrain_mbs.components.gearing.microgeometry import flank_gap
 from drivetrain_mbs.units import deg, mm, um
 
 SPUR = dict(normal_module=3 * mm, pressure_angle=20 * deg, face_width=20 * mm)

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import check_instance, check_real
-from ..components.bearing import BearingDamping
+from ..components.bearings.bearing import BearingDamping
 from ..errors import ModelError
 
 
@@ -77,7 +77,7 @@ class DampingSpec:
             object.__setattr__(self, "mesh", check_real(self.mesh, "damping.mesh", unit="N s/m",
                                                         minimum=0.0, plausible=(1.0, 1e6)))
         elif self.mesh is not None:
-            from ..components.mesh_damping import MeshDamping
+            from ..components.gearing.mesh_damping import MeshDamping
             check_instance(self.mesh, "damping.mesh", MeshDamping, "a coefficient or a MeshDamping")
         if isinstance(self.bearing, str):
             object.__setattr__(self, "bearing", BearingDamping.preset(self.bearing))
@@ -143,6 +143,6 @@ def _mesh_coefficient(spec, pair, lin) -> float:
     model = spec if spec is not None else pair.damping
     if model is None:
         return 0.0
-    from ..components.mesh_damping import mesh_damping
+    from ..components.gearing.mesh_damping import mesh_damping
     torque = abs(lin.model.state.meshes[pair.name].torque_a)
     return float(mesh_damping(pair, model, torque=torque or None, points=90).mean)

@@ -26,7 +26,7 @@ import numpy as np
 
 from .._threads import single_blas
 from .._validation import check_int
-from ..components.bearing import BearingDamping
+from ..components.bearings.bearing import BearingDamping
 from ..errors import ModelError
 from .damping_spec import DampingSpec
 from .peaks import TOLERANCE

@@ -109,7 +109,7 @@ def mesh_sources(lin, harmonics: int, points: int = 180) -> list[Source]:
     list of Source
         One per mesh and harmonic.
     """
-    from ..components.transmission_error import transmission_error
+    from ..components.gearing.transmission_error import transmission_error
     model, box = lin.model, lin.model.box
     out = []
     for name in box.meshes:

@@ -28,7 +28,7 @@ d + 2 m_n (h_aP* + x), give eps_alpha = 1.916 (G1-G2) and 2.397 (G3-G4)
 instead of the article's 2.048 and 2.104; for G3-G4 they even leave no tip
 clearance (h_fP* = h_aP* = 1.60) and a pointed G3. One contact ratio fixes
 one unknown per pair, so a rule chooses the split
-(`drivetrain_mbs.components.gear_pair.tip_diameters_for_contact_ratio`):
+(`drivetrain_mbs.components.gearing.gear_pair.tip_diameters_for_contact_ratio`):
 both tips change by the same addendum modification k m_n, keeping the two tip
 clearances equal, unless a tooth tip would become thinner than
 s_an = 0.2 m_n, in which case that tip is held there and the mating tip alone
@@ -100,14 +100,14 @@ from __future__ import annotations
 import math
 from decimal import Decimal
 
-from ..components.ball_bearing import DeepGrooveBallBearing
-from ..components.bearing import Bearing, BearingCatalog, ConstantStiffness
-from ..components.roller_bearing import TaperedRollerBearing
+from ..components.bearings.ball_bearing import DeepGrooveBallBearing
+from ..components.bearings.bearing import Bearing, BearingCatalog, ConstantStiffness
+from ..components.bearings.roller_bearing import TaperedRollerBearing
 from ..components.excitation import OperatingPoint
-from ..components.gear import Gear
-from ..components.gear_pair import GearPair
-from ..components.mesh_models import PotentialEnergyStiffness
-from ..components.microgeometry import PairModifications, ToothModification
+from ..components.gearing.gear import Gear
+from ..components.gearing.gear_pair import GearPair
+from ..components.gearing.mesh_models import PotentialEnergyStiffness
+from ..components.gearing.microgeometry import PairModifications, ToothModification
 from ..components.shaft import Shaft, ShaftSegment
 from ..gearbox import Gearbox
 

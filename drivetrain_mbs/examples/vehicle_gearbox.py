@@ -60,11 +60,11 @@ from __future__ import annotations
 
 import math
 
-from ..components.bearing import Bearing, BearingCatalog, ConstantStiffness
+from ..components.bearings.bearing import Bearing, BearingCatalog, ConstantStiffness
 from ..components.excitation import EngineExcitation, OperatingPoint
-from ..components.gear import Gear
-from ..components.gear_pair import GearPair
-from ..components.mesh_models import PotentialEnergyStiffness
+from ..components.gearing.gear import Gear
+from ..components.gearing.gear_pair import GearPair
+from ..components.gearing.mesh_models import PotentialEnergyStiffness
 from ..components.shaft import Disk, Shaft, ShaftSegment
 from ..gearbox import Gearbox
 from .ev_axle import _mm, _segments

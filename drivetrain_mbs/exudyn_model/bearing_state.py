@@ -48,8 +48,8 @@ def is_native(law) -> bool:
         series coupling: two linear springs in series are one, K (I + C K)^-1, set
         as the connector's full 6x6 matrix).
     """
-    from ..components.bearing import is_constant
-    from ..components.series_stiffness import SeriesStiffness
+    from ..components.bearings.bearing import is_constant
+    from ..components.bearings.series_stiffness import SeriesStiffness
     return is_constant(law.law if isinstance(law, SeriesStiffness) else law)
 
 

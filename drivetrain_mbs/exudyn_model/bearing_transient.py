@@ -117,7 +117,7 @@ def _form_error(law, native, speed: float) -> float:
 
 def _native_law(law, mode: str, speed: float, u5: np.ndarray):
     """The compact form fitted at the static displacement, or the law linearized there."""
-    from ..components.compact_bearing import CompactStiffness
+    from ..components.bearings.compact_bearing import CompactStiffness
     if mode == "tangent":
         k = law.stiffness_matrix(u5, speed)
         force = law.forces(u5, speed)

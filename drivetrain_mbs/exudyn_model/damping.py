@@ -93,7 +93,7 @@ def damped_law(model, name: str, law, spec):
         return law
     if isinstance(spec.mesh, float):
         return dataclasses.replace(law, damping=spec.mesh, proportional_damping=False)
-    from ..components.mesh_damping import mesh_damping
+    from ..components.gearing.mesh_damping import mesh_damping
     pair = model.box.meshes[name]
     torque = abs(model.state.meshes[name].torque_a)
     curve = mesh_damping(pair, spec.mesh, torque=torque or None, points=90)

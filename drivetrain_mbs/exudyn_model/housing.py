@@ -118,7 +118,7 @@ def series_gearbox(box, housing, frame):
     Gearbox
         Same gearbox, bearings with `SeriesStiffness` laws.
     """
-    from ..components.series_stiffness import SeriesStiffness
+    from ..components.bearings.series_stiffness import SeriesStiffness
     bearings = []
     for b in box.bearings.values():
         bore = housing.bores[b.bore_name]

@@ -218,11 +218,11 @@ def mesh_law_for(pair, mesh_state, harmonics: int = 8, points: int = 180,
         The law; mesh angle 0 at t = 0 is the instant a tooth pair enters
         contact at gear B's tip (the convention of `mesh_stiffness`).
     """
-    from ..components.mesh_damping import mesh_damping
-    from ..components.mesh_models import PotentialEnergyStiffness
-    from ..components.mesh_stiffness import mesh_stiffness
-    from ..components.periodic import fourier_amplitudes
-    from ..components.transmission_error import transmission_error
+    from ..components.gearing.mesh_damping import mesh_damping
+    from ..components.gearing.mesh_models import PotentialEnergyStiffness
+    from ..components.gearing.mesh_stiffness import mesh_stiffness
+    from ..components.gearing.periodic import fourier_amplitudes
+    from ..components.gearing.transmission_error import transmission_error
 
     torque = abs(mesh_state.torque_a)
     excitation = ()

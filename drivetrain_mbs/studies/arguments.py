@@ -51,8 +51,8 @@ def decode_damping(value: Any, path: str = "analysis.damping"):
     (5.0, 5.0, 5.0)
     """
     from ..analyses.damping_spec import DampingSpec
-    from ..components.bearing import BearingDamping
-    from ..components.mesh_damping import MeshDamping
+    from ..components.bearings.bearing import BearingDamping
+    from ..components.gearing.mesh_damping import MeshDamping
     if value is None or value == "default":
         return DampingSpec()
     if value == "none":

@@ -1,7 +1,7 @@
 """Mesh stiffness k(phi) of a gear pair over one mesh period.
 
 `mesh_stiffness` evaluates the pair's stiffness model (`GearPair.stiffness`,
-see `drivetrain_mbs.components.mesh_models`): the ISO 6336 mean (the
+see `drivetrain_mbs.components.gearing.mesh_models`): the ISO 6336 mean (the
 default), the potential-energy method on face slices, or a user table.
 ISO 6336-1 uses c_gamma_alpha with the transverse reduced mass of the pair
 (its resonance speed), so c_gamma_alpha b is the stiffness against
@@ -11,7 +11,7 @@ The stiffness is along the normal line of action (the direction of
 `GearPair.line_of_action`) for the whole face width, as a function of the
 rotation angle phi of gear A over one mesh period 2 pi / z_A; phi = 0 is the
 instant a tooth pair enters contact at gear B's tip circle in the middle
-transverse section of the face (see `drivetrain_mbs.components.mesh_contact`).
+transverse section of the face (see `drivetrain_mbs.components.gearing.mesh_contact`).
 
 With the potential-energy model and no torque, every tooth pair in the
 geometric contact zone carries load (the unmodified involute); with a torque,
@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_instance, check_int, check_real
+from ..._validation import check_instance, check_int, check_real
 from .iso6336 import iso6336_stiffness
 from .contact_solver import solve_period, unloaded_stiffness
 from .mesh_contact import build_grid, cell_gaps, contact_cells

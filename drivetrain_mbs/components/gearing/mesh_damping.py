@@ -29,8 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_choice, check_instance, check_int, check_real
-from ..errors import ModelError
+from ..._validation import check_choice, check_instance, check_int, check_real
+from ...errors import ModelError
 from .periodic import PeriodicCurve
 
 DAMPING_MODELS = ("constant", "proportional", "time_varying")

@@ -42,7 +42,7 @@ from dataclasses import dataclass
 
 from scipy.optimize import brentq
 
-from ..errors import ModelError
+from ...errors import ModelError
 from .hertz import ball_raceway_contacts
 
 BALL_PRESSURE_C0 = 4200e6

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..errors import ModelError
+from ...errors import ModelError
 from .ball_bearing import AngularContactBallBearing, DeepGrooveBallBearing
 from .roller_bearing import CylindricalRollerBearing, TaperedRollerBearing
 from .rolling_bearing import RollingBearing

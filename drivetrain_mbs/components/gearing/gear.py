@@ -6,10 +6,10 @@ import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
-from .._validation import check_choice, check_instance, check_int, check_name, check_real
-from ..errors import ModelError
+from ..._validation import check_choice, check_instance, check_int, check_name, check_real
+from ...errors import ModelError
 from .involute import inv
-from .material import Material
+from ..material import Material
 
 _DEG = math.pi / 180.0
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import cho_factor, cho_solve
 
-from ..errors import SolverError
+from ...errors import SolverError
 from .mesh_contact import MeshGrid, cell_compliance
 
 

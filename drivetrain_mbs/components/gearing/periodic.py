@@ -20,8 +20,8 @@ import math
 
 import numpy as np
 
-from .._validation import check_int
-from ..errors import ModelError
+from ..._validation import check_int
+from ...errors import ModelError
 
 
 class PeriodicCurve:
@@ -130,7 +130,7 @@ class PeriodicCurve:
         matplotlib.axes.Axes
             The axes.
         """
-        from ..plotting import plot_periodic_curve
+        from ...plotting import plot_periodic_curve
         return plot_periodic_curve(self, ax)
 
 

@@ -4,7 +4,7 @@ At each rotation angle of gear A the normal force F = |T_A| / (r_bA cos(beta_b))
 is shared by the contact cells (face slices x tooth pairs) in the geometric
 contact zone: each cell's gap from the flank modifications must be closed by
 the elastic approach before it carries load (see
-`drivetrain_mbs.components.mesh_contact.solve_contact`). The STE is the
+`drivetrain_mbs.components.gearing.mesh_contact.solve_contact`). The STE is the
 approach delta of gear B towards gear A along the line of action that this
 needs, delta = r_bA theta_A + r_bB theta_B for the rotations in their driving
 sense: the elastic deflection plus the gap closed. Without load (or with rigid
@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_instance, check_int, check_real
+from ..._validation import check_instance, check_int, check_real
 from .contact_solver import solve_period
 from .mesh_contact import build_grid, cell_gaps
 from .mesh_models import PotentialEnergyStiffness

@@ -19,9 +19,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from .. import _jit
-from .._validation import check_int, check_real
-from ..errors import ModelError, SolverError
+from ... import _jit
+from ..._validation import check_int, check_real
+from ...errors import ModelError, SolverError
 from . import roller_kernel
 from .hertz import LINE_EXPONENT, line_contact_constant
 from .rolling_bearing import (RollingBearing, check_orientation, element_azimuths,

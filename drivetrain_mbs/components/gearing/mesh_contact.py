@@ -24,7 +24,7 @@ length db / cos(beta_b). Optionally the tooth parts of neighbouring cells of
 one tooth pair are coupled by shear springs (a Pasternak layer with decay
 length lambda): k_c = k_t lambda^2 / db^2 between adjacent slices.
 
-The load sharing of the cells is solved in `drivetrain_mbs.components.contact_solver`.
+The load sharing of the cells is solved in `drivetrain_mbs.components.gearing.contact_solver`.
 """
 
 from __future__ import annotations

@@ -15,8 +15,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_instance, check_name, check_real
-from ..errors import ModelError
+from ..._validation import check_instance, check_name, check_real
+from ...errors import ModelError
 
 
 class BearingStiffness:

@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from .._jit import njit
+from ..._jit import njit
 
 INNER_LENGTH, OUTER_LENGTH, INNER_K, OUTER_K, SERIES_K, GROOVE = 0, 1, 2, 3, 4, 5
 CENTRIFUGAL, GYROSCOPIC, REST_OUTER, REST_INNER = 6, 7, 8, 9

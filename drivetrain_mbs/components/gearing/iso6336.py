@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .._validation import check_instance, check_real
+from ..._validation import check_instance, check_real
 
 N_PER_MM_UM = 1e9
 """1 N/(mm um) in SI units (N/m per m of face width)."""

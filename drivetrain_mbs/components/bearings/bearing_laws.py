@@ -21,8 +21,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_real, check_sequence
-from ..errors import ModelError
+from ..._validation import check_real, check_sequence
+from ...errors import ModelError
 from .compact_bearing import ChannelLaw, CompactStiffness, PowerLaw, diagonal
 
 

@@ -18,8 +18,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_int, check_real
-from ..errors import ModelError
+from ..._validation import check_int, check_real
+from ...errors import ModelError
 from .bearing import BearingStiffness
 from .bearing_solver import check_load, solve_displacement
 from .hertz import reduced_modulus

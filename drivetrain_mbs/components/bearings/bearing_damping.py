@@ -7,8 +7,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_vector
-from ..errors import ModelError
+from ..._validation import check_vector
+from ...errors import ModelError
 
 _DAMPING_PRESETS = {
     # The damping article, Table 5: translational (N s/m), rotational (N m s/rad).

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import SolverError
+from ...errors import SolverError
 from .hertz import LINE_EXPONENT
 
 _MAX_ITERATIONS = 60

@@ -26,8 +26,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._validation import check_instance, check_real
-from ..errors import ModelError
+from ..._validation import check_instance, check_real
+from ...errors import ModelError
 
 _AMOUNT = (1e-8, 1e-3)  # plausible modification amounts (m): 0.01 um .. 1 mm
 

@@ -22,8 +22,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_instance
-from ..errors import ModelError, SolverError
+from ..._validation import check_instance
+from ...errors import ModelError, SolverError
 from .bearing import BearingStiffness
 
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, least_squares
 
-from ..errors import ModelError, SolverError
+from ...errors import ModelError, SolverError
 from .compact_bearing import CompactStiffness, PowerLaw
 
 _SAMPLES = 40

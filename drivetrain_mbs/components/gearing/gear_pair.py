@@ -15,8 +15,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.optimize import brentq
 
-from .._validation import check_instance, check_real
-from ..errors import ModelError
+from ..._validation import check_instance, check_real
+from ...errors import ModelError
 from .gear import Gear
 from .involute import inv, inv_inverse, roll_length
 from .mesh_models import check_mesh_options

@@ -12,7 +12,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..errors import ModelError, SolverError
+from ...errors import ModelError, SolverError
 
 _MAX_ITERATIONS = 300
 

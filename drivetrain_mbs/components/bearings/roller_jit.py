@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._jit import njit
+from ..._jit import njit
 from .hertz import LINE_EXPONENT
 
 _N = LINE_EXPONENT

@@ -20,8 +20,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_instance, check_int, check_real, check_sequence
-from ..errors import ModelError
+from ..._validation import check_instance, check_int, check_real, check_sequence
+from ...errors import ModelError
 
 
 class MeshStiffnessModel:
