@@ -12,7 +12,7 @@ from .bearings.bearing_laws import DiagonalStiffness, PowerLawStiffness, Stiffne
 from .bearings.bearing_results import LoadDistribution, StiffnessCurve
 from .bearings.bearing_types import ROLLING_TYPES, rolling_bearing
 from .bearings.compact_bearing import CompactStiffness, PowerLaw
-from .bearings.compact_fit import CompactError
+from .bearings.compact_check import CompactError
 from .excitation import EngineExcitation, OperatingPoint
 from .gearing.gear import Gear
 from .gearing.gear_pair import GearPair

@@ -127,7 +127,7 @@ class _BallModel:
 
     def _evaluate_compiled(self, u: np.ndarray, speed: float):
         """`evaluate` through the compiled kernel (warm start as described there)."""
-        from . import ball_jit  # imports numba at the first call
+        from . import ball_jit  # local: imports numba, only at the first compiled call
         kin = self.kinematics(speed)
         packed = kin.get("packed")
         if packed is None:

@@ -24,6 +24,7 @@ import numpy as np
 from ..._validation import check_real, check_sequence
 from ...errors import ModelError
 from .compact_bearing import ChannelLaw, CompactStiffness, PowerLaw, diagonal
+from .compact_fit import fit_compact
 
 
 def _linear(k: float):
@@ -344,5 +345,4 @@ class StiffnessTable(ChannelLaw):
             (_, k_r), (_, k_a), _, (lin, _, _) = self._curves(speed)
             return CompactStiffness(matrix=diagonal((k_r(0.0), k_r(0.0), k_a(0.0), lin[3, 3],
                                                      lin[4, 4])), speed=speed)
-        from .compact_fit import fit_compact
         return fit_compact(self, speed, load, self.loads[-1] if max_load is None else max_load)

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..._validation import check_choice
+from ...errors import SolverError
+from ..bearing_plots import plot_load_distribution, plot_stiffness_curve
 
 _DIRECTIONS = {"radial": (0, 1.0), "axial": (2, 1.0), "tilting": (4, 1.0)}
 
@@ -105,7 +107,6 @@ class LoadDistribution:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..bearing_plots import plot_load_distribution
         return plot_load_distribution(self, ax)
 
 
@@ -155,7 +156,6 @@ class StiffnessCurve:
         StiffnessCurve
             The curve.
         """
-        from ...errors import SolverError
         check_choice(direction, "direction", tuple(_DIRECTIONS))
         index = _DIRECTIONS[direction][0]
         loads = np.atleast_1d(np.asarray(loads, dtype=float))
@@ -203,5 +203,4 @@ class StiffnessCurve:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..bearing_plots import plot_stiffness_curve
         return plot_stiffness_curve(self, ax)

@@ -34,7 +34,7 @@ import numpy as np
 
 from ..._validation import check_instance, check_real, check_sequence, check_vector
 from ...errors import ModelError
-from .bearing import BearingStiffness
+from .stiffness_law import BearingStiffness
 from .bearing_solver import check_load, solve_displacement
 
 

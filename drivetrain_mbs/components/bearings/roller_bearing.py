@@ -101,7 +101,7 @@ class _RollerModel:
 
     def _compiled(self, u: np.ndarray, speed: float):
         """Forces, tangent and element results from the compiled kernel."""
-        from . import roller_jit  # imports numba at the first call
+        from . import roller_jit  # local: imports numba, only at the first compiled call
         last = self._last  # ("compiled", speed, element results, (w, phi)) of the previous call
         warm = last[2:] if last is not None and last[:2] == ("compiled", speed) else _NO_WARM
         constant, fc = (self.k, 0.0) if speed == 0.0 else (self.k_one, self.centrifugal(speed))

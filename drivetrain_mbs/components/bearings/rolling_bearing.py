@@ -20,9 +20,11 @@ import numpy as np
 
 from ..._validation import check_int, check_real
 from ...errors import ModelError
-from .bearing import BearingStiffness
+from .bearing_results import LoadDistribution, StiffnessCurve
 from .bearing_solver import check_load, solve_displacement
+from .compact_fit import fit_compact
 from .hertz import reduced_modulus
+from .stiffness_law import BearingStiffness
 
 
 CATALOG_PARAMETERS = """\
@@ -264,7 +266,6 @@ class RollingBearing(BearingStiffness):
         LoadDistribution
             Azimuths, inner and outer contact loads and angles; ``.plot()``.
         """
-        from .bearing_results import LoadDistribution
         if (load is None) == (displacement is None):
             raise ModelError("give either a load or a displacement", "load")
         u = (self.displacement_for_load(load, speed) if displacement is None
@@ -289,7 +290,6 @@ class RollingBearing(BearingStiffness):
         StiffnessCurve
             k_xx, k_zz or k_ryry per speed and load; ``.plot()``.
         """
-        from .bearing_results import StiffnessCurve
         return StiffnessCurve.of(self, loads, speeds, direction)
 
     def compact(self, speed: float = 0.0, load=None, max_load: float | None = None,
@@ -316,7 +316,6 @@ class RollingBearing(BearingStiffness):
         CompactStiffness
             Radial, axial and tilting force-deflection power laws with gaps.
         """
-        from .compact_fit import fit_compact
         if displacement is not None:
             displacement = _check_displacement(displacement)
         return fit_compact(self, _check_speed(speed), None if load is None else check_load(load),

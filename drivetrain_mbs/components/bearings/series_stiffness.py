@@ -24,7 +24,8 @@ import numpy as np
 
 from ..._validation import check_instance
 from ...errors import ModelError, SolverError
-from .bearing import BearingStiffness
+from .bearing import BearingStiffness, is_constant
+from .compact_bearing import CompactStiffness
 
 
 @dataclass(frozen=True, eq=False)
@@ -182,8 +183,6 @@ class SeriesStiffness(BearingStiffness):
         CompactStiffness
             Linear law (matrix, offset, origin).
         """
-        from .bearing import is_constant
-        from .compact_bearing import CompactStiffness
         u0 = np.zeros(5) if displacement is None else np.asarray(displacement, dtype=float)
         if is_constant(self.law):  # linear: exact at any displacement
             u0 = np.zeros(5)
