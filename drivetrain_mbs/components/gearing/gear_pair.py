@@ -10,7 +10,6 @@ import dataclasses
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.optimize import brentq
@@ -19,12 +18,8 @@ from ..._validation import check_instance, check_real
 from ...errors import ModelError
 from .gear import Gear
 from .involute import inv, inv_inverse, roll_length
-from .mesh_models import check_mesh_options
-
-if TYPE_CHECKING:
-    from .mesh_damping import MeshDamping
-    from .mesh_models import MeshStiffnessModel
-    from .microgeometry import PairModifications
+from .mesh_models import MeshDamping, MeshStiffnessModel, check_mesh_options
+from .microgeometry import PairModifications
 
 CENTER_DISTANCE_TOLERANCE = 1e-5
 """Largest accepted difference between a given center distance and the one of

@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass
 
 from ..._validation import check_instance, check_real
+from .gear_pair import GearPair
 
 N_PER_MM_UM = 1e9
 """1 N/(mm um) in SI units (N/m per m of face width)."""
@@ -229,7 +230,6 @@ def iso6336_stiffness(pair, torque: float | None = None, application_factor: flo
     >>> round(iso.single / 1e9, 3), round(iso.mesh / 1e9, 3)  # N/(mm um)
     (11.086, 20.266)
     """
-    from .gear_pair import GearPair
     check_instance(pair, "pair", GearPair, "a GearPair")
     k_a = check_real(application_factor, "application_factor", unit="-", minimum=1.0,
                      maximum=10.0)

@@ -29,60 +29,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..._validation import check_choice, check_instance, check_int, check_real
+from ..._validation import check_instance, check_int
 from ...errors import ModelError
+from .gear_pair import GearPair
+from .mesh_models import MeshDamping
+from .mesh_stiffness import mesh_stiffness
 from .periodic import PeriodicCurve
-
-DAMPING_MODELS = ("constant", "proportional", "time_varying")
-"""Mesh damping models (the damping article's three)."""
-
-
-@dataclass(frozen=True)
-class MeshDamping:
-    """Mesh damping of a gear pair, as stored in `GearPair.damping`.
-
-    Parameters
-    ----------
-    model : {"constant", "proportional", "time_varying"}, optional
-        Damping model.
-    coefficient : float, optional
-        Damping coefficient of the ``constant`` model (N s/m).
-    damping_ratio : float, optional
-        Damping ratio xi of the ratio-based models (-).
-    inertia_a : float or None, optional
-        Polar mass moment of inertia J_A of gear A (kg m^2); None takes the
-        gear blank's (`Gear.blank_mass_properties`).
-    inertia_b : float or None, optional
-        Polar mass moment of inertia J_B of gear B (kg m^2); None as for A.
-
-    Examples
-    --------
-    >>> from drivetrain_mbs import MeshDamping
-    >>> MeshDamping("constant", coefficient=1000.0).coefficient
-    1000.0
-    """
-
-    model: str = "constant"
-    coefficient: float = 0.0
-    damping_ratio: float = 0.0
-    inertia_a: float | None = None
-    inertia_b: float | None = None
-
-    def __post_init__(self) -> None:
-        check_choice(self.model, "model", DAMPING_MODELS)
-        object.__setattr__(self, "coefficient", check_real(
-            self.coefficient, "coefficient", unit="N s/m", minimum=0.0, plausible=(1e-3, 1e8)))
-        object.__setattr__(self, "damping_ratio", check_real(
-            self.damping_ratio, "damping_ratio", unit="-", minimum=0.0, maximum=2.0))
-        if self.model != "constant" and self.damping_ratio == 0.0:
-            raise ModelError(f"the {self.model!r} model needs a damping ratio > 0",
-                             "damping_ratio")
-        for key in ("inertia_a", "inertia_b"):
-            if getattr(self, key) is not None:
-                object.__setattr__(self, key, check_real(
-                    getattr(self, key), key, unit="kg m^2", minimum=0.0, strict_minimum=True,
-                    plausible=(1e-9, 1e5)))
-
 
 def equivalent_mass(pair, inertia_a: float | None = None, inertia_b: float | None = None) -> float:
     """Equivalent mass of a gear pair along the line of action (kg).
@@ -221,7 +173,6 @@ def mesh_damping(pair, model=None, *, coefficient: float | None = None,
         return MeshDampingCurve(phi, np.full(points, spec.coefficient), pair.gear_a.teeth,
                                 "constant", 0.0, mass, float("nan"), "constant")
     if stiffness is None:
-        from .mesh_stiffness import mesh_stiffness
         stiffness = mesh_stiffness(pair, torque=torque, points=points)
     k = np.asarray(stiffness.stiffness, dtype=float)
     k_mean = float(k.mean())
@@ -232,7 +183,6 @@ def mesh_damping(pair, model=None, *, coefficient: float | None = None,
 
 
 def _spec(pair, model, coefficient, damping_ratio, inertia_a, inertia_b) -> MeshDamping:
-    from .gear_pair import GearPair
     check_instance(pair, "pair", GearPair, "a GearPair")
     if model is None:
         if pair.damping is None:

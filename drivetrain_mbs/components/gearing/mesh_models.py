@@ -1,4 +1,4 @@
-"""Mesh stiffness models a `GearPair` can carry, and the checks of a pair's mesh options.
+"""Mesh stiffness and damping models a `GearPair` carries, and the checks of its mesh options.
 
 A pair's ``stiffness`` slot selects how its mesh stiffness k(phi) is obtained:
 
@@ -7,6 +7,9 @@ A pair's ``stiffness`` slot selects how its mesh stiffness k(phi) is obtained:
 - `PotentialEnergyStiffness`: the time-varying stiffness of the
   potential-energy method on a number of face slices (`mesh_stiffness`);
 - `TableStiffness`: user data over one mesh period.
+
+Its ``damping`` slot takes a `MeshDamping` (the damping article's three models;
+the coefficients themselves: `mesh_damping`).
 
 Each model is a frozen dataclass with a unique ``kind``, the ``type`` key of
 its table in model files.
@@ -20,8 +23,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from ..._validation import check_instance, check_int, check_real, check_sequence
+from ..._validation import check_choice, check_instance, check_int, check_real, check_sequence
 from ...errors import ModelError
+from .microgeometry import PairModifications, check_modifications
 
 
 class MeshStiffnessModel:
@@ -145,6 +149,57 @@ class TableStiffness(MeshStiffnessModel):
         return phi, k
 
 
+DAMPING_MODELS = ("constant", "proportional", "time_varying")
+"""Mesh damping models (the damping article's three)."""
+
+
+@dataclass(frozen=True)
+class MeshDamping:
+    """Mesh damping of a gear pair, as stored in `GearPair.damping`.
+
+    Parameters
+    ----------
+    model : {"constant", "proportional", "time_varying"}, optional
+        Damping model.
+    coefficient : float, optional
+        Damping coefficient of the ``constant`` model (N s/m).
+    damping_ratio : float, optional
+        Damping ratio xi of the ratio-based models (-).
+    inertia_a : float or None, optional
+        Polar mass moment of inertia J_A of gear A (kg m^2); None takes the
+        gear blank's (`Gear.blank_mass_properties`).
+    inertia_b : float or None, optional
+        Polar mass moment of inertia J_B of gear B (kg m^2); None as for A.
+
+    Examples
+    --------
+    >>> from drivetrain_mbs import MeshDamping
+    >>> MeshDamping("constant", coefficient=1000.0).coefficient
+    1000.0
+    """
+
+    model: str = "constant"
+    coefficient: float = 0.0
+    damping_ratio: float = 0.0
+    inertia_a: float | None = None
+    inertia_b: float | None = None
+
+    def __post_init__(self) -> None:
+        check_choice(self.model, "model", DAMPING_MODELS)
+        object.__setattr__(self, "coefficient", check_real(
+            self.coefficient, "coefficient", unit="N s/m", minimum=0.0, plausible=(1e-3, 1e8)))
+        object.__setattr__(self, "damping_ratio", check_real(
+            self.damping_ratio, "damping_ratio", unit="-", minimum=0.0, maximum=2.0))
+        if self.model != "constant" and self.damping_ratio == 0.0:
+            raise ModelError(f"the {self.model!r} model needs a damping ratio > 0",
+                             "damping_ratio")
+        for key in ("inertia_a", "inertia_b"):
+            if getattr(self, key) is not None:
+                object.__setattr__(self, key, check_real(
+                    getattr(self, key), key, unit="kg m^2", minimum=0.0, strict_minimum=True,
+                    plausible=(1e-9, 1e5)))
+
+
 def check_mesh_options(pair, base: str) -> None:
     """Check the stiffness, modifications and damping slots of a gear pair.
 
@@ -155,9 +210,6 @@ def check_mesh_options(pair, base: str) -> None:
     base : str
         Its key path, ``"meshes.<a>-<b>"``.
     """
-    from .mesh_damping import MeshDamping
-    from .microgeometry import PairModifications, check_modifications
-
     if pair.stiffness is not None:
         check_instance(pair.stiffness, f"{base}.stiffness", MeshStiffnessModel,
                        "a mesh stiffness model (ISO6336Stiffness, PotentialEnergyStiffness, "

@@ -27,8 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..._validation import check_instance, check_int, check_real
-from .iso6336 import iso6336_stiffness
 from .contact_solver import solve_period, unloaded_stiffness
+from .gear_pair import GearPair
+from .iso6336 import iso6336_stiffness
 from .mesh_contact import build_grid, cell_gaps, contact_cells
 from .mesh_models import (ISO6336Stiffness, MeshStiffnessModel, PotentialEnergyStiffness,
                           TableStiffness)
@@ -118,7 +119,6 @@ def mesh_stiffness(pair, torque: float | None = None, points: int = 360,
     >>> ks.model, round(ks.mean / 1e6)
     ('potential_energy', 621)
     """
-    from .gear_pair import GearPair
     check_instance(pair, "pair", GearPair, "a GearPair")
     points = check_int(points, "points", minimum=8, maximum=100_000)
     if torque is not None:

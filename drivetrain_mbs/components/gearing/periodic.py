@@ -22,6 +22,7 @@ import numpy as np
 
 from ..._validation import check_int
 from ...errors import ModelError
+from ...plotting import plot_periodic_curve
 
 
 class PeriodicCurve:
@@ -130,7 +131,6 @@ class PeriodicCurve:
         matplotlib.axes.Axes
             The axes.
         """
-        from ...plotting import plot_periodic_curve
         return plot_periodic_curve(self, ax)
 
 

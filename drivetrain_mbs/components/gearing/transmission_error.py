@@ -24,6 +24,7 @@ import numpy as np
 
 from ..._validation import check_instance, check_int, check_real
 from .contact_solver import solve_period
+from .gear_pair import GearPair
 from .mesh_contact import build_grid, cell_gaps
 from .mesh_models import PotentialEnergyStiffness
 from .mesh_stiffness import normal_force
@@ -117,7 +118,6 @@ def transmission_error(pair, torque: float, modifications: PairModifications | N
     >>> 0.0 < ste.peak_to_peak < 2e-6
     True
     """
-    from .gear_pair import GearPair
     check_instance(pair, "pair", GearPair, "a GearPair")
     torque = check_real(torque, "torque", unit="N m")
     points = check_int(points, "points", minimum=8, maximum=100_000)
