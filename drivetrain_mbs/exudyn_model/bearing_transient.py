@@ -33,9 +33,6 @@ import numpy as np
 
 from .laws import BEARING_TO_MODEL, bearing_user_function
 
-BEARING_LAW_MODES = ("auto", "compact", "exact", "tangent")
-"""How non-constant bearing laws act in time integration."""
-
 
 def transient_functions(model, name: str, part, law, displacement5: np.ndarray):
     """The spring user function of one bearing for the model's ``bearing_laws`` mode.

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .._validation import check_choice, check_int, check_real
+from ..components.bearings.stiffness_law import BEARING_LAW_MODES, BearingLawMode
 from ..errors import ModelError
 
 SHAFT_ELEMENTS = ("timoshenko", "beam3d")
@@ -123,7 +124,7 @@ class BuildOptions:
     output_position: float | None = None
     mesh_model: str = "linear"
     mesh_laws: dict | None = None
-    bearing_laws: str = "auto"
+    bearing_laws: BearingLawMode = "auto"
     mesh_function: str = "symbolic"
     mesh_harmonics: int = 8
     dofs: str = "all"
@@ -144,8 +145,7 @@ class BuildOptions:
         check_choice(self.output_boundary, "options.output_boundary", BOUNDARIES)
         check_choice(self.mesh_model, "options.mesh_model", MESH_MODELS)
         check_choice(self.mesh_function, "options.mesh_function", MESH_FUNCTIONS)
-        check_choice(self.bearing_laws, "options.bearing_laws",
-                     ("auto", "compact", "exact", "tangent"))
+        check_choice(self.bearing_laws, "options.bearing_laws", BEARING_LAW_MODES)
         check_choice(self.dofs, "options.dofs", DOF_SETS)
         check_int(self.mesh_harmonics, "options.mesh_harmonics", minimum=0, maximum=50)
         if self.mesh_laws is not None:

@@ -8,11 +8,22 @@ series in `series_stiffness`.
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import ClassVar, Literal, get_args
 
 import numpy as np
 
 from .compact_check import CompactError, compact_error, default_cases, reference_cases
+
+BearingLawMode = Literal["auto", "compact", "exact", "tangent"]
+"""How a non-constant bearing law acts in time integration (`BuildOptions.bearing_laws`).
+
+``"compact"``: its closed form `BearingStiffness.compact`; ``"exact"``: `forces`
+itself; ``"tangent"``: linearized at the static displacement; ``"auto"``: per
+bearing the better of compact and tangent by `BearingStiffness.compact_error`.
+"""
+
+BEARING_LAW_MODES: tuple[str, ...] = get_args(BearingLawMode)
+"""The values of `BearingLawMode`, for `check_choice`."""
 
 
 class BearingStiffness:

@@ -1,1 +1,40 @@
-"""TODO: describe gearing."""
+"""Gears and the gear mesh: geometry, mesh stiffness, damping and transmission error.
+
+This package owns what a `GearPair` is and what its mesh does, without Exudyn.
+Layout:
+
+- Geometry: `gear` (`Gear`), `gear_pair` (`GearPair`), `involute` (the involute
+  function and roll lengths), `tooth_profile`, `microgeometry` (tooth
+  modifications, `PairModifications`).
+- The models a pair carries: `mesh_models` (stiffness models `ISO6336Stiffness`,
+  `PotentialEnergyStiffness`, `TableStiffness`, and the `MeshDamping` spec) and
+  their checks.
+- Mesh physics: `iso6336` (ISO 6336-1 method B), `tooth_compliance` (the
+  potential-energy tooth pair), `mesh_contact` and `contact_solver` (the loaded
+  contact over the face), `mesh_stiffness` (k(phi)), `mesh_damping` (c(phi)),
+  `transmission_error` (the static transmission error), `periodic` (curves over
+  one mesh period).
+
+The functions named like their modules (`mesh_damping`, `mesh_stiffness`,
+`transmission_error`) are exported by `drivetrain_mbs.components`, not here, so
+that ``gearing.mesh_damping`` and the others stay the modules.
+"""
+
+from .gear import Gear
+from .gear_pair import GearPair
+from .iso6336 import ISO6336Result, iso6336_stiffness
+from .mesh_damping import MeshDampingCurve
+from .mesh_models import (ISO6336Stiffness, MeshDamping, MeshStiffnessModel,
+                          PotentialEnergyStiffness, TableStiffness)
+from .mesh_stiffness import MeshStiffness
+from .microgeometry import PairModifications, ToothModification
+from .periodic import PeriodicCurve
+from .tooth_compliance import ToothPairStiffness, tooth_pair_stiffness
+from .transmission_error import TransmissionError
+
+__all__ = [
+    "Gear", "GearPair", "ISO6336Result", "ISO6336Stiffness", "MeshDamping", "MeshDampingCurve",
+    "MeshStiffness", "MeshStiffnessModel", "PairModifications", "PeriodicCurve",
+    "PotentialEnergyStiffness", "TableStiffness", "ToothModification", "ToothPairStiffness",
+    "TransmissionError", "iso6336_stiffness", "tooth_pair_stiffness",
+]
