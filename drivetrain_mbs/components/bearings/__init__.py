@@ -35,12 +35,14 @@ from .roller_bearing import CylindricalRollerBearing, TaperedRollerBearing
 from .rolling_bearing import RollingBearing
 from .rolling_geometry import BallGeometry, RollerGeometry
 from .series_stiffness import SeriesStiffness
-from .stiffness_law import BEARING_LAW_MODES, BearingLawMode, BearingStiffness
+from .stiffness_law import (BEARING_LAW_MODES, BearingLawMode, BearingStiffness,
+                            JointStiffnessLaw)
 
 __all__ = [
     "AngularContactBallBearing", "BEARING_LAW_MODES", "BallGeometry", "Bearing",
     "BearingCatalog", "BearingDamping", "BearingLawMode", "BearingStiffness", "ChannelLaw",
     "CompactError", "CompactStiffness", "ConstantStiffness", "CylindricalRollerBearing",
+    "JointStiffnessLaw",
     "DeepGrooveBallBearing", "DiagonalStiffness", "LoadDistribution", "PowerLaw",
     "PowerLawStiffness", "ROLLING_TYPES", "RollerGeometry", "RollingBearing",
     "SeriesStiffness", "StiffnessCurve", "StiffnessTable", "TaperedRollerBearing",

@@ -26,7 +26,7 @@ from typing import ClassVar
 import numpy as np
 
 from ... import _jit
-from ..._validation import check_int, check_real
+from ..._validation import check_real
 from ...errors import ModelError, SolverError
 from . import ball_kernel
 from .hertz import ball_raceway_contacts, series_constant
@@ -174,15 +174,7 @@ class _BallBearing(RollingBearing):
     designation: str = ""
 
     def _check_optional(self) -> None:
-        if self.ball_count is not None:
-            object.__setattr__(self, "ball_count", check_int(self.ball_count, "ball_count",
-                                                             minimum=3, maximum=200))
-        for key in ("ball_diameter", "pitch_diameter"):
-            value = getattr(self, key)
-            if value is not None:
-                object.__setattr__(self, key, check_real(value, key, unit="m", minimum=0.0,
-                                                         strict_minimum=True,
-                                                         plausible=(2e-4, 5.0)))
+        self._check_elements("ball_count", 200, ("ball_diameter", "pitch_diameter"))
         for key in ("inner_conformity", "outer_conformity"):
             value = getattr(self, key)
             if value is not None:

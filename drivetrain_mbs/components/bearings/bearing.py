@@ -165,6 +165,62 @@ def is_constant(law) -> bool:
         type(law).stiffness_matrix is ConstantStiffness.stiffness_matrix
 
 
+_CATALOG_CHECKS = {
+    "bore": dict(unit="m", minimum=0.0, strict_minimum=True, plausible=(5e-4, 5.0)),
+    "outer_diameter": dict(unit="m", minimum=0.0, strict_minimum=True, plausible=(1e-3, 6.0)),
+    "width": dict(unit="m", minimum=0.0, strict_minimum=True, plausible=(5e-4, 2.0)),
+    "dynamic_load_rating": dict(unit="N", minimum=0.0, strict_minimum=True,
+                                plausible=(100.0, 1e8)),
+    "static_load_rating": dict(unit="N", minimum=0.0, strict_minimum=True,
+                               plausible=(100.0, 1e8)),
+}
+
+
+def catalog_values(item, clearances: dict[str, dict]) -> dict[str, float]:
+    """Checked catalog sizes and load ratings of a bearing, and its clearances.
+
+    Parameters
+    ----------
+    item : BearingCatalog or RollingBearing
+        Carries ``bore``, ``outer_diameter``, ``width`` (m), the dynamic and
+        static load ratings (N) and the clearance fields named in `clearances`.
+    clearances : dict
+        Clearance field name -> `check_real` options (the bounds differ by type).
+
+    Returns
+    -------
+    dict
+        Field name -> checked value, in the order checked.
+
+    Raises
+    ------
+    ModelError
+        Naming the first field out of range.
+    """
+    checks = {**_CATALOG_CHECKS, **clearances}
+    return {key: check_real(getattr(item, key), key, **kw) for key, kw in checks.items()}
+
+
+def check_ring_diameters(bore: float, outer_diameter: float) -> None:
+    """Check that the outer diameter exceeds the bore.
+
+    Parameters
+    ----------
+    bore : float
+        Bore d (m).
+    outer_diameter : float
+        Outer diameter D (m).
+
+    Raises
+    ------
+    ModelError
+        At ``outer_diameter`` when D <= d.
+    """
+    if outer_diameter <= bore:
+        raise ModelError(f"outer diameter {outer_diameter * 1e3:g} mm must exceed the "
+                         f"bore {bore * 1e3:g} mm", "outer_diameter")
+
+
 @dataclass(frozen=True)
 class BearingCatalog:
     """Catalog data of a rolling bearing, as in the damping article's Table 3.
@@ -199,29 +255,13 @@ class BearingCatalog:
     designation: str = ""
 
     def __post_init__(self) -> None:
-        values = {
-            "bore": check_real(self.bore, "bore", unit="m", minimum=0.0, strict_minimum=True,
-                               plausible=(5e-4, 5.0)),
-            "outer_diameter": check_real(self.outer_diameter, "outer_diameter", unit="m",
-                                         minimum=0.0, strict_minimum=True, plausible=(1e-3, 6.0)),
-            "width": check_real(self.width, "width", unit="m", minimum=0.0, strict_minimum=True,
-                                plausible=(5e-4, 2.0)),
-            "dynamic_load_rating": check_real(self.dynamic_load_rating, "dynamic_load_rating",
-                                              unit="N", minimum=0.0, strict_minimum=True,
-                                              plausible=(100.0, 1e8)),
-            "static_load_rating": check_real(self.static_load_rating, "static_load_rating",
-                                             unit="N", minimum=0.0, strict_minimum=True,
-                                             plausible=(100.0, 1e8)),
-            "radial_clearance": check_real(self.radial_clearance, "radial_clearance", unit="m",
-                                           minimum=0.0, plausible=(1e-7, 2e-3)),
-            "axial_clearance": check_real(self.axial_clearance, "axial_clearance", unit="m",
-                                          minimum=0.0, plausible=(1e-7, 5e-3)),
-        }
+        values = catalog_values(self, {
+            "radial_clearance": dict(unit="m", minimum=0.0, plausible=(1e-7, 2e-3)),
+            "axial_clearance": dict(unit="m", minimum=0.0, plausible=(1e-7, 5e-3)),
+        })
         if not isinstance(self.designation, str):
             raise ModelError("must be text", "designation")
-        if values["outer_diameter"] <= values["bore"]:
-            raise ModelError(f"outer diameter {values['outer_diameter'] * 1e3:g} mm must exceed "
-                             f"the bore {values['bore'] * 1e3:g} mm", "outer_diameter")
+        check_ring_diameters(values["bore"], values["outer_diameter"])
         for key, value in values.items():
             object.__setattr__(self, key, value)
 

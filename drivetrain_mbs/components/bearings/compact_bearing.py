@@ -34,7 +34,7 @@ import numpy as np
 
 from ..._validation import check_instance, check_real, check_sequence, check_vector
 from ...errors import ModelError
-from .stiffness_law import BearingStiffness
+from .stiffness_law import JointStiffnessLaw
 from .bearing_solver import check_load, solve_displacement
 
 
@@ -128,14 +128,15 @@ def _isotropic(curve, slope, vec):
     return -value * e, slope(size) * outer + value / size * (np.eye(2) - outer)
 
 
-class ChannelLaw(BearingStiffness):
+class ChannelLaw(JointStiffnessLaw):
     """Base of the laws made of radial, axial and tilting curves (see the module notes)."""
 
     def _curves(self, speed: float):  # pragma: no cover - every subclass defines it
         """(radial, axial, tilting) as (curve, slope) pairs, and (K_0, f_0, u_0)."""
         raise NotImplementedError
 
-    def forces_and_stiffness(self, displacement, speed: float = 0.0):
+    def forces_and_stiffness(self, displacement, speed: float = 0.0
+                             ) -> tuple[np.ndarray, np.ndarray]:
         """Reaction and tangent stiffness in one evaluation.
 
         Parameters
@@ -164,40 +165,6 @@ class ChannelLaw(BearingStiffness):
         stiff[3:, 3:] += k_t
         stiff[2, 2] += a_s(u[2])
         return forces, stiff
-
-    def forces(self, displacement, speed: float = 0.0) -> np.ndarray:
-        """Reaction on the inner ring.
-
-        Parameters
-        ----------
-        displacement : array_like, shape (5,)
-            Inner-ring displacement (x, y, z, rot x, rot y) (m, rad).
-        speed : float, optional
-            Shaft speed (rad/s).
-
-        Returns
-        -------
-        numpy.ndarray, shape (5,)
-            (F_x, F_y, F_z, M_x, M_y) (N, N m).
-        """
-        return self.forces_and_stiffness(displacement, speed)[0]
-
-    def stiffness_matrix(self, displacement, speed: float = 0.0) -> np.ndarray:
-        """Tangent stiffness -d(forces)/d(displacement).
-
-        Parameters
-        ----------
-        displacement : array_like, shape (5,)
-            Inner-ring displacement (m, rad).
-        speed : float, optional
-            Shaft speed (rad/s).
-
-        Returns
-        -------
-        numpy.ndarray, shape (5, 5)
-            Stiffness (N/m, N m/rad).
-        """
-        return self.forces_and_stiffness(displacement, speed)[1]
 
     def displacement_for_load(self, load, speed: float = 0.0) -> np.ndarray:
         """Displacement that carries a load (damped Newton on the curves).

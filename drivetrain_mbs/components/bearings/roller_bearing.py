@@ -164,17 +164,10 @@ class _RollerBearing(RollingBearing):
     designation: str = ""
 
     def _check_optional(self) -> None:
-        if self.roller_count is not None:
-            object.__setattr__(self, "roller_count", check_int(
-                self.roller_count, "roller_count", minimum=3, maximum=300))
+        self._check_elements("roller_count", 300, ("roller_diameter", "roller_length",
+                                                   "pitch_diameter"))
         object.__setattr__(self, "slices", check_int(self.slices, "slices", minimum=2,
                                                      maximum=100))
-        for key in ("roller_diameter", "roller_length", "pitch_diameter"):
-            value = getattr(self, key)
-            if value is not None:
-                object.__setattr__(self, key, check_real(value, key, unit="m", minimum=0.0,
-                                                         strict_minimum=True,
-                                                         plausible=(2e-4, 5.0)))
         if not isinstance(self.designation, str):
             raise ModelError("must be text", "designation")
 

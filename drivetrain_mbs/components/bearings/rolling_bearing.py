@@ -20,11 +20,12 @@ import numpy as np
 
 from ..._validation import check_int, check_real
 from ...errors import ModelError
+from .bearing import catalog_values, check_ring_diameters
 from .bearing_results import LoadDistribution, StiffnessCurve
 from .bearing_solver import check_load, solve_displacement
 from .compact_fit import fit_compact
 from .hertz import reduced_modulus
-from .stiffness_law import BearingStiffness
+from .stiffness_law import JointStiffnessLaw
 
 
 CATALOG_PARAMETERS = """\
@@ -87,7 +88,7 @@ def _check_speed(speed) -> float:
 
 @shared_parameters
 @dataclass(frozen=True)
-class RollingBearing(BearingStiffness):
+class RollingBearing(JointStiffnessLaw):
     """Base of the rolling-element laws; use one of its subclasses.
 
     Parameters
@@ -107,22 +108,10 @@ class RollingBearing(BearingStiffness):
     radial_clearance: float = 0.0
 
     def __post_init__(self) -> None:
-        checks = {
-            "bore": dict(unit="m", minimum=0.0, strict_minimum=True, plausible=(5e-4, 5.0)),
-            "outer_diameter": dict(unit="m", minimum=0.0, strict_minimum=True,
-                                   plausible=(1e-3, 6.0)),
-            "width": dict(unit="m", minimum=0.0, strict_minimum=True, plausible=(5e-4, 2.0)),
-            "dynamic_load_rating": dict(unit="N", minimum=0.0, strict_minimum=True,
-                                        plausible=(100.0, 1e8)),
-            "static_load_rating": dict(unit="N", minimum=0.0, strict_minimum=True,
-                                       plausible=(100.0, 1e8)),
-            "radial_clearance": dict(unit="m", plausible=(1e-8, 2e-3)),
-        }
-        for key, kw in checks.items():
-            object.__setattr__(self, key, check_real(getattr(self, key), key, **kw))
-        if self.outer_diameter <= self.bore:
-            raise ModelError(f"outer diameter {self.outer_diameter * 1e3:g} mm must exceed the "
-                             f"bore {self.bore * 1e3:g} mm", "outer_diameter")
+        clearance = {"radial_clearance": dict(unit="m", plausible=(1e-8, 2e-3))}
+        for key, value in catalog_values(self, clearance).items():
+            object.__setattr__(self, key, value)
+        check_ring_diameters(self.bore, self.outer_diameter)
         self._check_material()
         object.__setattr__(self, "_model", self._build())
 
@@ -134,6 +123,20 @@ class RollingBearing(BearingStiffness):
                         ("density", dict(unit="kg/m^3", minimum=0.0, strict_minimum=True,
                                          plausible=(1e3, 2e4)))):
             object.__setattr__(self, key, check_real(getattr(self, key), key, **kw))
+
+    def _check_elements(self, count_key: str, count_maximum: int,
+                        lengths: tuple[str, ...]) -> None:
+        """Check a subclass's optional element count (3 to a maximum) and sizes (m)."""
+        count = getattr(self, count_key)
+        if count is not None:
+            object.__setattr__(self, count_key, check_int(count, count_key, minimum=3,
+                                                          maximum=count_maximum))
+        for key in lengths:
+            value = getattr(self, key)
+            if value is not None:
+                object.__setattr__(self, key, check_real(value, key, unit="m", minimum=0.0,
+                                                         strict_minimum=True,
+                                                         plausible=(2e-4, 5.0)))
 
     def _build(self):  # pragma: no cover - every subclass builds its kernel
         raise NotImplementedError
@@ -154,7 +157,8 @@ class RollingBearing(BearingStiffness):
         return self._model.geometry.count
 
     # ------------------------------------------------------------------ protocol
-    def forces_and_stiffness(self, displacement, speed: float = 0.0):
+    def forces_and_stiffness(self, displacement, speed: float = 0.0
+                             ) -> tuple[np.ndarray, np.ndarray]:
         """Reaction and tangent stiffness in one evaluation.
 
         Parameters
@@ -173,40 +177,6 @@ class RollingBearing(BearingStiffness):
         forces, stiff, _ = self._model.evaluate(_check_displacement(displacement),
                                                 _check_speed(speed))
         return forces, stiff
-
-    def forces(self, displacement, speed: float = 0.0) -> np.ndarray:
-        """Reaction of the rolling elements on the inner ring.
-
-        Parameters
-        ----------
-        displacement : array_like, shape (5,)
-            Inner-ring displacement (x, y, z, rot x, rot y) (m, rad).
-        speed : float, optional
-            Inner-ring speed relative to the outer ring (rad/s).
-
-        Returns
-        -------
-        numpy.ndarray, shape (5,)
-            (F_x, F_y, F_z, M_x, M_y) (N, N m).
-        """
-        return self.forces_and_stiffness(displacement, speed)[0]
-
-    def stiffness_matrix(self, displacement, speed: float = 0.0) -> np.ndarray:
-        """Tangent stiffness -d(forces)/d(displacement).
-
-        Parameters
-        ----------
-        displacement : array_like, shape (5,)
-            Inner-ring displacement (m, rad).
-        speed : float, optional
-            Inner-ring speed (rad/s).
-
-        Returns
-        -------
-        numpy.ndarray, shape (5, 5)
-            Stiffness (N/m, N/rad, N m/m, N m/rad).
-        """
-        return self.forces_and_stiffness(displacement, speed)[1]
 
     def displacement_for_load(self, load, speed: float = 0.0) -> np.ndarray:
         """Inner-ring displacement that carries a load (damped Newton).

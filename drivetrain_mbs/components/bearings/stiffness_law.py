@@ -172,3 +172,64 @@ class BearingStiffness:
         else:
             cases = [(f"case {i}", np.asarray(v, dtype=float)) for i, v in enumerate(loads)]
         return compact_error(self, compact, speed, cases)
+
+
+class JointStiffnessLaw(BearingStiffness):
+    """Base of the laws that evaluate reaction and tangent stiffness together.
+
+    Subclasses define `forces_and_stiffness`; `forces` and `stiffness_matrix`
+    are its two parts.
+    """
+
+    def forces_and_stiffness(self, displacement, speed: float = 0.0
+                             ) -> tuple[np.ndarray, np.ndarray]:
+        """Reaction and tangent stiffness in one evaluation.
+
+        Parameters
+        ----------
+        displacement : array_like, shape (5,)
+            Inner-ring displacement (x, y, z, rot x, rot y) (m, rad).
+        speed : float, optional
+            Shaft speed relative to the outer ring (rad/s).
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            Forces (F_x, F_y, F_z, M_x, M_y) on the inner ring (N, N m) and
+            -d(forces)/du (5, 5).
+        """
+        raise NotImplementedError
+
+    def forces(self, displacement, speed: float = 0.0) -> np.ndarray:
+        """Reaction on the inner ring: the first part of `forces_and_stiffness`.
+
+        Parameters
+        ----------
+        displacement : array_like, shape (5,)
+            Inner-ring displacement (x, y, z, rot x, rot y) (m, rad).
+        speed : float, optional
+            Shaft speed relative to the outer ring (rad/s).
+
+        Returns
+        -------
+        numpy.ndarray, shape (5,)
+            (F_x, F_y, F_z, M_x, M_y) (N, N m).
+        """
+        return self.forces_and_stiffness(displacement, speed)[0]
+
+    def stiffness_matrix(self, displacement, speed: float = 0.0) -> np.ndarray:
+        """Tangent stiffness -d(forces)/du: the second part of `forces_and_stiffness`.
+
+        Parameters
+        ----------
+        displacement : array_like, shape (5,)
+            Inner-ring displacement (m, rad).
+        speed : float, optional
+            Shaft speed relative to the outer ring (rad/s).
+
+        Returns
+        -------
+        numpy.ndarray, shape (5, 5)
+            Stiffness (N/m, N/rad, N m/m, N m/rad).
+        """
+        return self.forces_and_stiffness(displacement, speed)[1]
