@@ -96,7 +96,7 @@ def _better_native_law(model, name: str, law, speed: float, u5: np.ndarray):
 
 
 NEAR_CASES = ("0.8 x", "1 x", "1.2 x", "operating +")
-"""Load cases of `compact_check.reference_cases` that judge a native form: 0.8-1.25 times the
+"""Load cases of `stiffness_law.reference_cases` that judge a native form: 0.8-1.25 times the
 static load and the vibration amplitudes about it (not the torque-range cases 0.5 and 1.5)."""
 
 

@@ -4,8 +4,8 @@ This package owns every bearing law a `Bearing` can carry and the physics behind
 it; nothing here knows Exudyn. Layout:
 
 - `bearing`: `Bearing`, `BearingCatalog` and the `ConstantStiffness` law;
-  `stiffness_law`: the `BearingStiffness` interface every law implements, and the
-  time-integration modes `BearingLawMode`; `bearing_damping`: `BearingDamping`.
+  `stiffness_law`: the `BearingStiffness` interface every law implements, the
+  time-integration modes `BearingLawMode` and a compact form's `CompactError`; `bearing_damping`: `BearingDamping`.
 - Rolling-element laws: `rolling_bearing` (the common `RollingBearing`),
   `ball_bearing`, `roller_bearing`, their geometry (`rolling_geometry`), Hertz
   contact (`hertz`), the equilibrium solve (`bearing_solver`), the element
@@ -13,7 +13,7 @@ it; nothing here knows Exudyn. Layout:
   (`ball_jit`, `roller_jit`), and `bearing_types` (`rolling_bearing` by type name).
 - Data and closed-form laws: `bearing_laws` (tables, power laws, diagonal),
   `compact_bearing` (`CompactStiffness`, the native closed form) fitted by
-  `compact_fit` and judged by `compact_check` (`CompactError`), and
+  `compact_fit` and judged by `CompactError` (`stiffness_law`), and
   `series_stiffness` (a law in series with a housing support).
 - Results: `bearing_results` (`LoadDistribution`, `StiffnessCurve`).
 
@@ -29,13 +29,12 @@ from .bearing_laws import DiagonalStiffness, PowerLawStiffness, StiffnessTable
 from .bearing_results import LoadDistribution, StiffnessCurve
 from .bearing_types import ROLLING_TYPES
 from .compact_bearing import ChannelLaw, CompactStiffness, PowerLaw
-from .compact_check import CompactError
 from .compact_fit import fit_compact
 from .roller_bearing import CylindricalRollerBearing, TaperedRollerBearing
 from .rolling_bearing import RollingBearing
 from .rolling_geometry import BallGeometry, RollerGeometry
 from .series_stiffness import SeriesStiffness
-from .stiffness_law import (BEARING_LAW_MODES, BearingLawMode, BearingStiffness,
+from .stiffness_law import (BEARING_LAW_MODES, BearingLawMode, BearingStiffness, CompactError,
                             JointStiffnessLaw)
 
 __all__ = [

@@ -1,4 +1,4 @@
-"""Fitting a `CompactStiffness` to any bearing law (its error against the law: `compact_check`).
+"""Fitting a `CompactStiffness` to any bearing law (its error against the law: `stiffness_law.CompactError`).
 
 Each direction is swept from the reference state (zero load, or the
 equilibrium under an operating load) with the other displacement components
@@ -21,7 +21,7 @@ from scipy.optimize import brentq, least_squares
 
 from ...errors import ModelError
 from .compact_bearing import CompactStiffness, PowerLaw
-from .compact_check import moment_lever
+from .stiffness_law import moment_lever
 
 _SAMPLES = 40
 

@@ -7,8 +7,8 @@ Layout:
   function and roll lengths), `tooth_profile`, `microgeometry` (tooth
   modifications, `PairModifications`).
 - The models a pair carries: `mesh_models` (stiffness models `ISO6336Stiffness`,
-  `PotentialEnergyStiffness`, `TableStiffness`, and the `MeshDamping` spec) and
-  their checks.
+  `PotentialEnergyStiffness`, `TableStiffness`, and the `MeshDamping` spec),
+  checked against the pair in `gear_pair`.
 - Mesh physics: `iso6336` (ISO 6336-1 method B), `tooth_compliance` (the
   potential-energy tooth pair), `mesh_contact` and `contact_solver` (the loaded
   contact over the face), `mesh_stiffness` (k(phi)), `mesh_damping` (c(phi)),

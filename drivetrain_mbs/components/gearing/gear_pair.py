@@ -18,7 +18,7 @@ from ..._validation import check_instance, check_real
 from ...errors import ModelError
 from .gear import Gear
 from .involute import inv, inv_inverse, roll_length
-from .mesh_models import MeshDamping, MeshStiffnessModel, check_mesh_options
+from .mesh_models import MeshDamping, MeshStiffnessModel, TableStiffness
 from .microgeometry import PairModifications
 
 CENTER_DISTANCE_TOLERANCE = 1e-5
@@ -84,7 +84,7 @@ class GearPair:
             object.__setattr__(self, "center_distance", value)
             _check_center_distance(self, value, base)
         _check_contact(self, base)
-        check_mesh_options(self, base)
+        _check_mesh_options(self, base)
         if self.backlash is not None:
             object.__setattr__(self, "backlash", check_real(
                 self.backlash, f"{base}.backlash", unit="m", minimum=0.0, strict_minimum=True,
@@ -398,3 +398,55 @@ def _check_contact(pair: GearPair, base: str) -> None:
     if pair.path_of_contact <= 0.0:
         raise ModelError("the tips do not reach the line of action: no contact",
                          f"{base}.center_distance")
+
+
+def _check_mesh_options(pair: GearPair, base: str) -> None:
+    """Check the stiffness, modifications and damping slots of a gear pair.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair.
+    base : str
+        Its key path, ``"meshes.<a>-<b>"``.
+    """
+    if pair.stiffness is not None:
+        check_instance(pair.stiffness, f"{base}.stiffness", MeshStiffnessModel,
+                       "a mesh stiffness model (ISO6336Stiffness, PotentialEnergyStiffness, "
+                       "TableStiffness)")
+        if isinstance(pair.stiffness, TableStiffness):
+            period = 2.0 * math.pi / pair.gear_a.teeth
+            if pair.stiffness.angle[-1] >= period:
+                raise ModelError(f"angles must lie within one mesh period 2 pi / z_A = "
+                                 f"{period:.6g} rad", f"{base}.stiffness.angle")
+    if pair.modifications is not None:
+        check_instance(pair.modifications, f"{base}.modifications", PairModifications,
+                       "a PairModifications")
+        _check_modifications(pair, pair.modifications, base)
+    if pair.damping is not None:
+        check_instance(pair.damping, f"{base}.damping", MeshDamping, "a MeshDamping")
+
+
+def _check_modifications(pair: GearPair, mods: PairModifications, base: str) -> None:
+    """Check the tip-relief start diameters against the gears of a pair.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair carrying the modifications.
+    mods : PairModifications
+        Its modifications.
+    base : str
+        Key path of the pair, e.g. ``"meshes.G1-G2"``.
+    """
+    for key, gear in (("gear_a", pair.gear_a), ("gear_b", pair.gear_b)):
+        mod = getattr(mods, key)
+        start = mod.tip_relief_start
+        if start is None:
+            continue
+        if not gear.base_diameter < start < gear.outside_diameter:
+            raise ModelError(
+                f"tip relief start diameter {start * 1e3:.3f} mm must lie between the base "
+                f"diameter {gear.base_diameter * 1e3:.3f} mm and the tip diameter "
+                f"{gear.outside_diameter * 1e3:.3f} mm of {gear.name}",
+                f"{base}.modifications.{key}.tip_relief_start")

@@ -1,4 +1,4 @@
-"""Mesh stiffness and damping models a `GearPair` carries, and the checks of its mesh options.
+"""Mesh stiffness and damping models a `GearPair` carries.
 
 A pair's ``stiffness`` slot selects how its mesh stiffness k(phi) is obtained:
 
@@ -17,15 +17,13 @@ its table in model files.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
-from ..._validation import check_choice, check_instance, check_int, check_real, check_sequence
+from ..._validation import check_choice, check_int, check_real, check_sequence
 from ...errors import ModelError
-from .microgeometry import PairModifications, check_modifications
 
 
 class MeshStiffnessModel:
@@ -198,30 +196,3 @@ class MeshDamping:
                 object.__setattr__(self, key, check_real(
                     getattr(self, key), key, unit="kg m^2", minimum=0.0, strict_minimum=True,
                     plausible=(1e-9, 1e5)))
-
-
-def check_mesh_options(pair, base: str) -> None:
-    """Check the stiffness, modifications and damping slots of a gear pair.
-
-    Parameters
-    ----------
-    pair : GearPair
-        The pair.
-    base : str
-        Its key path, ``"meshes.<a>-<b>"``.
-    """
-    if pair.stiffness is not None:
-        check_instance(pair.stiffness, f"{base}.stiffness", MeshStiffnessModel,
-                       "a mesh stiffness model (ISO6336Stiffness, PotentialEnergyStiffness, "
-                       "TableStiffness)")
-        if isinstance(pair.stiffness, TableStiffness):
-            period = 2.0 * math.pi / pair.gear_a.teeth
-            if pair.stiffness.angle[-1] >= period:
-                raise ModelError(f"angles must lie within one mesh period 2 pi / z_A = "
-                                 f"{period:.6g} rad", f"{base}.stiffness.angle")
-    if pair.modifications is not None:
-        check_instance(pair.modifications, f"{base}.modifications", PairModifications,
-                       "a PairModifications")
-        check_modifications(pair, pair.modifications, base)
-    if pair.damping is not None:
-        check_instance(pair.damping, f"{base}.damping", MeshDamping, "a MeshDamping")

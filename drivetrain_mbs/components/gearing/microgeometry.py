@@ -98,31 +98,6 @@ class PairModifications:
             check_instance(getattr(self, key), key, ToothModification, "a ToothModification")
 
 
-def check_modifications(pair, mods: PairModifications, base: str) -> None:
-    """Check the tip-relief start diameters against the gears of a pair.
-
-    Parameters
-    ----------
-    pair : GearPair
-        The pair carrying the modifications.
-    mods : PairModifications
-        Its modifications.
-    base : str
-        Key path of the pair, e.g. ``"meshes.G1-G2"``.
-    """
-    for key, gear in (("gear_a", pair.gear_a), ("gear_b", pair.gear_b)):
-        mod = getattr(mods, key)
-        start = mod.tip_relief_start
-        if start is None:
-            continue
-        if not gear.base_diameter < start < gear.outside_diameter:
-            raise ModelError(
-                f"tip relief start diameter {start * 1e3:.3f} mm must lie between the base "
-                f"diameter {gear.base_diameter * 1e3:.3f} mm and the tip diameter "
-                f"{gear.outside_diameter * 1e3:.3f} mm of {gear.name}",
-                f"{base}.modifications.{key}.tip_relief_start")
-
-
 def flank_gap(mod: ToothModification, gear, roll_length, axial, active: tuple[float, float],
               face_width: float) -> np.ndarray:
     """Material removed from one gear's flank at contact points (m).
