@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import check_instance, check_real, check_sequence
 from ..errors import ModelError
@@ -63,7 +64,7 @@ class EngineExcitation:
         object.__setattr__(self, "phases", tuple(
             check_real(v, f"phases[{i}]", unit="rad") for i, v in enumerate(phases)))
 
-    def torque(self, angle, mean: float):
+    def torque(self, angle: ArrayLike, mean: float) -> float | np.ndarray:
         """Input torque at an input shaft angle.
 
         Parameters

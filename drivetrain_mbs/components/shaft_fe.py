@@ -12,9 +12,11 @@ torsional motion use linear shape functions.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ModelError
 from .material import Material
@@ -108,7 +110,7 @@ def element_matrices(length: float, segment: ShaftSegment, material: Material
     return k, m, gyro
 
 
-def station_positions(shaft: Shaft, positions, max_element_length: float) -> np.ndarray:
+def station_positions(shaft: Shaft, positions: Iterable[float], max_element_length: float) -> np.ndarray:
     """Axial node positions: shaft ends, segment changes and given positions, subdivided.
 
     Parameters
@@ -165,7 +167,7 @@ class ShaftModel:
     gyroscopic: np.ndarray
 
     @classmethod
-    def assemble(cls, shaft: Shaft, positions) -> "ShaftModel":
+    def assemble(cls, shaft: Shaft, positions: ArrayLike) -> "ShaftModel":
         """Assemble the elements between consecutive stations.
 
         Parameters

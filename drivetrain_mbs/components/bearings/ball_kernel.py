@@ -27,6 +27,8 @@ friction is a follower force and makes it slightly unsymmetric.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ...errors import SolverError
@@ -43,7 +45,7 @@ def _contact(vec, length, stiffness):
     return dist, normal, stiffness * approach * root, 1.5 * stiffness * root
 
 
-def static_elements(a, groove_distance, stiffness):
+def static_elements(a: np.ndarray, groove_distance: float, stiffness: float) -> dict[str, np.ndarray]:
     """Ball elements at zero speed: inner and outer contact in series along A.
 
     Parameters
@@ -133,7 +135,7 @@ class _Balls:
         return p, s
 
 
-def speed_elements(a, kin, start=None, tangent=True):
+def speed_elements(a: np.ndarray, kin: dict[str, Any], start: np.ndarray | None = None, tangent: bool = True) -> dict[str, np.ndarray]:
     """Ball elements with centrifugal and gyroscopic loads (Newton on each ball centre).
 
     Parameters
@@ -225,7 +227,7 @@ def _condense(balls, p, s, det, centres, step, tangent):
     return out
 
 
-def assemble(elements, rows):
+def assemble(elements: dict[str, np.ndarray], rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Bearing forces and tangent from the element laws and the kinematic rows.
 
     Parameters

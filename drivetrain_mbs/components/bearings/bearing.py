@@ -11,9 +11,10 @@ speed-dependent laws plug into the same slot (subclasses of
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..._validation import check_instance, check_name, check_real
 from ...errors import ModelError
@@ -72,7 +73,7 @@ class ConstantStiffness(BearingStiffness):
         """
         return np.diag([self.radial, self.radial, self.axial, self.tilting, self.tilting, 0.0])
 
-    def stiffness_matrix(self, displacement=None, speed: float = 0.0) -> np.ndarray:
+    def stiffness_matrix(self, displacement: ArrayLike | None = None, speed: float = 0.0) -> np.ndarray:
         """Constant 5-DOF stiffness diag(k_r, k_r, k_a, k_t, k_t).
 
         Parameters
@@ -89,7 +90,7 @@ class ConstantStiffness(BearingStiffness):
         """
         return self.matrix()[:5, :5]
 
-    def forces(self, displacement, speed: float = 0.0) -> np.ndarray:
+    def forces(self, displacement: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Linear reaction -K u on the inner ring.
 
         Parameters
@@ -106,7 +107,7 @@ class ConstantStiffness(BearingStiffness):
         """
         return -self.stiffness_matrix() @ np.asarray(displacement, dtype=float)
 
-    def compact(self, speed: float = 0.0, **kwargs):
+    def compact(self, speed: float = 0.0, **kwargs: Any) -> CompactStiffness:
         """The same law as a `CompactStiffness` (exact: linear terms only).
 
         Parameters
@@ -124,7 +125,7 @@ class ConstantStiffness(BearingStiffness):
         return CompactStiffness(matrix=diagonal(np.diag(self.stiffness_matrix())),
                                 speed=float(speed))
 
-    def displacement_for_load(self, load, speed: float = 0.0) -> np.ndarray:
+    def displacement_for_load(self, load: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """u = K^-1 load; directions without stiffness must carry no load.
 
         Parameters
@@ -147,7 +148,7 @@ class ConstantStiffness(BearingStiffness):
         return np.where(free, 0.0, load / np.where(free, 1.0, k))
 
 
-def is_constant(law) -> bool:
+def is_constant(law: BearingStiffness) -> bool:
     """Whether a law is a plain `ConstantStiffness` (linear, speed independent).
 
     Parameters
@@ -176,7 +177,7 @@ _CATALOG_CHECKS = {
 }
 
 
-def catalog_values(item, clearances: dict[str, dict]) -> dict[str, float]:
+def catalog_values(item: BearingCatalog | BearingStiffness, clearances: dict[str, dict]) -> dict[str, float]:
     """Checked catalog sizes and load ratings of a bearing, and its clearances.
 
     Parameters

@@ -17,9 +17,10 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..._validation import check_real, check_sequence
 from ...errors import ModelError
@@ -85,7 +86,7 @@ class DiagonalStiffness(ChannelLaw):
         """Whether a tilting stiffness is positive."""
         return self.tilt_x > 0.0 or self.tilt_y > 0.0
 
-    def compact(self, speed: float = 0.0, **kwargs) -> CompactStiffness:
+    def compact(self, speed: float = 0.0, **kwargs: Any) -> CompactStiffness:
         """The same law as a `CompactStiffness` (exact: linear terms only).
 
         Parameters
@@ -154,7 +155,7 @@ class PowerLawStiffness(ChannelLaw):
         object.__setattr__(self, "tilting", check_real(self.tilting, "tilting", unit="N m/rad",
                                                        minimum=0.0, plausible=(1.0, 1e10)))
 
-    def compact(self, speed: float = 0.0, **kwargs) -> CompactStiffness:
+    def compact(self, speed: float = 0.0, **kwargs: Any) -> CompactStiffness:
         """The same law as a `CompactStiffness` (exact).
 
         Parameters
@@ -323,7 +324,7 @@ class StiffnessTable(ChannelLaw):
         """Whether a tilting table with a positive entry is given."""
         return self.tilting is not None and max(self.tilting) > 0.0
 
-    def compact(self, speed: float = 0.0, load=None, max_load: float | None = None):
+    def compact(self, speed: float = 0.0, load: ArrayLike | None = None, max_load: float | None = None) -> CompactStiffness:
         """Closed-form law at a speed: exact when the table has no load columns, else fitted.
 
         Parameters

@@ -7,12 +7,19 @@ They hold labelled arrays and delegate ``plot()`` to `bearing_plots`
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..._validation import check_choice
 from ...errors import SolverError
 from ..bearing_plots import plot_load_distribution, plot_stiffness_curve
+from .stiffness_law import BearingStiffness
+
+if TYPE_CHECKING:  # annotations only: matplotlib loads when a figure is drawn
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 _DIRECTIONS = {"radial": (0, 1.0), "axial": (2, 1.0), "tilting": (4, 1.0)}
 
@@ -57,7 +64,7 @@ class LoadDistribution:
     laminae: np.ndarray | None = None
 
     @classmethod
-    def from_elements(cls, law, displacement, forces, elements, speed) -> "LoadDistribution":
+    def from_elements(cls, law: BearingStiffness, displacement: np.ndarray, forces: np.ndarray, elements: dict[str, np.ndarray], speed: float) -> "LoadDistribution":
         """Collect the element results of one evaluation.
 
         Parameters
@@ -94,7 +101,7 @@ class LoadDistribution:
         """Number of elements in contact at the inner raceway (above 1e-9 of the largest load)."""
         return int(np.count_nonzero(self.inner_load > 1e-9 * max(self.max_load, 1e-300)))
 
-    def plot(self, ax=None):
+    def plot(self, ax: Axes | None = None) -> Figure:
         """Polar bar plot of the element loads (and their contact angles).
 
         Parameters
@@ -137,7 +144,7 @@ class StiffnessCurve:
     stiffness: np.ndarray
 
     @classmethod
-    def of(cls, law, loads, speeds, direction: str) -> "StiffnessCurve":
+    def of(cls, law: BearingStiffness, loads: ArrayLike, speeds: ArrayLike, direction: str) -> "StiffnessCurve":
         """Compute the curve of a law.
 
         Parameters
@@ -190,7 +197,7 @@ class StiffnessCurve:
         ok = np.isfinite(k) & (k > 0.0) & (self.loads > 0.0)
         return float(np.polyfit(np.log(self.loads[ok]), np.log(k[ok]), 1)[0])
 
-    def plot(self, ax=None):
+    def plot(self, ax: Axes | None = None) -> Figure:
         """Stiffness versus load, one line per speed (log-log).
 
         Parameters

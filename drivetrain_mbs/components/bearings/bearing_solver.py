@@ -11,13 +11,14 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ...errors import ModelError, SolverError
 
 _MAX_ITERATIONS = 300
 
 
-def check_load(load, path: str = "load") -> np.ndarray:
+def check_load(load: ArrayLike, path: str = "load") -> np.ndarray:
     """A 5-component load vector as floats, or a `ModelError`.
 
     Parameters

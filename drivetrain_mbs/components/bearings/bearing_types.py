@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from ...errors import ModelError
 from .ball_bearing import AngularContactBallBearing, DeepGrooveBallBearing
+from .bearing import BearingCatalog
 from .roller_bearing import CylindricalRollerBearing, TaperedRollerBearing
 from .rolling_bearing import RollingBearing
 
@@ -13,7 +16,7 @@ ROLLING_TYPES: dict[str, type[RollingBearing]] = {
 """Rolling-bearing law classes by their ``kind``."""
 
 
-def rolling_bearing(type: str, catalog=None, **fields) -> RollingBearing:
+def rolling_bearing(type: str, catalog: BearingCatalog | None = None, **fields: Any) -> RollingBearing:
     """A rolling-bearing law by type name.
 
     Parameters

@@ -27,15 +27,17 @@ radial plane (and likewise for tilt).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..._validation import check_instance, check_real, check_sequence, check_vector
 from ...errors import ModelError
-from .stiffness_law import JointStiffnessLaw
 from .bearing_solver import check_load, solve_displacement
+from .stiffness_law import JointStiffnessLaw
 
 
 @dataclass(frozen=True)
@@ -64,7 +66,7 @@ class PowerLaw:
         object.__setattr__(self, "gap", check_real(self.gap, "gap", unit="m",
                                                    minimum=-0.01, maximum=0.01))
 
-    def force(self, s):
+    def force(self, s: float | np.ndarray) -> float | np.ndarray:
         """P(s) (N or N m).
 
         Parameters
@@ -79,7 +81,7 @@ class PowerLaw:
         """
         return self.coefficient * np.maximum(np.asarray(s) - self.gap, 0.0) ** self.exponent
 
-    def slope(self, s):
+    def slope(self, s: float | np.ndarray) -> float | np.ndarray:
         """dP/ds (N/m or N m/rad).
 
         Parameters
@@ -97,7 +99,7 @@ class PowerLaw:
             return self.coefficient * np.where(base > 0.0, 1.0, np.where(base == 0.0, 0.5, 0.0))
         return self.coefficient * m * np.maximum(base, 0.0) ** (m - 1.0)
 
-    def expression(self, s, math_ops):
+    def expression(self, s: Any, math_ops: Any) -> Any:
         """P(s) built from ``math_ops.max`` and ``math_ops.pow`` (e.g. ``exudyn.symbolic``).
 
         Parameters
@@ -135,7 +137,7 @@ class ChannelLaw(JointStiffnessLaw):
         """(radial, axial, tilting) as (curve, slope) pairs, and (K_0, f_0, u_0)."""
         raise NotImplementedError
 
-    def forces_and_stiffness(self, displacement, speed: float = 0.0
+    def forces_and_stiffness(self, displacement: ArrayLike, speed: float = 0.0
                              ) -> tuple[np.ndarray, np.ndarray]:
         """Reaction and tangent stiffness in one evaluation.
 
@@ -166,7 +168,7 @@ class ChannelLaw(JointStiffnessLaw):
         stiff[2, 2] += a_s(u[2])
         return forces, stiff
 
-    def displacement_for_load(self, load, speed: float = 0.0) -> np.ndarray:
+    def displacement_for_load(self, load: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Displacement that carries a load (damped Newton on the curves).
 
         Parameters
@@ -285,7 +287,7 @@ class CompactStiffness(ChannelLaw):
         """Whether a tilting curve or linear tilting stiffness is present."""
         return self.tilting.coefficient > 0.0 or self.matrix[3][3] > 0.0 or self.matrix[4][4] > 0.0
 
-    def compact(self, speed: float = 0.0, **kwargs) -> "CompactStiffness":
+    def compact(self, speed: float = 0.0, **kwargs: Any) -> "CompactStiffness":
         """The law itself (it is already compact).
 
         Parameters
@@ -302,7 +304,7 @@ class CompactStiffness(ChannelLaw):
         """
         return self
 
-    def expression(self, displacement, math_ops, eps: float = 1e-12) -> list:
+    def expression(self, displacement: Sequence[Any], math_ops: Any, eps: float = 1e-12) -> list:
         """The reaction (F_x, F_y, F_z, M_x, M_y) as expressions of the displacement.
 
         Parameters
@@ -335,7 +337,7 @@ class CompactStiffness(ChannelLaw):
         return out
 
 
-def diagonal(values) -> tuple:
+def diagonal(values: Sequence[float]) -> tuple:
     """A 5 x 5 nested tuple with ``values`` on the diagonal.
 
     Parameters

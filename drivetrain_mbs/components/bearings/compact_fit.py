@@ -17,11 +17,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq, least_squares
 
 from ...errors import ModelError
 from .compact_bearing import CompactStiffness, PowerLaw
-from .stiffness_law import moment_lever
+from .stiffness_law import BearingStiffness, moment_lever
 
 _SAMPLES = 40
 
@@ -101,7 +102,7 @@ def _sweep(curve, target: float, start: float, exponent: float, opposed: bool,
     return _fit(s, f, max(float(f.max()), 1e-300), exponent, opposed)
 
 
-def fit_compact(law, speed: float, load, max_load: float, displacement=None) -> CompactStiffness:
+def fit_compact(law: BearingStiffness, speed: float, load: ArrayLike | None, max_load: float, displacement: ArrayLike | None = None) -> CompactStiffness:
     """Fit a `CompactStiffness` to a law (see the module notes).
 
     Parameters

@@ -14,17 +14,20 @@ from __future__ import annotations
 import math
 import textwrap
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..._validation import check_int, check_real
 from ...errors import ModelError
-from .bearing import catalog_values, check_ring_diameters
+from .bearing import BearingCatalog, catalog_values, check_ring_diameters
 from .bearing_results import LoadDistribution, StiffnessCurve
 from .bearing_solver import check_load, solve_displacement
+from .compact_bearing import CompactStiffness
 from .compact_fit import fit_compact
 from .hertz import reduced_modulus
+from .rolling_geometry import BallGeometry, RollerGeometry
 from .stiffness_law import JointStiffnessLaw
 
 
@@ -54,7 +57,7 @@ designation : str, optional
 """
 
 
-def shared_parameters(cls):
+def shared_parameters(cls: type) -> type:
     """Class decorator: put the shared entries in place of ``{catalog}`` and ``{material}``.
 
     Parameters
@@ -147,7 +150,7 @@ class RollingBearing(JointStiffnessLaw):
         return reduced_modulus(self.youngs_modulus, self.poissons_ratio)
 
     @property
-    def geometry(self):
+    def geometry(self) -> BallGeometry | RollerGeometry:
         """Internal geometry used (given or estimated), with the estimated names."""
         return self._model.geometry
 
@@ -157,7 +160,7 @@ class RollingBearing(JointStiffnessLaw):
         return self._model.geometry.count
 
     # ------------------------------------------------------------------ protocol
-    def forces_and_stiffness(self, displacement, speed: float = 0.0
+    def forces_and_stiffness(self, displacement: ArrayLike, speed: float = 0.0
                              ) -> tuple[np.ndarray, np.ndarray]:
         """Reaction and tangent stiffness in one evaluation.
 
@@ -178,7 +181,7 @@ class RollingBearing(JointStiffnessLaw):
                                                 _check_speed(speed))
         return forces, stiff
 
-    def displacement_for_load(self, load, speed: float = 0.0) -> np.ndarray:
+    def displacement_for_load(self, load: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Inner-ring displacement that carries a load (damped Newton).
 
         Parameters
@@ -219,7 +222,7 @@ class RollingBearing(JointStiffnessLaw):
         return self._model.carries_moment
 
     # ------------------------------------------------------------------ results
-    def load_distribution(self, load=None, speed: float = 0.0, displacement=None):
+    def load_distribution(self, load: ArrayLike | None = None, speed: float = 0.0, displacement: ArrayLike | None = None) -> LoadDistribution:
         """Element loads and contact angles around the bearing.
 
         Parameters
@@ -243,7 +246,7 @@ class RollingBearing(JointStiffnessLaw):
         forces, _, elements = self._model.evaluate(u, _check_speed(speed))
         return LoadDistribution.from_elements(self, u, forces, elements, _check_speed(speed))
 
-    def stiffness_curve(self, loads, speeds=(0.0,), direction: str = "radial"):
+    def stiffness_curve(self, loads: ArrayLike, speeds: ArrayLike = (0.0,), direction: str = "radial") -> StiffnessCurve:
         """Tangent stiffness versus load at several speeds.
 
         Parameters
@@ -262,8 +265,8 @@ class RollingBearing(JointStiffnessLaw):
         """
         return StiffnessCurve.of(self, loads, speeds, direction)
 
-    def compact(self, speed: float = 0.0, load=None, max_load: float | None = None,
-                displacement=None):
+    def compact(self, speed: float = 0.0, load: ArrayLike | None = None, max_load: float | None = None,
+                displacement: ArrayLike | None = None) -> CompactStiffness:
         """Closed-form power-law law fitted to this bearing for time integration.
 
         Single-direction bearings (angular-contact, tapered) couple their
@@ -293,7 +296,7 @@ class RollingBearing(JointStiffnessLaw):
                            displacement)
 
     @classmethod
-    def from_catalog(cls, catalog, **geometry):
+    def from_catalog(cls, catalog: BearingCatalog, **geometry: Any) -> RollingBearing:
         """The law for a `BearingCatalog` entry.
 
         Parameters
@@ -336,7 +339,7 @@ def element_azimuths(count: int) -> np.ndarray:
     return 2.0 * math.pi * np.arange(count) / count
 
 
-def check_orientation(value) -> int:
+def check_orientation(value: int) -> int:
     """+1 or -1 (the thrust direction of a single-direction bearing).
 
     Parameters

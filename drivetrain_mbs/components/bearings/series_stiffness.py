@@ -18,9 +18,10 @@ speed enter through the law itself, so the series stiffness follows them.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..._validation import check_instance
 from ...errors import ModelError, SolverError
@@ -76,7 +77,7 @@ class SeriesStiffness(BearingStiffness):
         """Whether the bearing law has tilting stiffness."""
         return self.law.carries_moment
 
-    def deformation(self, displacement, speed: float = 0.0) -> np.ndarray:
+    def deformation(self, displacement: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Bearing deformation d for a journal displacement u (d - C F(d) = u).
 
         Parameters
@@ -102,7 +103,7 @@ class SeriesStiffness(BearingStiffness):
             d = d - np.linalg.solve(np.eye(5) + c @ self.law.stiffness_matrix(d, speed), r)
         raise SolverError("series bearing/housing deformation did not converge", cause="series")
 
-    def forces(self, displacement, speed: float = 0.0) -> np.ndarray:
+    def forces(self, displacement: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Reaction on the inner ring for a journal displacement.
 
         Parameters
@@ -119,7 +120,7 @@ class SeriesStiffness(BearingStiffness):
         """
         return self.law.forces(self.deformation(displacement, speed), speed)
 
-    def stiffness_matrix(self, displacement, speed: float = 0.0) -> np.ndarray:
+    def stiffness_matrix(self, displacement: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Series tangent K (I + C K)^-1 at a journal displacement.
 
         Parameters
@@ -142,7 +143,7 @@ class SeriesStiffness(BearingStiffness):
         out[:, free] = 0.0
         return out
 
-    def displacement_for_load(self, load, speed: float = 0.0) -> np.ndarray:
+    def displacement_for_load(self, load: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Journal displacement carrying an external load: the bearing's plus the housing's.
 
         Parameters
@@ -160,7 +161,7 @@ class SeriesStiffness(BearingStiffness):
         load = np.asarray(load, dtype=float)
         return self.law.displacement_for_load(load, speed) + self.compliance @ load
 
-    def compact(self, speed: float = 0.0, displacement=None, **kwargs):
+    def compact(self, speed: float = 0.0, displacement: ArrayLike | None = None, **kwargs: Any) -> CompactStiffness:
         """Native form for time integration: exact for a linear bearing law, else its tangent.
 
         The series law solves d - C F(d) = u, which no closed-form connector

@@ -15,10 +15,12 @@ series in `series_stiffness`.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import ClassVar, Literal, get_args
+from typing import Any, ClassVar, Literal, get_args
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ...errors import ModelError, SolverError
 
@@ -61,7 +63,7 @@ class BearingStiffness:
         """Whether the law has tilting stiffness."""
         raise NotImplementedError
 
-    def forces(self, displacement, speed: float = 0.0) -> np.ndarray:
+    def forces(self, displacement: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Reaction on the inner ring for a displacement.
 
         Parameters
@@ -78,7 +80,7 @@ class BearingStiffness:
         """
         raise NotImplementedError
 
-    def stiffness_matrix(self, displacement, speed: float = 0.0) -> np.ndarray:
+    def stiffness_matrix(self, displacement: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Tangent stiffness -d(forces)/d(displacement).
 
         Parameters
@@ -95,7 +97,7 @@ class BearingStiffness:
         """
         raise NotImplementedError
 
-    def displacement_for_load(self, load, speed: float = 0.0) -> np.ndarray:
+    def displacement_for_load(self, load: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Inner-ring displacement that carries an external load.
 
         Parameters
@@ -112,7 +114,7 @@ class BearingStiffness:
         """
         raise NotImplementedError
 
-    def stiffness_at(self, load, speed: float = 0.0) -> np.ndarray:
+    def stiffness_at(self, load: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Tangent stiffness at the equilibrium under a load.
 
         Parameters
@@ -129,7 +131,7 @@ class BearingStiffness:
         """
         return self.stiffness_matrix(self.displacement_for_load(load, speed), speed)
 
-    def compact(self, speed: float = 0.0, **kwargs):
+    def compact(self, speed: float = 0.0, **kwargs: Any) -> BearingStiffness:
         """Closed-form law for native evaluation in time integration.
 
         Parameters
@@ -146,7 +148,7 @@ class BearingStiffness:
         """
         raise NotImplementedError
 
-    def compact_error(self, speed: float = 0.0, compact=None, loads=None,
+    def compact_error(self, speed: float = 0.0, compact: BearingStiffness | None = None, loads: Sequence[ArrayLike] | None = None,
                       max_load: float | None = None) -> CompactError:
         """Error of the compact form against this law over load cases.
 
@@ -190,7 +192,7 @@ class JointStiffnessLaw(BearingStiffness):
     are its two parts.
     """
 
-    def forces_and_stiffness(self, displacement, speed: float = 0.0
+    def forces_and_stiffness(self, displacement: ArrayLike, speed: float = 0.0
                              ) -> tuple[np.ndarray, np.ndarray]:
         """Reaction and tangent stiffness in one evaluation.
 
@@ -209,7 +211,7 @@ class JointStiffnessLaw(BearingStiffness):
         """
         raise NotImplementedError
 
-    def forces(self, displacement, speed: float = 0.0) -> np.ndarray:
+    def forces(self, displacement: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Reaction on the inner ring: the first part of `forces_and_stiffness`.
 
         Parameters
@@ -226,7 +228,7 @@ class JointStiffnessLaw(BearingStiffness):
         """
         return self.forces_and_stiffness(displacement, speed)[0]
 
-    def stiffness_matrix(self, displacement, speed: float = 0.0) -> np.ndarray:
+    def stiffness_matrix(self, displacement: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Tangent stiffness -d(forces)/du: the second part of `forces_and_stiffness`.
 
         Parameters
@@ -244,7 +246,7 @@ class JointStiffnessLaw(BearingStiffness):
         return self.forces_and_stiffness(displacement, speed)[1]
 
 
-def moment_lever(law) -> float:
+def moment_lever(law: BearingStiffness) -> float:
     """Lever of the moment load cases: the law's pitch-radius lever, else 0.05 m.
 
     Parameters
@@ -323,7 +325,7 @@ class CompactError:
         return "\n".join(lines)
 
 
-def reference_cases(law, compact, speed: float) -> list[tuple[str, np.ndarray]]:
+def reference_cases(law: BearingStiffness, compact: BearingStiffness, speed: float) -> list[tuple[str, np.ndarray]]:
     """Load cases around the operating point of a compact law.
 
     Parameters
@@ -355,7 +357,7 @@ def reference_cases(law, compact, speed: float) -> list[tuple[str, np.ndarray]]:
     return cases
 
 
-def default_cases(law, max_load: float) -> list[tuple[str, np.ndarray]]:
+def default_cases(law: BearingStiffness, max_load: float) -> list[tuple[str, np.ndarray]]:
     """Radial, axial, combined and moment load cases up to ``max_load``.
 
     Parameters
@@ -387,7 +389,7 @@ def default_cases(law, max_load: float) -> list[tuple[str, np.ndarray]]:
     return cases
 
 
-def compact_error(law, compact, speed: float, cases) -> CompactError:
+def compact_error(law: BearingStiffness, compact: BearingStiffness, speed: float, cases: Sequence[tuple[str, ArrayLike]]) -> CompactError:
     """Errors of ``compact`` against ``law`` over load cases (see `CompactError`).
 
     Parameters

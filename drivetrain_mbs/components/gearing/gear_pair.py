@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
 from ..._validation import check_instance, check_real
@@ -226,7 +227,7 @@ class GearPair:
         """
         return self.gear_a.teeth * abs(float(speed_a)) / (2.0 * math.pi)
 
-    def line_of_action(self, center_direction, axis, flank: int = 1) -> np.ndarray:
+    def line_of_action(self, center_direction: ArrayLike, axis: ArrayLike, flank: int = 1) -> np.ndarray:
         """Unit vector of the normal tooth force that gear A exerts on gear B.
 
         Parameters

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .gear_pair import GearPair
 from .microgeometry import PairModifications, flank_gap
 from .tooth_compliance import ToothCompliance, hertz_compliance
 
@@ -76,7 +77,7 @@ class MeshGrid:
     coupling_length: float
 
 
-def contact_path(pair) -> dict[str, float]:
+def contact_path(pair: GearPair) -> dict[str, float]:
     """Transverse path of contact of a pair, from gear A's base tangent point (m).
 
     Parameters
@@ -99,7 +100,7 @@ def contact_path(pair) -> dict[str, float]:
     return {"start": start, "end": end, "length": line}
 
 
-def contact_cells(pair, slices: int, points: int) -> dict[str, np.ndarray]:
+def contact_cells(pair: GearPair, slices: int, points: int) -> dict[str, np.ndarray]:
     """Geometry of the contact cells over one mesh period (no compliance).
 
     Parameters
@@ -150,7 +151,7 @@ def contact_cells(pair, slices: int, points: int) -> dict[str, np.ndarray]:
             "fraction": np.ascontiguousarray(fraction[:, keep, :])}
 
 
-def build_grid(pair, slices: int, points: int, plane_strain: bool = False,
+def build_grid(pair: GearPair, slices: int, points: int, plane_strain: bool = False,
                coupling_length: float = 0.0) -> MeshGrid:
     """Contact cells and their compliances over one mesh period.
 
@@ -188,7 +189,7 @@ def build_grid(pair, slices: int, points: int, plane_strain: bool = False,
                     coupling_length=float(coupling_length))
 
 
-def cell_gaps(pair, grid: MeshGrid, mods: PairModifications | None) -> np.ndarray:
+def cell_gaps(pair: GearPair, grid: MeshGrid, mods: PairModifications | None) -> np.ndarray:
     """Gap of every cell from both gears' microgeometry (m), 0 without modifications.
 
     Parameters

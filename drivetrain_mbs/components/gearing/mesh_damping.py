@@ -33,10 +33,11 @@ from ..._validation import check_instance, check_int
 from ...errors import ModelError
 from .gear_pair import GearPair
 from .mesh_models import MeshDamping
-from .mesh_stiffness import mesh_stiffness
+from .mesh_stiffness import MeshStiffness, mesh_stiffness
 from .periodic import PeriodicCurve
+from .transmission_error import TransmissionError
 
-def equivalent_mass(pair, inertia_a: float | None = None, inertia_b: float | None = None) -> float:
+def equivalent_mass(pair: GearPair, inertia_a: float | None = None, inertia_b: float | None = None) -> float:
     """Equivalent mass of a gear pair along the line of action (kg).
 
     Parameters
@@ -120,10 +121,10 @@ class MeshDampingCurve(PeriodicCurve):
     _unit = "N s/m"
 
 
-def mesh_damping(pair, model=None, *, coefficient: float | None = None,
+def mesh_damping(pair: GearPair, model: MeshDamping | str | None = None, *, coefficient: float | None = None,
                  damping_ratio: float | None = None, inertia_a: float | None = None,
                  inertia_b: float | None = None, torque: float | None = None,
-                 points: int = 360, stiffness=None) -> MeshDampingCurve:
+                 points: int = 360, stiffness: MeshStiffness | TransmissionError | None = None) -> MeshDampingCurve:
     """Mesh damping of a gear pair over one mesh period.
 
     Parameters

@@ -70,7 +70,7 @@ class MeshStiffness(PeriodicCurve):
     _unit = "N/m"
 
 
-def normal_force(pair, torque: float) -> float:
+def normal_force(pair: GearPair, torque: float) -> float:
     """Normal tooth force along the line of action for a torque on gear A (N).
 
     Parameters
@@ -88,7 +88,7 @@ def normal_force(pair, torque: float) -> float:
     return abs(torque) / (pair.gear_a.base_diameter / 2.0 * math.cos(pair.base_helix_angle))
 
 
-def mesh_stiffness(pair, torque: float | None = None, points: int = 360,
+def mesh_stiffness(pair: GearPair, torque: float | None = None, points: int = 360,
                    model: MeshStiffnessModel | None = None) -> MeshStiffness:
     """Mesh stiffness of a gear pair over one mesh period.
 

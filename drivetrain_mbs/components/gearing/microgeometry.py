@@ -25,9 +25,11 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..._validation import check_instance, check_real
 from ...errors import ModelError
+from .gear import Gear
 
 _AMOUNT = (1e-8, 1e-3)  # plausible modification amounts (m): 0.01 um .. 1 mm
 
@@ -98,7 +100,7 @@ class PairModifications:
             check_instance(getattr(self, key), key, ToothModification, "a ToothModification")
 
 
-def flank_gap(mod: ToothModification, gear, roll_length, axial, active: tuple[float, float],
+def flank_gap(mod: ToothModification, gear: Gear, roll_length: ArrayLike, axial: ArrayLike, active: tuple[float, float],
               face_width: float) -> np.ndarray:
     """Material removed from one gear's flank at contact points (m).
 

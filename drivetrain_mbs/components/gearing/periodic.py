@@ -17,12 +17,17 @@ reproduces the samples exactly.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..._validation import check_int
 from ...errors import ModelError
 from ...plotting import plot_periodic_curve
+
+if TYPE_CHECKING:  # annotations only: matplotlib loads when a figure is drawn
+    from matplotlib.axes import Axes
 
 
 class PeriodicCurve:
@@ -76,7 +81,7 @@ class PeriodicCurve:
         """
         return fourier_amplitudes(self.samples, n)
 
-    def at(self, angle):
+    def at(self, angle: ArrayLike) -> float | np.ndarray:
         """The quantity at any rotation angle of gear A, by periodic linear interpolation.
 
         Parameters
@@ -97,7 +102,7 @@ class PeriodicCurve:
         out = np.interp(np.mod(phi, self.period), grid, values)
         return float(out) if out.ndim == 0 else out
 
-    def series(self, angle, n: int):
+    def series(self, angle: ArrayLike, n: int) -> float | np.ndarray:
         """The Fourier series of order n evaluated at angles of gear A.
 
         Parameters
@@ -118,7 +123,7 @@ class PeriodicCurve:
         out = np.real(np.exp(1j * self.teeth * np.multiply.outer(phi, h)) @ c)
         return float(out) if out.ndim == 0 else out
 
-    def plot(self, ax=None):
+    def plot(self, ax: Axes | None = None) -> Axes:
         """Plot the curve over one mesh period (see `drivetrain_mbs.plotting`).
 
         Parameters
@@ -134,7 +139,7 @@ class PeriodicCurve:
         return plot_periodic_curve(self, ax)
 
 
-def fourier_amplitudes(samples, n: int) -> np.ndarray:
+def fourier_amplitudes(samples: ArrayLike, n: int) -> np.ndarray:
     """Complex mesh-harmonic amplitudes c_0..c_n of samples over one period.
 
     Parameters

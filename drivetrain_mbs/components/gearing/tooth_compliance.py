@@ -32,7 +32,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from ..material import Material
+from .gear import Gear
+from .gear_pair import GearPair
 from .tooth_profile import ToothProfile
 
 SAINSOT_COEFFICIENTS = {
@@ -74,7 +78,7 @@ def sainsot_coefficients(rim_ratio: float, root_half_angle: float) -> dict[str, 
             for key, (a, b, c, d, e, f) in SAINSOT_COEFFICIENTS.items()}
 
 
-def hertz_compliance(material_a, material_b) -> float:
+def hertz_compliance(material_a: Material, material_b: Material) -> float:
     """Hertzian compliance of a line contact times its length (m^2/N).
 
     Parameters
@@ -121,7 +125,7 @@ class ToothCompliance:
     cumulative: np.ndarray
 
     @classmethod
-    def of(cls, gear, plane_strain: bool = False, profile: ToothProfile | None = None
+    def of(cls, gear: Gear, plane_strain: bool = False, profile: ToothProfile | None = None
            ) -> "ToothCompliance":
         """Prepare the compliance of a gear's tooth.
 
@@ -155,7 +159,7 @@ class ToothCompliance:
         """Whether L*, M*, P*, Q* lie inside `SAINSOT_RANGES` (no extrapolation of the fit)."""
         return all(lo <= self.foundation[k] <= hi for k, (lo, hi) in SAINSOT_RANGES.items())
 
-    def terms(self, roll_length) -> dict[str, np.ndarray]:
+    def terms(self, roll_length: ArrayLike) -> dict[str, np.ndarray]:
         """Compliance terms of the tooth for contacts at the given roll lengths.
 
         Parameters
@@ -184,7 +188,7 @@ class ToothCompliance:
         return {"bending": bending, "shear": SHEAR_FACTOR * cos2 / g * j[3],
                 "axial": sin2 / e * j[3], "foundation": foundation}
 
-    def total(self, roll_length) -> np.ndarray:
+    def total(self, roll_length: ArrayLike) -> np.ndarray:
         """Sum of the tooth's compliance terms per unit face width (m^2/N).
 
         Parameters
@@ -246,7 +250,7 @@ class ToothPairStiffness:
     total: float
 
 
-def tooth_pair_stiffness(pair, roll_length: float | None = None,
+def tooth_pair_stiffness(pair: GearPair, roll_length: float | None = None,
                          plane_strain: bool = False) -> ToothPairStiffness:
     """Potential-energy stiffness terms of one spur tooth pair of a gear pair.
 

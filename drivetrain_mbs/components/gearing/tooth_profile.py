@@ -19,8 +19,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ...errors import ModelError
+from .gear import Gear
 
 
 @dataclass(frozen=True)
@@ -62,7 +64,7 @@ class ToothProfile:
     fillet_points: int
 
     @classmethod
-    def of(cls, gear, fillet_points: int = 160, flank_points: int = 480) -> "ToothProfile":
+    def of(cls, gear: Gear, fillet_points: int = 160, flank_points: int = 480) -> "ToothProfile":
         """Generate the transverse profile of a gear's tooth.
 
         Parameters
@@ -100,7 +102,7 @@ class ToothProfile:
                    base_half_angle=theta_b, form_radius=radius_f, tip_radius=r_a,
                    fillet_points=len(fillet[0]))
 
-    def flank_half_angle(self, radius):
+    def flank_half_angle(self, radius: ArrayLike) -> np.ndarray:
         """Half angle of the involute flank at a radius (rad).
 
         Parameters
