@@ -110,7 +110,8 @@ def element_matrices(length: float, segment: ShaftSegment, material: Material
     return k, m, gyro
 
 
-def station_positions(shaft: Shaft, positions: Iterable[float], max_element_length: float) -> np.ndarray:
+def station_positions(shaft: Shaft, positions: Iterable[float],
+                      max_element_length: float) -> np.ndarray:
     """Axial node positions: shaft ends, segment changes and given positions, subdivided.
 
     Parameters

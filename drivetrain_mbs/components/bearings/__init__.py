@@ -5,7 +5,8 @@ it; nothing here knows Exudyn. Layout:
 
 - `bearing`: `Bearing`, `BearingCatalog` and the `ConstantStiffness` law;
   `stiffness_law`: the `BearingStiffness` interface every law implements, the
-  time-integration modes `BearingLawMode` and a compact form's `CompactError`; `bearing_damping`: `BearingDamping`.
+  time-integration modes `BearingLawMode` and a compact form's `CompactError`;
+  `bearing_damping`: `BearingDamping`.
 - Rolling-element laws: `rolling_bearing` (the common `RollingBearing`),
   `ball_bearing`, `roller_bearing`, their geometry (`rolling_geometry`), Hertz
   contact (`hertz`), the equilibrium solve (`bearing_solver`), the element

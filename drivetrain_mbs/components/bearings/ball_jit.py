@@ -147,7 +147,8 @@ def _static_ball(a, kin, out, j):
 
 
 @njit
-def evaluate(u: np.ndarray, rows: np.ndarray, start: complex, kin: np.ndarray, speed: bool, warm: np.ndarray, warm_a: np.ndarray) -> tuple:
+def evaluate(u: np.ndarray, rows: np.ndarray, start: complex, kin: np.ndarray, speed: bool,
+             warm: np.ndarray, warm_a: np.ndarray) -> tuple:
     """Forces, tangent and element results of a ball bearing.
 
     Parameters

@@ -45,7 +45,8 @@ def _contact(vec, length, stiffness):
     return dist, normal, stiffness * approach * root, 1.5 * stiffness * root
 
 
-def static_elements(a: np.ndarray, groove_distance: float, stiffness: float) -> dict[str, np.ndarray]:
+def static_elements(a: np.ndarray, groove_distance: float,
+                    stiffness: float) -> dict[str, np.ndarray]:
     """Ball elements at zero speed: inner and outer contact in series along A.
 
     Parameters
@@ -135,7 +136,8 @@ class _Balls:
         return p, s
 
 
-def speed_elements(a: np.ndarray, kin: dict[str, Any], start: np.ndarray | None = None, tangent: bool = True) -> dict[str, np.ndarray]:
+def speed_elements(a: np.ndarray, kin: dict[str, Any], start: np.ndarray | None = None,
+                   tangent: bool = True) -> dict[str, np.ndarray]:
     """Ball elements with centrifugal and gyroscopic loads (Newton on each ball centre).
 
     Parameters
@@ -227,7 +229,8 @@ def _condense(balls, p, s, det, centres, step, tangent):
     return out
 
 
-def assemble(elements: dict[str, np.ndarray], rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def assemble(elements: dict[str, np.ndarray],
+             rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Bearing forces and tangent from the element laws and the kinematic rows.
 
     Parameters

@@ -73,7 +73,8 @@ class ConstantStiffness(BearingStiffness):
         """
         return np.diag([self.radial, self.radial, self.axial, self.tilting, self.tilting, 0.0])
 
-    def stiffness_matrix(self, displacement: ArrayLike | None = None, speed: float = 0.0) -> np.ndarray:
+    def stiffness_matrix(self, displacement: ArrayLike | None = None,
+                         speed: float = 0.0) -> np.ndarray:
         """Constant 5-DOF stiffness diag(k_r, k_r, k_a, k_t, k_t).
 
         Parameters
@@ -177,7 +178,8 @@ _CATALOG_CHECKS = {
 }
 
 
-def catalog_values(item: BearingCatalog | BearingStiffness, clearances: dict[str, dict]) -> dict[str, float]:
+def catalog_values(item: BearingCatalog | BearingStiffness,
+                   clearances: dict[str, dict]) -> dict[str, float]:
     """Checked catalog sizes and load ratings of a bearing, and its clearances.
 
     Parameters

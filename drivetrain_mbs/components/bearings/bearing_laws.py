@@ -324,7 +324,8 @@ class StiffnessTable(ChannelLaw):
         """Whether a tilting table with a positive entry is given."""
         return self.tilting is not None and max(self.tilting) > 0.0
 
-    def compact(self, speed: float = 0.0, load: ArrayLike | None = None, max_load: float | None = None) -> CompactStiffness:
+    def compact(self, speed: float = 0.0, load: ArrayLike | None = None,
+                max_load: float | None = None) -> CompactStiffness:
         """Closed-form law at a speed: exact when the table has no load columns, else fitted.
 
         Parameters

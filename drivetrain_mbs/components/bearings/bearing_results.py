@@ -64,7 +64,8 @@ class LoadDistribution:
     laminae: np.ndarray | None = None
 
     @classmethod
-    def from_elements(cls, law: BearingStiffness, displacement: np.ndarray, forces: np.ndarray, elements: dict[str, np.ndarray], speed: float) -> "LoadDistribution":
+    def from_elements(cls, law: BearingStiffness, displacement: np.ndarray, forces: np.ndarray,
+                      elements: dict[str, np.ndarray], speed: float) -> "LoadDistribution":
         """Collect the element results of one evaluation.
 
         Parameters
@@ -144,7 +145,8 @@ class StiffnessCurve:
     stiffness: np.ndarray
 
     @classmethod
-    def of(cls, law: BearingStiffness, loads: ArrayLike, speeds: ArrayLike, direction: str) -> "StiffnessCurve":
+    def of(cls, law: BearingStiffness, loads: ArrayLike, speeds: ArrayLike,
+           direction: str) -> "StiffnessCurve":
         """Compute the curve of a law.
 
         Parameters

@@ -16,7 +16,8 @@ ROLLING_TYPES: dict[str, type[RollingBearing]] = {
 """Rolling-bearing law classes by their ``kind``."""
 
 
-def rolling_bearing(type: str, catalog: BearingCatalog | None = None, **fields: Any) -> RollingBearing:
+def rolling_bearing(type: str, catalog: BearingCatalog | None = None,
+                    **fields: Any) -> RollingBearing:
     """A rolling-bearing law by type name.
 
     Parameters

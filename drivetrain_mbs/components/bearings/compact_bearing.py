@@ -304,7 +304,8 @@ class CompactStiffness(ChannelLaw):
         """
         return self
 
-    def expression(self, displacement: Sequence[Any], math_ops: Any, eps: float = 1e-12) -> list:
+    def expression(self, displacement: Sequence[Any], math_ops: Any,
+                   eps: float = 1e-12) -> list:
         """The reaction (F_x, F_y, F_z, M_x, M_y) as expressions of the displacement.
 
         Parameters

@@ -1,4 +1,4 @@
-"""Fitting a `CompactStiffness` to any bearing law (its error against the law: `stiffness_law.CompactError`).
+"""Fitting a `CompactStiffness` to any bearing law (its error: `stiffness_law.CompactError`).
 
 Each direction is swept from the reference state (zero load, or the
 equilibrium under an operating load) with the other displacement components
@@ -65,7 +65,8 @@ def _reach(curve, target: float, start: float, limit: float) -> float | None:
     return limit if curve(limit) > 1e-3 * target else None
 
 
-def _fit(s: np.ndarray, f: np.ndarray, scale: float, exponent: float, opposed: bool) -> PowerLaw:
+def _fit(s: np.ndarray, f: np.ndarray, scale: float, exponent: float,
+         opposed: bool) -> PowerLaw:
     """Least-squares opposed (or one-sided) power law with gap through the samples."""
     loaded = s[f > 1e-3 * scale]
     if loaded.size < 3:
@@ -102,7 +103,8 @@ def _sweep(curve, target: float, start: float, exponent: float, opposed: bool,
     return _fit(s, f, max(float(f.max()), 1e-300), exponent, opposed)
 
 
-def fit_compact(law: BearingStiffness, speed: float, load: ArrayLike | None, max_load: float, displacement: ArrayLike | None = None) -> CompactStiffness:
+def fit_compact(law: BearingStiffness, speed: float, load: ArrayLike | None, max_load: float,
+                displacement: ArrayLike | None = None) -> CompactStiffness:
     """Fit a `CompactStiffness` to a law (see the module notes).
 
     Parameters

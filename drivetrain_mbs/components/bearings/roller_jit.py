@@ -103,7 +103,9 @@ def _solve_roller(w_gap, phi, s, tilt, xi, constant, fc, out, laminae, j):
 
 
 @njit
-def evaluate(u: np.ndarray, b_w: np.ndarray, b_p: np.ndarray, xi: np.ndarray, gap: float, constant: float, fc: float, speed: bool, warm: np.ndarray, warm_wp: np.ndarray) -> tuple:
+def evaluate(u: np.ndarray, b_w: np.ndarray, b_p: np.ndarray, xi: np.ndarray, gap: float,
+             constant: float, fc: float, speed: bool, warm: np.ndarray,
+             warm_wp: np.ndarray) -> tuple:
     """Forces, tangent and element results of a roller bearing.
 
     Parameters

@@ -35,7 +35,8 @@ def _laminae(approach, constant):
     return constant * pos * power, _N * constant * power
 
 
-def static_elements(w: np.ndarray, phi: np.ndarray, xi: np.ndarray, gap: float, constant: float) -> dict[str, np.ndarray]:
+def static_elements(w: np.ndarray, phi: np.ndarray, xi: np.ndarray, gap: float,
+                    constant: float) -> dict[str, np.ndarray]:
     """Roller elements at zero speed: inner and outer laminae in series.
 
     Parameters
@@ -83,7 +84,9 @@ def lamina_weights(xi: np.ndarray) -> np.ndarray:
     return np.column_stack([np.ones_like(xi), xi, xi * xi])
 
 
-def speed_elements(w: np.ndarray, phi: np.ndarray, xi: np.ndarray, gap: float, constant: float, centrifugal: float, start: tuple[np.ndarray, np.ndarray] | None = None, weights: np.ndarray | None = None) -> dict[str, np.ndarray]:
+def speed_elements(w: np.ndarray, phi: np.ndarray, xi: np.ndarray, gap: float, constant: float,
+                   centrifugal: float, start: tuple[np.ndarray, np.ndarray] | None = None,
+                   weights: np.ndarray | None = None) -> dict[str, np.ndarray]:
     """Roller elements with centrifugal load: Newton on each roller's position and tilt.
 
     Parameters
@@ -166,7 +169,8 @@ def _condense(inner_sums, inner_jac, q_i, q_o, jac, det, state, step):
             "follow": (m_aa, m_ar, m_ra, m_rr)}
 
 
-def assemble(elements: dict[str, np.ndarray], b_w: np.ndarray, b_p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def assemble(elements: dict[str, np.ndarray], b_w: np.ndarray,
+             b_p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Bearing forces and tangent from the roller laws and the kinematic rows.
 
     Parameters

@@ -222,7 +222,8 @@ class RollingBearing(JointStiffnessLaw):
         return self._model.carries_moment
 
     # ------------------------------------------------------------------ results
-    def load_distribution(self, load: ArrayLike | None = None, speed: float = 0.0, displacement: ArrayLike | None = None) -> LoadDistribution:
+    def load_distribution(self, load: ArrayLike | None = None, speed: float = 0.0,
+                          displacement: ArrayLike | None = None) -> LoadDistribution:
         """Element loads and contact angles around the bearing.
 
         Parameters
@@ -246,7 +247,8 @@ class RollingBearing(JointStiffnessLaw):
         forces, _, elements = self._model.evaluate(u, _check_speed(speed))
         return LoadDistribution.from_elements(self, u, forces, elements, _check_speed(speed))
 
-    def stiffness_curve(self, loads: ArrayLike, speeds: ArrayLike = (0.0,), direction: str = "radial") -> StiffnessCurve:
+    def stiffness_curve(self, loads: ArrayLike, speeds: ArrayLike = (0.0,),
+                        direction: str = "radial") -> StiffnessCurve:
         """Tangent stiffness versus load at several speeds.
 
         Parameters
@@ -265,7 +267,8 @@ class RollingBearing(JointStiffnessLaw):
         """
         return StiffnessCurve.of(self, loads, speeds, direction)
 
-    def compact(self, speed: float = 0.0, load: ArrayLike | None = None, max_load: float | None = None,
+    def compact(self, speed: float = 0.0, load: ArrayLike | None = None,
+                max_load: float | None = None,
                 displacement: ArrayLike | None = None) -> CompactStiffness:
         """Closed-form power-law law fitted to this bearing for time integration.
 

@@ -161,7 +161,8 @@ class SeriesStiffness(BearingStiffness):
         load = np.asarray(load, dtype=float)
         return self.law.displacement_for_load(load, speed) + self.compliance @ load
 
-    def compact(self, speed: float = 0.0, displacement: ArrayLike | None = None, **kwargs: Any) -> CompactStiffness:
+    def compact(self, speed: float = 0.0, displacement: ArrayLike | None = None,
+                **kwargs: Any) -> CompactStiffness:
         """Native form for time integration: exact for a linear bearing law, else its tangent.
 
         The series law solves d - C F(d) = u, which no closed-form connector

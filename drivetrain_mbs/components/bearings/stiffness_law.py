@@ -148,7 +148,8 @@ class BearingStiffness:
         """
         raise NotImplementedError
 
-    def compact_error(self, speed: float = 0.0, compact: BearingStiffness | None = None, loads: Sequence[ArrayLike] | None = None,
+    def compact_error(self, speed: float = 0.0, compact: BearingStiffness | None = None,
+                      loads: Sequence[ArrayLike] | None = None,
                       max_load: float | None = None) -> CompactError:
         """Error of the compact form against this law over load cases.
 
@@ -325,7 +326,8 @@ class CompactError:
         return "\n".join(lines)
 
 
-def reference_cases(law: BearingStiffness, compact: BearingStiffness, speed: float) -> list[tuple[str, np.ndarray]]:
+def reference_cases(law: BearingStiffness, compact: BearingStiffness,
+                    speed: float) -> list[tuple[str, np.ndarray]]:
     """Load cases around the operating point of a compact law.
 
     Parameters
@@ -389,7 +391,8 @@ def default_cases(law: BearingStiffness, max_load: float) -> list[tuple[str, np.
     return cases
 
 
-def compact_error(law: BearingStiffness, compact: BearingStiffness, speed: float, cases: Sequence[tuple[str, ArrayLike]]) -> CompactError:
+def compact_error(law: BearingStiffness, compact: BearingStiffness, speed: float,
+                  cases: Sequence[tuple[str, ArrayLike]]) -> CompactError:
     """Errors of ``compact`` against ``law`` over load cases (see `CompactError`).
 
     Parameters

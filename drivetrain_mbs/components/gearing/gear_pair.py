@@ -227,7 +227,8 @@ class GearPair:
         """
         return self.gear_a.teeth * abs(float(speed_a)) / (2.0 * math.pi)
 
-    def line_of_action(self, center_direction: ArrayLike, axis: ArrayLike, flank: int = 1) -> np.ndarray:
+    def line_of_action(self, center_direction: ArrayLike, axis: ArrayLike,
+                       flank: int = 1) -> np.ndarray:
         """Unit vector of the normal tooth force that gear A exerts on gear B.
 
         Parameters

@@ -199,8 +199,9 @@ class ISO6336Result:
         return self.single * self.face_width
 
 
-def iso6336_stiffness(pair: GearPair, torque: float | None = None, application_factor: float = 1.0,
-                      web_ratio: float | None = None, rim_ratio: float = 5.0) -> ISO6336Result:
+def iso6336_stiffness(pair: GearPair, torque: float | None = None,
+                      application_factor: float = 1.0, web_ratio: float | None = None,
+                      rim_ratio: float = 5.0) -> ISO6336Result:
     """Single and mesh stiffness of a gear pair by ISO 6336-1:2006 method B.
 
     Parameters

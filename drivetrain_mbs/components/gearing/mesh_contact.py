@@ -248,7 +248,8 @@ def cell_compliance(grid: MeshGrid, p: int) -> tuple[np.ndarray, np.ndarray]:
     return c + np.diag(hertz), index
 
 
-def _coupled_stiffness(k_tooth: np.ndarray, slice_index: np.ndarray, grid: MeshGrid) -> np.ndarray:
+def _coupled_stiffness(k_tooth: np.ndarray, slice_index: np.ndarray,
+                       grid: MeshGrid) -> np.ndarray:
     """diag(k_t) plus shear springs k_t lambda^2 / db^2 between adjacent slices."""
     k = np.diag(k_tooth)
     factor = (grid.coupling_length / grid.slice_width) ** 2

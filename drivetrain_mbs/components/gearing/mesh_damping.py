@@ -37,7 +37,8 @@ from .mesh_stiffness import MeshStiffness, mesh_stiffness
 from .periodic import PeriodicCurve
 from .transmission_error import TransmissionError
 
-def equivalent_mass(pair: GearPair, inertia_a: float | None = None, inertia_b: float | None = None) -> float:
+def equivalent_mass(pair: GearPair, inertia_a: float | None = None,
+                    inertia_b: float | None = None) -> float:
     """Equivalent mass of a gear pair along the line of action (kg).
 
     Parameters
@@ -121,10 +122,12 @@ class MeshDampingCurve(PeriodicCurve):
     _unit = "N s/m"
 
 
-def mesh_damping(pair: GearPair, model: MeshDamping | str | None = None, *, coefficient: float | None = None,
-                 damping_ratio: float | None = None, inertia_a: float | None = None,
-                 inertia_b: float | None = None, torque: float | None = None,
-                 points: int = 360, stiffness: MeshStiffness | TransmissionError | None = None) -> MeshDampingCurve:
+def mesh_damping(pair: GearPair, model: MeshDamping | str | None = None, *,
+                 coefficient: float | None = None, damping_ratio: float | None = None,
+                 inertia_a: float | None = None, inertia_b: float | None = None,
+                 torque: float | None = None, points: int = 360,
+                 stiffness: MeshStiffness | TransmissionError | None = None
+                 ) -> MeshDampingCurve:
     """Mesh damping of a gear pair over one mesh period.
 
     Parameters

@@ -100,8 +100,8 @@ class PairModifications:
             check_instance(getattr(self, key), key, ToothModification, "a ToothModification")
 
 
-def flank_gap(mod: ToothModification, gear: Gear, roll_length: ArrayLike, axial: ArrayLike, active: tuple[float, float],
-              face_width: float) -> np.ndarray:
+def flank_gap(mod: ToothModification, gear: Gear, roll_length: ArrayLike, axial: ArrayLike,
+              active: tuple[float, float], face_width: float) -> np.ndarray:
     """Material removed from one gear's flank at contact points (m).
 
     Parameters

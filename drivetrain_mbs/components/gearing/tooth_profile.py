@@ -64,7 +64,8 @@ class ToothProfile:
     fillet_points: int
 
     @classmethod
-    def of(cls, gear: Gear, fillet_points: int = 160, flank_points: int = 480) -> "ToothProfile":
+    def of(cls, gear: Gear, fillet_points: int = 160,
+           flank_points: int = 480) -> "ToothProfile":
         """Generate the transverse profile of a gear's tooth.
 
         Parameters

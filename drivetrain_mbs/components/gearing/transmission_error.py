@@ -85,8 +85,8 @@ class TransmissionError(PeriodicCurve):
         return self.value - self.force / self.stiffness
 
 
-def transmission_error(pair: GearPair, torque: float, modifications: PairModifications | None = None,
-                       points: int = 360,
+def transmission_error(pair: GearPair, torque: float,
+                       modifications: PairModifications | None = None, points: int = 360,
                        model: PotentialEnergyStiffness | None = None) -> TransmissionError:
     """Loaded static transmission error of a gear pair over one mesh period.
 
