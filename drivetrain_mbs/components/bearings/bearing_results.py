@@ -87,7 +87,7 @@ class LoadDistribution:
             The distribution.
         """
         name = type(law).__name__ + (f" {law.designation}" if law.designation else "")
-        return cls(name, law._model.azimuths.copy(), np.asarray(elements["load"]),
+        return cls(name, law.azimuths, np.asarray(elements["load"]),
                    np.asarray(elements["outer_load"]), np.asarray(elements["angle"]),
                    np.asarray(elements["outer_angle"]), np.asarray(displacement),
                    np.asarray(forces), float(speed), elements.get("laminae"))

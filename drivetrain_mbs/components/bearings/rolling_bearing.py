@@ -159,6 +159,16 @@ class RollingBearing(JointStiffnessLaw):
         """Number of rolling elements Z."""
         return self._model.geometry.count
 
+    @property
+    def azimuths(self) -> np.ndarray:
+        """Azimuths psi_j = 2 pi j / Z of the elements (rad), element 0 on +x."""
+        return self._model.azimuths.copy()
+
+    @property
+    def contact_lever(self) -> float:
+        """Radius of the inner-ring contacts about the axis, the moment lever (m)."""
+        return float(self._model.lever)
+
     # ------------------------------------------------------------------ protocol
     def forces_and_stiffness(self, displacement: ArrayLike, speed: float = 0.0
                              ) -> tuple[np.ndarray, np.ndarray]:

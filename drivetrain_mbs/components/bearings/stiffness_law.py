@@ -54,6 +54,11 @@ class BearingStiffness:
     kind: ClassVar[str] = ""
 
     @property
+    def contact_lever(self) -> float | None:
+        """Radius of the inner-ring contacts about the axis (m); None without rolling elements."""
+        return None
+
+    @property
     def carries_axial_load(self) -> bool:
         """Whether the law has axial stiffness."""
         raise NotImplementedError
@@ -253,15 +258,15 @@ def moment_lever(law: BearingStiffness) -> float:
     Parameters
     ----------
     law : BearingStiffness
-        The law; rolling-element laws carry their geometry's ``lever``.
+        The law; rolling-element laws give their `BearingStiffness.contact_lever`.
 
     Returns
     -------
     float
         Lever (m).
     """
-    model = getattr(law, "_model", None)
-    return 0.05 if model is None else float(model.lever)
+    lever = law.contact_lever
+    return 0.05 if lever is None else lever
 
 
 @dataclass(frozen=True)
