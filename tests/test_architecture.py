@@ -238,12 +238,12 @@ def test_layers_are_read_in_order_and_violations_found():
     names = [name for name, _ in layers()]
     assert names[:2] == ["base", "housing"] and names[-1] == "facade"
     assert (layer_of("drivetrain_base.validation") < layer_of("housing_models.reduced")
-            < layer_of("drivetrain_mbs.components.gear") < layer_of("drivetrain_mbs.gearbox")
+            < layer_of("drivetrain_mbs.components.gearing.gear") < layer_of("drivetrain_mbs.gearbox")
             < layer_of("drivetrain_mbs.exudyn_model.model") < layer_of("drivetrain_mbs.analyses.modal")
             < layer_of("drivetrain_mbs.studies.study") < layer_of("drivetrain_mbs"))
-    upward = Import("drivetrain_mbs.components.gear", ("drivetrain_mbs.analyses.modal",), (),
+    upward = Import("drivetrain_mbs.components.gearing.gear", ("drivetrain_mbs.analyses.modal",), (),
                     1, False, False)
-    downward = Import("drivetrain_mbs.analyses.modal", ("drivetrain_mbs.components.gear",), (),
+    downward = Import("drivetrain_mbs.analyses.modal", ("drivetrain_mbs.components.gearing.gear",), (),
                       1, False, False)
     assert len(layer_violations([upward, downward])) == 1
 

@@ -33,9 +33,6 @@ import numpy as np
 
 from .laws import BEARING_TO_MODEL, bearing_user_function
 
-BEARING_LAW_MODES = ("auto", "compact", "exact", "tangent")
-"""How non-constant bearing laws act in time integration."""
-
 
 def transient_functions(model, name: str, part, law, displacement5: np.ndarray):
     """The spring user function of one bearing for the model's ``bearing_laws`` mode.
@@ -99,7 +96,7 @@ def _better_native_law(model, name: str, law, speed: float, u5: np.ndarray):
 
 
 NEAR_CASES = ("0.8 x", "1 x", "1.2 x", "operating +")
-"""Load cases of `compact_fit.reference_cases` that judge a native form: 0.8-1.25 times the
+"""Load cases of `stiffness_law.reference_cases` that judge a native form: 0.8-1.25 times the
 static load and the vibration amplitudes about it (not the torque-range cases 0.5 and 1.5)."""
 
 
@@ -117,7 +114,7 @@ def _form_error(law, native, speed: float) -> float:
 
 def _native_law(law, mode: str, speed: float, u5: np.ndarray):
     """The compact form fitted at the static displacement, or the law linearized there."""
-    from ..components.compact_bearing import CompactStiffness
+    from ..components.bearings.compact_bearing import CompactStiffness
     if mode == "tangent":
         k = law.stiffness_matrix(u5, speed)
         force = law.forces(u5, speed)
