@@ -11,7 +11,7 @@ from ..errors import ModelError, SolverError
 from .damping import damped_law, set_bearing_damping, set_housing_damping, shaft_damping_block
 from .matrices import ModelMatrices
 from .registry import Registry, Station
-from .transient import TransientSolution, _python_mesh, time_per_step  # noqa: F401 (re-exported)
+from .time_integration import TransientSolution, _python_mesh, time_per_step  # noqa: F401 (re-exported)
 
 
 @dataclass(frozen=True)
@@ -205,7 +205,7 @@ class BuiltModel(ModelMatrices):
         self._set_mesh_laws(phase)
         self._set_shaft_damping(phase)
         if phase != "transient":
-            from .transient import reset_excitations
+            from .time_integration import reset_excitations
             reset_excitations(self)
 
     def _set_shaft_damping(self, phase: str) -> None:
@@ -319,7 +319,7 @@ class BuiltModel(ModelMatrices):
         TransientSolution
             Recorded histories.
         """
-        from .transient import integrate
+        from .time_integration import integrate
         if damping is not None and getattr(damping, "modal_ratio", 0.0):
             raise ModelError("a modal damping ratio has no time-domain equivalent here; use "
                              "shaft, mesh and bearing damping", "damping.modal_ratio")
