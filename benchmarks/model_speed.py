@@ -16,7 +16,7 @@ import drivetrain_mbs as dm
 from drivetrain_mbs.analyses.linearization import linearize
 from drivetrain_mbs.analyses.modal import modes_of
 from drivetrain_mbs.exudyn_model import BuildOptions, build
-from drivetrain_mbs.exudyn_model.model import time_per_step
+from drivetrain_mbs.exudyn_model.time_integration import time_per_step
 from drivetrain_mbs.units import rpm
 
 warnings.simplefilter("ignore", DeprecationWarning)

@@ -21,7 +21,7 @@ from drivetrain_mbs import HousingMounts, ModelError, Mount
 from drivetrain_mbs.exudyn_model import BuildOptions, build
 from drivetrain_mbs.exudyn_model.frame import ModelFrame
 from drivetrain_mbs.exudyn_model.housing_mounts import add_mounted_housing, mount_loads
-from drivetrain_mbs.exudyn_model.model import solver_settings
+from drivetrain_mbs.exudyn_model.settings import solver_settings
 from housing_models.storage import _checksum, housing_arrays
 
 TRANSIENT = dict(mesh_model="nonlinear", input_boundary="torque", output_boundary="speed")
@@ -107,10 +107,10 @@ def test_mounts_round_trip_through_the_model_file(mounted, tmp_path):
 def _housing_alone(housing, mounts, element):
     """The housing on its mounts in an Exudyn system of its own; its linearized M and K."""
     import exudyn as exu
-    from drivetrain_mbs.exudyn_model.builder import _Ground
+    from drivetrain_mbs.exudyn_model.ground import Ground
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
-    ground = _Ground(mbs)
+    ground = Ground(mbs)
     seats = {n: (None, np.asarray(b.position)) for n, b in housing.bores.items()}
     add_mounted_housing(mbs, ground, housing, mounts, ModelFrame(np.eye(3)), seats,
                         BuildOptions(housing_element=element))
@@ -245,7 +245,7 @@ def test_matrix_and_ffrf_items_have_the_same_eigenfrequencies(mounted):
         model = build(mounted, options=BuildOptions(housing="flexible", housing_modes=40,
                                                     housing_element=element))
         model.solve_static()
-        model._set_phase("dynamic")
+        model.set_phase("dynamic")
         m, k = exu.ComputeLinearizedSystem(model.mbs, solver_settings(model.n_coordinates),
                                            projectIntoConstraintNullspace=False)[:2]
         keep = np.setdiff1d(np.arange(len(m)), model.held_coordinates("dynamic"))

@@ -250,7 +250,7 @@ def _bearing_choice(model) -> dict:
     a form that could not carry the loads has error None (JSON-able)."""
     return {name: {k: (v if isinstance(v, str) or math.isfinite(v) else None)
                    for k, v in choice.items()}
-            for name, choice in getattr(model, "bearing_law_choice", {}).items()}
+            for name, choice in model.bearing_law_choice.items()}
 
 
 def _discarded(run: TimeResponse, discard) -> TimeResponse:

@@ -14,11 +14,18 @@ connector then carries the law's tangent at its static displacement.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Sequence
 
+import exudyn as exu
 import numpy as np
 
+from ..components.bearing import BearingStiffness, is_constant
+from ..components.series_stiffness import SeriesStiffness
 from ..errors import SolverError
+from .bearing_transient import transient_functions
 from .laws import BEARING_TO_MODEL
+from .phase import Phase
+from .settings import solver_settings
 
 REGULARIZATION = (1e3, 1.0)
 """Regularizing stiffness of non-constant bearing laws in the static Newton matrix:
@@ -32,7 +39,7 @@ MAX_STEP = (2e-5, 2e-4)
 _IDX = list(BEARING_TO_MODEL)
 
 
-def is_native(law) -> bool:
+def is_native(law: BearingStiffness) -> bool:
     """Whether a law stays a native constant connector (linear, speed independent).
 
     Parameters
@@ -48,12 +55,10 @@ def is_native(law) -> bool:
         series coupling: two linear springs in series are one, K (I + C K)^-1, set
         as the connector's full 6x6 matrix).
     """
-    from ..components.bearing import is_constant
-    from ..components.series_stiffness import SeriesStiffness
     return is_constant(law.law if isinstance(law, SeriesStiffness) else law)
 
 
-def bearing_displacement(model, name: str, q: np.ndarray) -> np.ndarray:
+def bearing_displacement(model: BuiltModel, name: str, q: np.ndarray) -> np.ndarray:
     """Inner-ring displacement of a bearing in its law frame (5 values) (m, rad).
 
     Parameters
@@ -74,7 +79,7 @@ def bearing_displacement(model, name: str, q: np.ndarray) -> np.ndarray:
     return (model.bearing_selector(name) @ q[:model.n_coordinates])[_IDX]
 
 
-def tangent_6x6(law, u5: np.ndarray, speed: float) -> np.ndarray:
+def tangent_6x6(law: BearingStiffness, u5: np.ndarray, speed: float) -> np.ndarray:
     """A law's tangent at a displacement, in model coordinates with the spin free.
 
     Parameters
@@ -96,7 +101,7 @@ def tangent_6x6(law, u5: np.ndarray, speed: float) -> np.ndarray:
     return out
 
 
-def set_bearing_laws(model, phase: str) -> None:
+def set_bearing_laws(model: BuiltModel, phase: Phase) -> None:
     """Connector stiffness of non-native laws for a phase: zero in statics (the Newton
     iteration of `solve_nonlinear_static` carries them), the tangent otherwise, and in
     time integration the law itself per `BuildOptions.bearing_laws` (`bearing_transient`).
@@ -108,16 +113,16 @@ def set_bearing_laws(model, phase: str) -> None:
     phase : {"static", "dynamic", "transient"}
         Analysis phase.
     """
-    from .bearing_transient import transient_functions
     for name, part in model.registry.bearings.items():
         law = model.box.bearings[name].stiffness
         if is_native(law):
             continue
         function = 0
-        if phase == "static" or model._static is None:
+        static = model.static_solution
+        if phase == "static" or static is None:
             k = np.zeros((6, 6))
         else:
-            u5 = bearing_displacement(model, name, model._static.coordinates)
+            u5 = bearing_displacement(model, name, static.coordinates)
             k = tangent_6x6(law, u5, part.extra["speed"])
             if phase == "transient":
                 function = transient_functions(model, name, part, law, u5)
@@ -125,8 +130,9 @@ def set_bearing_laws(model, phase: str) -> None:
         model.mbs.SetObjectParameter(part.item, "springForceTorqueUserFunction", function)
 
 
-def solve_nonlinear_static(model, held: list[int], loads: np.ndarray, tol: float = 1e-9,
-                           max_iterations: int = 100, torques=()) -> np.ndarray:
+def solve_nonlinear_static(model: BuiltModel, held: list[int], loads: np.ndarray,
+                           tol: float = 1e-9, max_iterations: int = 100,
+                           torques: Sequence[tuple[int, float]] = ()) -> np.ndarray:
     """Static equilibrium with exact bearing laws by Newton's method with line search.
 
     Moments (bearing moments, drive torques) load the Tait-Bryan rotation
@@ -203,7 +209,7 @@ def _law_entries(model) -> list:
         law = model.box.bearings[name].stiffness
         if is_native(law):
             continue
-        node = model._bore_node(name)
+        node = model.bore_node(name)
         bore = None if node is None else np.arange(6) + int(model.mbs.GetNodeODE2Index(node))
         out.append((name, law, part.extra["speed"],
                     np.arange(6) + model.coordinate_index(part.station), bore))
@@ -227,7 +233,7 @@ def _add_block(j: np.ndarray, k5: np.ndarray, reg: np.ndarray, idx: np.ndarray, 
         j[np.ix_(seat, sub)] -= k5
 
 
-def tait_bryan_g(theta) -> np.ndarray:
+def tait_bryan_g(theta: np.ndarray) -> np.ndarray:
     """G of Exudyn's Tait-Bryan (Rxyz) rotation coordinates: omega = G theta'.
 
     Parameters
@@ -290,8 +296,6 @@ def _line_search(q, step, free, r, evaluate):
 
 def _linear_stiffness(model) -> np.ndarray:
     """K of everything but the non-native bearings on the station coordinates."""
-    import exudyn as exu
-    from .model import solver_settings
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
         k = np.asarray(exu.ComputeLinearizedSystem(

@@ -29,15 +29,24 @@ Constant laws stay native spring-dampers in every mode.
 
 from __future__ import annotations
 
-import numpy as np
+import inspect
+import warnings
 
+import exudyn as exu
+import numpy as np
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
+
+from ..components.bearing import BearingStiffness
+from ..components.compact_bearing import CompactStiffness
 from .laws import BEARING_TO_MODEL, bearing_user_function
+from .registry import Part
 
 BEARING_LAW_MODES = ("auto", "compact", "exact", "tangent")
 """How non-constant bearing laws act in time integration."""
 
 
-def transient_functions(model, name: str, part, law, displacement5: np.ndarray):
+def transient_functions(model: BuiltModel, name: str, part: Part, law: BearingStiffness,
+                        displacement5: np.ndarray) -> object:
     """The spring user function of one bearing for the model's ``bearing_laws`` mode.
 
     Parameters
@@ -63,13 +72,12 @@ def transient_functions(model, name: str, part, law, displacement5: np.ndarray):
     damping = np.asarray(model.mbs.GetObjectParameter(part.item, "damping"), dtype=float)
     if mode == "exact":
         return bearing_user_function(law, speed, damping)
-    cache = model.__dict__.setdefault("_bearing_functions", {})
-    key = (name, damping.tobytes(), mode)
-    if key not in cache:
+
+    def create():
         native = (_native_law(law, mode, speed, displacement5) if mode != "auto" else
                   _better_native_law(model, name, law, speed, displacement5))
-        cache[key] = _symbolic(model, part, native, damping)
-    return cache[key]
+        return _symbolic(model, part, native, damping)
+    return model.cached_user_function(("bearing", name, damping.tobytes(), mode), create)
 
 
 WARN_ERROR = 0.5
@@ -78,7 +86,6 @@ WARN_ERROR = 0.5
 
 def _better_native_law(model, name: str, law, speed: float, u5: np.ndarray):
     """The compact or the tangent form, whichever follows the law better near the static load."""
-    import warnings
     forms, errors = {}, {}
     for mode in ("compact", "tangent"):
         try:
@@ -88,13 +95,13 @@ def _better_native_law(model, name: str, law, speed: float, u5: np.ndarray):
             errors[mode] = float("inf")
     # the tangent on a tie; a form that could not be built is never chosen
     choice = min(forms, key=lambda m: (errors[m], m != "tangent"))
-    model.__dict__.setdefault("bearing_law_choice", {})[name] = {"law": choice, **errors}
+    model.record_bearing_law_choice(name, {"law": choice, **errors})
     if errors[choice] > WARN_ERROR:
         warnings.warn(f"bearing {name}: neither native form follows its law within "
                       f"{WARN_ERROR:.0%} around the static load (compact "
                       f"{errors['compact']:.0%}, tangent {errors['tangent']:.0%}); "
                       "BuildOptions(bearing_laws='exact') evaluates the full law",
-                      stacklevel=4)
+                      stacklevel=6)  # BuiltModel.set_phase
     return forms[choice]
 
 
@@ -117,7 +124,6 @@ def _form_error(law, native, speed: float) -> float:
 
 def _native_law(law, mode: str, speed: float, u5: np.ndarray):
     """The compact form fitted at the static displacement, or the law linearized there."""
-    from ..components.compact_bearing import CompactStiffness
     if mode == "tangent":
         k = law.stiffness_matrix(u5, speed)
         force = law.forces(u5, speed)
@@ -131,14 +137,11 @@ def _native_law(law, mode: str, speed: float, u5: np.ndarray):
 
 
 def _takes_displacement(law) -> bool:
-    import inspect
     return "displacement" in inspect.signature(law.compact).parameters
 
 
 def _symbolic(model, part, compact, damping: np.ndarray):
     """Native symbolic user function: damping D v plus the compact law's reaction."""
-    import exudyn as exu
-    from exudyn.advancedUtilities import CreateSymbolicUserFunction
     sym = exu.symbolic
     idx = list(BEARING_TO_MODEL)
 

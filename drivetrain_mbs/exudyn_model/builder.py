@@ -2,7 +2,7 @@
 
 Only the exudyn_model package creates Exudyn items: this module, the housing
 modules it calls (`housing`, `housing_ffrf`, `housing_mounts`), the sensors of
-a time integration (`transient`) and the benchmark helpers of `cost`.
+a time integration (`time_integration`) and the benchmark helpers of `cost`.
 
 The model is a vibration model about the nominal operating state: nodes carry
 small displacements and rotations, the torsion coordinate being the deviation
@@ -17,41 +17,23 @@ from __future__ import annotations
 
 import warnings
 
+import exudyn as exu
+import exudyn.itemInterface as ii
 import numpy as np
 
+from ..components.excitation import OperatingPoint
 from ..components.shaft_fe import ShaftModel, station_positions
 from ..errors import ModelError
+from .containers import matrix
 from .frame import ModelFrame
+from .ground import Ground
 from .housing import add_flexible_housing, add_static_housing, load_housing, series_gearbox
-from .laws import bearing_stiffness_6x6
+from .kinematics import mesh_coefficients, shaft_transform
+from .laws import bearing_damping_6x6, bearing_stiffness_6x6
+from .mesh_law import mesh_law_for
+from .model import BuiltModel
 from .options import BuildOptions
 from .registry import DriveEntry, MeshEntry, Part, Registry, ShaftEntry, Station
-
-_FLIP = np.diag([-1.0, 1.0, -1.0, -1.0, 1.0, -1.0])  # shaft pointing along -x: 180 deg about y
-
-
-def matrix(values: np.ndarray):
-    """An Exudyn matrix container, sparse (scipy CSR) where at most 30 % is non-zero.
-
-    Parameters
-    ----------
-    values : numpy.ndarray
-        Square matrix (any unit).
-
-    Returns
-    -------
-    exudyn.MatrixContainer
-        Sparse storage makes the per-step matrix products of the banded shaft and
-        gyroscopic matrices cheaper; an all-zero matrix is stored empty.
-    """
-    import exudyn as exu
-    from scipy.sparse import csr_matrix
-    out = exu.MatrixContainer()
-    if np.count_nonzero(values) <= 0.3 * values.size:
-        out.SetWithSparseMatrix(csr_matrix(values), values.shape[0], values.shape[1])
-    else:
-        out.SetWithDenseMatrix(values)
-    return out
 
 
 def build(box, operating=None, options: BuildOptions | None = None):
@@ -72,10 +54,6 @@ def build(box, operating=None, options: BuildOptions | None = None):
     BuiltModel
         The assembled model with its name registry.
     """
-    import exudyn as exu
-    from ..components.excitation import OperatingPoint
-    from .model import BuiltModel
-
     options = BuildOptions() if options is None else options
     if not isinstance(options, BuildOptions):
         raise ModelError("must be a BuildOptions", "options")
@@ -89,7 +67,7 @@ def build(box, operating=None, options: BuildOptions | None = None):
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     reg = Registry()
-    ground = _Ground(mbs)
+    ground = Ground(mbs)
     for shaft in box.shafts.values():
         reg.shafts[shaft.name] = _add_shaft(mbs, box, shaft, frame, options)
     if coupling == "flexible":  # its coordinates follow the stations' (n_coordinates)
@@ -109,23 +87,6 @@ def build(box, operating=None, options: BuildOptions | None = None):
     return BuiltModel(sc, mbs, box, op, options, frame, reg, state)
 
 
-class _Ground:
-    """Ground body, ground node and a cache of ground markers."""
-
-    def __init__(self, mbs) -> None:
-        import exudyn.itemInterface as ii
-        self.body = mbs.AddObject(ii.ObjectGround())
-        self.node = mbs.AddNode(ii.NodePointGround())
-        self.coordinate = mbs.AddMarker(ii.MarkerNodeCoordinate(nodeNumber=self.node, coordinate=0))
-        self._mbs = mbs
-
-    def marker_at(self, point) -> int:
-        """Rigid-body marker on the ground at a point (model frame, m)."""
-        import exudyn.itemInterface as ii
-        return self._mbs.AddMarker(ii.MarkerBodyRigid(bodyNumber=self.body,
-                                                      localPosition=[float(c) for c in point]))
-
-
 def _required_positions(box, shaft, options) -> list[float]:
     items = [c.position for c in box.components_on(shaft.name)]
     if shaft.name == box.input_shaft:
@@ -140,9 +101,6 @@ def _required_positions(box, shaft, options) -> list[float]:
 
 
 def _add_shaft(mbs, box, shaft, frame: ModelFrame, options: BuildOptions) -> ShaftEntry:
-    import exudyn as exu
-    import exudyn.itemInterface as ii
-
     positions = station_positions(shaft, _required_positions(box, shaft, options),
                                   options.max_element_length)
     fe = ShaftModel.assemble(shaft, positions)
@@ -155,7 +113,7 @@ def _add_shaft(mbs, box, shaft, frame: ModelFrame, options: BuildOptions) -> Sha
     entry = ShaftEntry(shaft.name, fe, stations, direction)
     nodes = [st.node for st in stations]
     if options.shaft_elements == "timoshenko":
-        t = np.kron(np.eye(len(nodes)), np.eye(6) if direction > 0 else _FLIP)
+        t = shaft_transform(len(nodes), direction)
         k, m = t.T @ fe.stiffness @ t, t.T @ fe.mass @ t
         entry.objects.append(mbs.AddObject(ii.ObjectGenericODE2(
             nodeNumbers=nodes, massMatrix=matrix(m), stiffnessMatrix=matrix(k))))
@@ -166,9 +124,6 @@ def _add_shaft(mbs, box, shaft, frame: ModelFrame, options: BuildOptions) -> Sha
 
 def _add_beams(mbs, shaft, fe: ShaftModel, nodes) -> list[int]:
     """Exudyn geometrically exact beams between consecutive stations."""
-    import exudyn as exu
-    import exudyn.itemInterface as ii
-
     mat = shaft.material
     out = []
     for i, (a, b) in enumerate(zip(fe.positions[:-1], fe.positions[1:])):
@@ -196,8 +151,6 @@ def _add_bodies(mbs, box, reg: Registry) -> None:
     Tait-Bryan node, whose mass matrix is recomputed every step) and, in time
     integration, the shaft's gyroscopic matrix.
     """
-    import exudyn as exu
-    import exudyn.itemInterface as ii
 
     inertia: dict[str, list] = {name: [] for name in reg.shafts}
     for gear in box.gears.values():
@@ -228,18 +181,13 @@ def _add_bodies(mbs, box, reg: Registry) -> None:
                 part.item = entry.lumped
 
 
-def _add_bearing(mbs, ground: _Ground, bearing, reg: Registry, speed: float) -> Part:
+def _add_bearing(mbs, ground: Ground, bearing, reg: Registry, speed: float) -> Part:
     """Spring-damper station -> housing; its stiffness is the law's tangent at zero load
     until the static solution replaces it (see `BuiltModel.solve_static`)."""
-    import exudyn.itemInterface as ii
 
     station = reg.shafts[bearing.shaft].station(bearing.position)
     k = bearing_stiffness_6x6(bearing.stiffness, None, speed)
-    d = np.zeros((6, 6))
-    if bearing.damping is not None:
-        from .laws import BEARING_TO_MODEL
-        idx = list(BEARING_TO_MODEL) + [3]
-        d[np.ix_(idx, idx)] = bearing.damping.matrix()
+    d = np.zeros((6, 6)) if bearing.damping is None else bearing_damping_6x6(bearing.damping)
     if reg.housing is not None:
         m_ground = reg.housing.markers[bearing.name]
     else:
@@ -251,38 +199,8 @@ def _add_bearing(mbs, ground: _Ground, bearing, reg: Registry, speed: float) -> 
                 {"ground_marker": m_ground, "node_marker": m_node, "speed": speed})
 
 
-def mesh_coefficients(contact, line_of_action, center_a, center_b) -> np.ndarray:
-    """Mesh compression per unit motion of the two gear stations (12 values).
-
-    delta = n . (u_A + theta_A x r_A) - n . (u_B + theta_B x r_B), r = contact - centre:
-    the linearized kinematics of the flanks along the fixed line of action.
-
-    Parameters
-    ----------
-    contact : array_like, shape (3,)
-        Pitch point (model frame, m).
-    line_of_action : array_like, shape (3,)
-        Unit direction of the force of gear A on gear B (model frame, -).
-    center_a, center_b : array_like, shape (3,)
-        Station points of gear A and gear B (model frame, m).
-
-    Returns
-    -------
-    numpy.ndarray, shape (12,)
-        Coefficients on (u, theta) of station A then station B (-, m/rad).
-    """
-    n = np.asarray(line_of_action, dtype=float)
-    contact = np.asarray(contact, dtype=float)
-    arm_a, arm_b = contact - center_a, contact - center_b
-    return np.concatenate([n, np.cross(arm_a, n), -n, -np.cross(arm_b, n)])
-
-
 def _add_mesh(mbs, ground, pair, mesh_state, reg: Registry, frame: ModelFrame,
               options: BuildOptions) -> MeshEntry:
-    import exudyn as exu
-    import exudyn.itemInterface as ii
-    from .mesh_law import mesh_law_for
-
     sa, sb = reg.gears[pair.gear_a.name].station, reg.gears[pair.gear_b.name].station
     contact = frame.to_model(mesh_state.pitch_point)
     n = frame.to_model(mesh_state.line_of_action)
@@ -307,8 +225,6 @@ def _add_mesh(mbs, ground, pair, mesh_state, reg: Registry, frame: ModelFrame,
 
 def _add_mesh_coordinate(mbs, ground, entry: MeshEntry, c: np.ndarray, stations) -> None:
     """Auxiliary coordinate delta = c . q (linear constraint) carrying the mesh spring."""
-    import exudyn.itemInterface as ii
-
     node = mbs.AddNode(ii.NodeGenericODE2(numberOfODE2Coordinates=1, referenceCoordinates=[0.0],
                                           initialCoordinates=[0.0], initialCoordinates_t=[0.0]))
     m_gears = mbs.AddMarker(ii.MarkerObjectODE2Coordinates(objectNumber=entry.connector))
@@ -328,10 +244,8 @@ def _add_mesh_coordinate(mbs, ground, entry: MeshEntry, c: np.ndarray, stations)
     entry.coordinate_node = node
 
 
-def _add_drives(mbs, ground: _Ground, box, reg: Registry, options: BuildOptions) -> None:
+def _add_drives(mbs, ground: Ground, box, reg: Registry, options: BuildOptions) -> None:
     """Torsion constraints (active per analysis phase) and static torque loads."""
-    import exudyn.itemInterface as ii
-
     ends = {"input": (box.input_shaft, options.input_position or 0.0, options.input_boundary),
             "output": (box.output_shaft, options.output_position, options.output_boundary)}
     for role, (shaft_name, position, boundary) in ends.items():

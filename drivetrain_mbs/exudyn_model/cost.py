@@ -15,11 +15,18 @@ variants built from the same gearbox (the cheapest of ``repeats`` runs):
 from __future__ import annotations
 
 import dataclasses
+import warnings
 
+import exudyn.itemInterface as ii
 import numpy as np
 
+from ..gearbox import Gearbox
+from .builder import build
+from .model import BuiltModel
+from .options import BuildOptions
 
-def seconds_per_step(model, duration: float, step: float, repeats: int = 2) -> float:
+
+def seconds_per_step(model: BuiltModel, duration: float, step: float, repeats: int = 2) -> float:
     """Cheapest measured wall time per step of short runs of a built model (s).
 
     Parameters
@@ -41,7 +48,7 @@ def seconds_per_step(model, duration: float, step: float, repeats: int = 2) -> f
     return min(model.integrate(duration, step).seconds_per_step for _ in range(repeats))
 
 
-def duplicate_bearings(model, scale: float = 1e-9) -> None:
+def duplicate_bearings(model: BuiltModel, scale: float = 1e-9) -> None:
     """Add a second, scaled-down connector beside every bearing connector (benchmarks).
 
     Parameters
@@ -51,9 +58,6 @@ def duplicate_bearings(model, scale: float = 1e-9) -> None:
     scale : float, optional
         Factor on stiffness and damping of the copies (-).
     """
-    import warnings
-
-    import exudyn.itemInterface as ii
     for part in model.registry.bearings.values():
         params = model.mbs.GetObject(part.item)
         k = scale * np.asarray(params["stiffness"])
@@ -65,7 +69,7 @@ def duplicate_bearings(model, scale: float = 1e-9) -> None:
         model.mbs.Assemble()
 
 
-def step_cost_split(box, options, duration: float = 0.01, step: float = 2e-5) -> dict:
+def step_cost_split(box: Gearbox, options: BuildOptions, duration: float = 0.01, step: float = 2e-5) -> dict:
     """Cost per step of a run and its split (see the module documentation).
 
     Parameters
@@ -85,7 +89,6 @@ def step_cost_split(box, options, duration: float = 0.01, step: float = 2e-5) ->
         Seconds per step: ``total``, ``housing``, ``mesh_laws``, ``bearings``,
         ``shafts_and_solver``.
     """
-    from .builder import build
     total = seconds_per_step(build(box, options=options), duration, step)
     rigid = dataclasses.replace(options, housing="rigid")
     t_rigid = seconds_per_step(build(box, options=rigid), duration, step)

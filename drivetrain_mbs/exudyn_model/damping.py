@@ -21,8 +21,14 @@ import dataclasses
 
 import numpy as np
 
+from ..components.mesh_damping import mesh_damping
+from .mesh_law import MeshLaw
+from .phase import Phase
+from .registry import ShaftEntry
 
-def shaft_damping_block(model, entry, spec) -> np.ndarray | None:
+
+def shaft_damping_block(model: BuiltModel, entry: ShaftEntry,
+                        spec: DampingSpec | None) -> np.ndarray | None:
     """Kelvin-Voigt damping of one shaft's stations (N s/m, N m s/rad), or None.
 
     Parameters
@@ -41,7 +47,7 @@ def shaft_damping_block(model, entry, spec) -> np.ndarray | None:
     """
     if spec is None or not any(spec.shaft):
         return None
-    idx = np.concatenate([np.arange(6) + model.coordinate_index(st) for st in entry.stations])
+    idx = model.station_indices(entry.stations)
     block = np.zeros((len(idx), len(idx)))
     for k_w, group in zip(spec.shaft, ("bending", "torsion", "axial")):
         if k_w:
@@ -49,14 +55,14 @@ def shaft_damping_block(model, entry, spec) -> np.ndarray | None:
     return block
 
 
-def set_bearing_damping(model, phase: str, spec) -> None:
+def set_bearing_damping(model: BuiltModel, phase: Phase, spec: DampingSpec | None) -> None:
     """Bearing spring-damper damping for a phase: the spec's in time integration.
 
     Parameters
     ----------
     model : BuiltModel
         The model.
-    phase : str
+    phase : {"static", "dynamic", "transient"}
         Analysis phase.
     spec : DampingSpec or None
         The damping of time integration.
@@ -70,7 +76,8 @@ def set_bearing_damping(model, phase: str, spec) -> None:
         model.mbs.SetObjectParameter(part.item, "damping", d.tolist())
 
 
-def damped_law(model, name: str, law, spec):
+def damped_law(model: BuiltModel, name: str, law: MeshLaw,
+               spec: DampingSpec | None) -> MeshLaw:
     """A mesh law with the spec's mesh damping (the law itself when the spec leaves it).
 
     Parameters
@@ -93,7 +100,6 @@ def damped_law(model, name: str, law, spec):
         return law
     if isinstance(spec.mesh, float):
         return dataclasses.replace(law, damping=spec.mesh, proportional_damping=False)
-    from ..components.mesh_damping import mesh_damping
     pair = model.box.meshes[name]
     torque = abs(model.state.meshes[name].torque_a)
     curve = mesh_damping(pair, spec.mesh, torque=torque or None, points=90)
@@ -101,14 +107,14 @@ def damped_law(model, name: str, law, spec):
                                proportional_damping=spec.mesh.model == "time_varying")
 
 
-def set_housing_damping(model, phase: str, spec) -> None:
+def set_housing_damping(model: BuiltModel, phase: Phase, spec: DampingSpec | None) -> None:
     """A flexible housing's own damping: off in time integration when the spec says so.
 
     Parameters
     ----------
     model : BuiltModel
         The model.
-    phase : str
+    phase : {"static", "dynamic", "transient"}
         Analysis phase.
     spec : DampingSpec or None
         The damping of time integration (``housing=False`` removes the housing's).

@@ -33,18 +33,29 @@ A gearbox with `housing_mounts` puts the feet on elastic mounts instead
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
 from pathlib import Path
 
+import exudyn as exu
 import numpy as np
+from housing_models.catalog import resolve
+from housing_models.reduced import ReducedHousing
 
+from ..components.series_stiffness import SeriesStiffness
 from ..errors import ModelError
+from ..gearbox import Gearbox
+from .bearing_state import is_native
+from .frame import ModelFrame
+from .ground import Ground
+from .housing_ffrf import add_ffrf_housing
+from .housing_items import HousingEntry, bore_nodes, matrix_element, modal_node, offset_transform
+from .housing_mounts import add_mounted_housing
 from .laws import BEARING_TO_MODEL
+from .options import BuildOptions
 
 _CACHE: dict = {}
 
 
-def load_housing(box, options):
+def load_housing(box: Gearbox, options: BuildOptions) -> ReducedHousing:
     """The gearbox's reduced housing, truncated to the options' mode count.
 
     Parameters
@@ -62,8 +73,6 @@ def load_housing(box, options):
     if box.housing_model is None:
         raise ModelError("the series and flexible couplings need a housing_model "
                          "(a catalog name or a housing file)", "housing_model")
-    from housing_models import ReducedHousing
-    from housing_models.catalog import resolve
     path = Path(resolve(box.housing_model))
     st = path.stat()  # a file replaced (atomically: a new inode) within one mtime tick differs
     key = (str(path.resolve()), st.st_mtime_ns, st.st_size, st.st_ino)
@@ -79,29 +88,7 @@ def load_housing(box, options):
     return housing
 
 
-def offset_transform(rotation: np.ndarray, offset) -> np.ndarray:
-    """Six bore coordinates (housing frame, at the bore centre) -> a point's, model frame.
-
-    Parameters
-    ----------
-    rotation : numpy.ndarray, shape (3, 3)
-        v_model = rotation @ v_housing (-).
-    offset : array_like, shape (3,)
-        Point minus bore centre, housing frame (m).
-
-    Returns
-    -------
-    numpy.ndarray, shape (6, 6)
-        T with (u_p, theta)_model = T (t, theta)_housing; u_p = t + theta x r.
-    """
-    r = np.asarray(offset, dtype=float)
-    skew = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-    rigid = np.block([[np.eye(3), -skew], [np.zeros((3, 3)), np.eye(3)]])
-    r6 = np.kron(np.eye(2), rotation)
-    return r6 @ rigid
-
-
-def series_gearbox(box, housing, frame):
+def series_gearbox(box: Gearbox, housing: ReducedHousing, frame: ModelFrame) -> Gearbox:
     """The gearbox with every bearing law in series with its bore's static compliance.
 
     Parameters
@@ -118,7 +105,6 @@ def series_gearbox(box, housing, frame):
     Gearbox
         Same gearbox, bearings with `SeriesStiffness` laws.
     """
-    from ..components.series_stiffness import SeriesStiffness
     bearings = []
     for b in box.bearings.values():
         bore = housing.bores[b.bore_name]
@@ -130,84 +116,9 @@ def series_gearbox(box, housing, frame):
     return dataclasses.replace(box, bearings=bearings)
 
 
-@dataclass
-class HousingEntry:
-    """The flexible housing in a built model.
-
-    Attributes
-    ----------
-    housing : ReducedHousing
-        The reduced housing.
-    element : int
-        Exudyn object (generic element or FFRF body).
-    nodes : list of int
-        Exudyn nodes whose coordinates are the housing's, in order.
-    markers : dict
-        Bearing name -> rigid marker its connector acts on.
-    transform : numpy.ndarray
-        T, Exudyn node coordinates = T @ housing coordinates.
-    size : int
-        Number of ODE2 coordinates of the housing nodes (-).
-    skip : int
-        Leading node coordinates that are not housing coordinates (the held FFRF
-        frame) (-).
-    massless : bool
-        The static housing of the coupled series coupling (no mass: Exudyn's
-        initial accelerations are then not computed, the run starts at rest).
-    bearing_nodes : dict
-        Bearing name -> its bore node (``"matrix"`` element only).
-    damping_off : bool
-        The housing's own damping is switched off (a time integration with
-        ``DampingSpec(housing=False)``).
-    """
-
-    housing: object
-    element: int
-    nodes: list
-    markers: dict = field(default_factory=dict)
-    transform: np.ndarray | None = None
-    size: int = 0
-    skip: int = 0
-    massless: bool = False
-    bearing_nodes: dict = field(default_factory=dict)
-    damping_off: bool = False
-
-    def housing_coordinates(self, q_nodes: np.ndarray) -> np.ndarray:
-        """Housing coordinates from the Exudyn node coordinates (any trailing shape).
-
-        Parameters
-        ----------
-        q_nodes : numpy.ndarray, shape (size, ...)
-            Node coordinates (m, rad, modal).
-
-        Returns
-        -------
-        numpy.ndarray
-            Housing coordinates q (bore motions in the housing frame, modal).
-        """
-        return np.linalg.solve(self.transform, np.asarray(q_nodes)[self.skip:])
-
-    def set_damping(self, mbs, damping: np.ndarray) -> None:
-        """Set the housing's damping matrix on its Exudyn item.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            The system.
-        damping : numpy.ndarray, shape (m, m)
-            Damping on the housing coordinates (N s/m by coordinate).
-        """
-        import exudyn as exu
-        if self.skip == 0:  # the constant-matrix element, on the node coordinates
-            t_inv = np.linalg.inv(self.transform)
-            mbs.SetObjectParameter(self.element, "dampingMatrix",
-                                   exu.MatrixContainer(t_inv.T @ damping @ t_inv))
-        else:
-            mbs.SetObjectParameter(self.element, "dampingMatrixReduced",
-                                   exu.MatrixContainer(damping))
-
-
-def add_flexible_housing(mbs, ground, box, housing, frame, options) -> HousingEntry:
+def add_flexible_housing(mbs: exu.MainSystem, ground: Ground, box: Gearbox,
+                         housing: ReducedHousing, frame: ModelFrame,
+                         options: BuildOptions) -> HousingEntry:
     """Add the reduced housing, grounded at its feet or on the gearbox's mounts, and one
     bearing marker per bore (mounted: see `housing_mounts`).
 
@@ -215,7 +126,7 @@ def add_flexible_housing(mbs, ground, box, housing, frame, options) -> HousingEn
     ----------
     mbs : exudyn.MainSystem
         The system (shaft nodes already added, so the housing coordinates follow them).
-    ground : _Ground
+    ground : Ground
         Ground body and markers.
     box : Gearbox
         The gearbox.
@@ -233,12 +144,10 @@ def add_flexible_housing(mbs, ground, box, housing, frame, options) -> HousingEn
     """
     seats = _seats(box, housing, laws=options.housing_element == "matrix")
     if box.housing_mounts is not None:  # feet on elastic mounts: a floating housing
-        from .housing_mounts import add_mounted_housing
         return add_mounted_housing(mbs, ground, housing, box.housing_mounts, frame, seats,
                                    options)
     if options.housing_element == "matrix":
         return _add_matrix_housing(mbs, housing, frame, seats)
-    from .housing_ffrf import add_ffrf_housing
     return add_ffrf_housing(mbs, ground, housing, frame, seats, options.housing_points)
 
 
@@ -247,7 +156,6 @@ def _seats(box, housing, laws: bool = True) -> dict:
 
     ``laws=False`` (the FFRF body: its bearings act on super-element markers, not on
     bore nodes) refuses non-constant bearing laws."""
-    from .bearing_state import is_native
     seats = {name: (None, np.asarray(b.position, dtype=float)) for name, b in housing.bores.items()}
     for b in box.bearings.values():
         if not laws and not is_native(b.stiffness):
@@ -262,7 +170,8 @@ def _seats(box, housing, laws: bool = True) -> dict:
     return seats
 
 
-def add_static_housing(mbs, box, housing, frame) -> HousingEntry:
+def add_static_housing(mbs: exu.MainSystem, box: Gearbox, housing: ReducedHousing,
+                       frame: ModelFrame) -> HousingEntry:
     """The housing's static stiffness on massless bore nodes (coupled series coupling).
 
     The Craig-Bampton stiffness without its modes is the housing's exact static
@@ -287,91 +196,6 @@ def add_static_housing(mbs, box, housing, frame) -> HousingEntry:
     """
     return _add_matrix_housing(mbs, housing.truncated(0), frame, _seats(box, housing),
                                massless=True)
-
-
-def bore_nodes(mbs, housing, frame, seats) -> tuple[list, list, dict, dict]:
-    """One rigid node per bore at its bearing's centre (model frame) and the bearing markers.
-
-    Parameters
-    ----------
-    mbs : exudyn.MainSystem
-        The system.
-    housing : ReducedHousing
-        The housing.
-    frame : ModelFrame
-        Model frame.
-    seats : dict
-        Bore name -> (bearing name or None, bearing centre in the housing frame (m)).
-
-    Returns
-    -------
-    (list, list, dict, dict)
-        Per bore the 6x6 `offset_transform` (node coordinates = T bore-centre motion),
-        the nodes, bearing name -> marker, and bearing name -> node.
-    """
-    import exudyn.itemInterface as ii
-    transforms, nodes, markers, bearing_nodes = [], [], {}, {}
-    for bore_name, bore in housing.bores.items():
-        bearing, point = seats[bore_name]
-        transforms.append(offset_transform(frame.rotation, point - bore.position))
-        node = mbs.AddNode(ii.NodeRigidBodyRxyz(
-            referenceCoordinates=[float(c) for c in frame.to_model(point)] + [0.0, 0.0, 0.0]))
-        nodes.append(node)
-        if bearing is not None:
-            markers[bearing] = mbs.AddMarker(ii.MarkerNodeRigid(nodeNumber=node))
-            bearing_nodes[bearing] = node
-    return transforms, nodes, markers, bearing_nodes
-
-
-def modal_node(mbs, count: int) -> int:
-    """A generic node for ``count`` modal coordinates, at rest.
-
-    Parameters
-    ----------
-    mbs : exudyn.MainSystem
-        The system.
-    count : int
-        Number of coordinates (-).
-
-    Returns
-    -------
-    int
-        The node.
-    """
-    import exudyn.itemInterface as ii
-    return mbs.AddNode(ii.NodeGenericODE2(
-        numberOfODE2Coordinates=count, referenceCoordinates=[0.0] * count,
-        initialCoordinates=[0.0] * count, initialCoordinates_t=[0.0] * count))
-
-
-def matrix_element(mbs, nodes, transform: np.ndarray, mass, stiffness, damping) -> int:
-    """Constant-matrix element of (M, K, D) on housing coordinates z, nodes x = T z.
-
-    Parameters
-    ----------
-    mbs : exudyn.MainSystem
-        The system.
-    nodes : list of int
-        The element's nodes, whose coordinates are x.
-    transform : numpy.ndarray
-        T (-, m).
-    mass, stiffness, damping : numpy.ndarray
-        Matrices on z (kg, N/m, N s/m by coordinate).
-
-    Returns
-    -------
-    int
-        The `ObjectGenericODE2` carrying T^-T (M, K, D) T^-1.
-    """
-    import exudyn as exu
-    import exudyn.itemInterface as ii
-    t_inv = np.linalg.inv(transform)
-
-    def moved(a):
-        return exu.MatrixContainer(t_inv.T @ a @ t_inv)
-    return mbs.AddObject(ii.ObjectGenericODE2(
-        nodeNumbers=nodes, massMatrix=moved(mass), stiffnessMatrix=moved(stiffness),
-        dampingMatrix=moved(damping)))
 
 
 def _add_matrix_housing(mbs, housing, frame, seats, massless: bool = False) -> HousingEntry:
@@ -408,7 +232,7 @@ def point_accelerations(entry: HousingEntry, q_tt: np.ndarray) -> dict:
     return {name: (p.rows @ q).T for name, p in entry.housing.measuring_points.items()}
 
 
-def surface_normal(housing, point) -> np.ndarray:
+def surface_normal(housing: ReducedHousing, point: np.ndarray) -> np.ndarray:
     """Outward normal of the surface patch nearest to a point (housing frame).
 
     Parameters
@@ -429,7 +253,7 @@ def surface_normal(housing, point) -> np.ndarray:
     return n / np.linalg.norm(n)
 
 
-def housing_coordinates(model, q: np.ndarray) -> np.ndarray:
+def housing_coordinates(model: BuiltModel, q: np.ndarray) -> np.ndarray:
     """The flexible housing's own coordinates in a model coordinate vector.
 
     Parameters

@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import exudyn as exu
+import exudyn.itemInterface as ii
 import numpy as np
+from housing_models.reduced import ReducedHousing
 
-from .housing import HousingEntry, offset_transform
+from .frame import ModelFrame
+from .ground import Ground
+from .housing_items import HousingEntry, modal_node, offset_transform
 
 
-def virtual_points(radius: float, axis, count: int) -> np.ndarray:
+def virtual_points(radius: float, axis: np.ndarray, count: int) -> np.ndarray:
     """Offsets of the virtual points of a bore marker from its centre (housing frame).
 
     Parameters
@@ -35,7 +40,8 @@ def virtual_points(radius: float, axis, count: int) -> np.ndarray:
     return radius * (np.outer(np.cos(phi), e1) + np.outer(np.sin(phi), e2))
 
 
-def bore_clusters(housing, frame, seats, points: int) -> dict:
+def bore_clusters(housing: ReducedHousing, frame: ModelFrame, seats: dict,
+                  points: int) -> dict:
     """Virtual points of each bearing's bore: positions and rows, model frame.
 
     Parameters
@@ -89,8 +95,9 @@ def held_frame_inertia(m: int) -> dict:
     return out
 
 
-def ffrf_body(mbs, housing, clusters: dict, inertia: dict | None = None,
-              damping: np.ndarray | None = None):
+def ffrf_body(mbs: exu.MainSystem, housing: ReducedHousing, clusters: dict,
+              inertia: dict | None = None,
+              damping: np.ndarray | None = None) -> tuple[int, int, int, dict]:
     """An `ObjectFFRFreducedOrder` on a rigid frame node at the model origin.
 
     Parameters
@@ -113,13 +120,9 @@ def ffrf_body(mbs, housing, clusters: dict, inertia: dict | None = None,
     (int, int, int, dict)
         Frame node, modal node, body and the markers by cluster name.
     """
-    import exudyn as exu
-    import exudyn.itemInterface as ii
     m = housing.n_coordinates
     frame_node = mbs.AddNode(ii.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6))
-    modal = mbs.AddNode(ii.NodeGenericODE2(numberOfODE2Coordinates=m, referenceCoordinates=[0.0] * m,
-                                           initialCoordinates=[0.0] * m,
-                                           initialCoordinates_t=[0.0] * m))
+    modal = modal_node(mbs, m)
     inertia = held_frame_inertia(m) if inertia is None else inertia
     ids, positions, rows = {}, [], []
     for name, (points, block) in clusters.items():
@@ -143,14 +146,15 @@ def ffrf_body(mbs, housing, clusters: dict, inertia: dict | None = None,
     return frame_node, modal, body, markers
 
 
-def add_ffrf_housing(mbs, ground, housing, frame, seats, points: int) -> HousingEntry:
+def add_ffrf_housing(mbs: exu.MainSystem, ground: Ground, housing: ReducedHousing,
+                     frame: ModelFrame, seats: dict, points: int) -> HousingEntry:
     """Reduced housing as an FFRF body with a held frame and super-element bore markers.
 
     Parameters
     ----------
     mbs : exudyn.MainSystem
         The system.
-    ground : _Ground
+    ground : Ground
         Ground body and coordinate marker.
     housing : ReducedHousing
         The housing.
@@ -166,7 +170,6 @@ def add_ffrf_housing(mbs, ground, housing, frame, seats, points: int) -> Housing
     HousingEntry
         Items and markers; the housing coordinates are the modal node's.
     """
-    import exudyn.itemInterface as ii
     m = housing.n_coordinates
     frame_node, modal, body, markers = ffrf_body(mbs, housing,
                                                  bore_clusters(housing, frame, seats, points))

@@ -36,11 +36,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import exudyn as exu
+import exudyn.itemInterface as ii
 import numpy as np
+from housing_models.floating import ffrf_invariants
+from housing_models.reduced import ReducedHousing
 
-from ..components.mounts import rigid_transfer
+from ..components.mounts import HousingMounts, rigid_transfer
 from ..errors import ModelError
-from .housing import HousingEntry, bore_nodes, matrix_element, modal_node
+from .frame import ModelFrame
+from .ground import Ground
+from .housing_ffrf import bore_clusters, ffrf_body
+from .housing_items import HousingEntry, bore_nodes, matrix_element, modal_node
+from .options import BuildOptions
 
 FOOT_POINT_SPREAD = 0.02
 """Half distance of the six virtual points of a foot marker of the FFRF body (m)."""
@@ -98,7 +106,7 @@ class MountedHousingEntry(HousingEntry):
         """Whether the mount connectors act at the frame origin."""
         return self.kind == "matrix"
 
-    def set_damping(self, mbs, damping: np.ndarray) -> None:
+    def set_damping(self, mbs: exu.MainSystem, damping: np.ndarray) -> None:
         """Set the housing's damping matrix on its Exudyn item.
 
         Parameters
@@ -111,21 +119,21 @@ class MountedHousingEntry(HousingEntry):
         if self.kind == "matrix":
             super().set_damping(mbs, damping)
             return
-        import exudyn as exu
         t_inv = np.linalg.inv(self.transform)     # FFRF body: its modal block of x
         mbs.SetObjectParameter(self.element, "dampingMatrixReduced",
                                exu.MatrixContainer((t_inv.T @ damping @ t_inv)[6:, 6:]))
 
 
-def add_mounted_housing(mbs, ground, housing, mounts, frame, seats,
-                        options) -> MountedHousingEntry:
+def add_mounted_housing(mbs: exu.MainSystem, ground: Ground, housing: ReducedHousing,
+                        mounts: HousingMounts, frame: ModelFrame, seats: dict,
+                        options: BuildOptions) -> MountedHousingEntry:
     """Add the reduced housing on its mounts, bearing markers per bore, mount connectors.
 
     Parameters
     ----------
     mbs : exudyn.MainSystem
         The system (shaft nodes already added, so the housing coordinates follow them).
-    ground : _Ground
+    ground : Ground
         Ground body and markers.
     housing : ReducedHousing
         The housing, with `FloatingTerms`.
@@ -167,7 +175,6 @@ def _frame_block(nb: int, m: int, frame) -> np.ndarray:
 
 
 def _matrix_items(mbs, housing, frame, seats, feet):
-    import exudyn.itemInterface as ii
     free = housing.floating_housing()
     m, nb = housing.n_coordinates, 6 * len(housing.bores)
     t = _frame_block(nb, m, frame)
@@ -186,10 +193,6 @@ def _matrix_items(mbs, housing, frame, seats, feet):
 
 
 def _ffrf_items(mbs, housing, frame, seats, feet, points: int):
-    from housing_models.floating import ffrf_invariants
-
-    from ..components.mounts import rigid_transfer
-    from .housing_ffrf import bore_clusters, ffrf_body
     free = housing.floating_housing()
     m, nb = housing.n_coordinates, 6 * len(housing.bores)
     t = _frame_block(nb, m, frame)                     # modal node: q = (b - G r, e)
@@ -213,7 +216,6 @@ def _ffrf_items(mbs, housing, frame, seats, feet, points: int):
 def _add_mounts(mbs, ground, frame, mounts, entry: MountedHousingEntry, markers) -> dict:
     """A spring-damper from ground to each mounted foot, model frame (moved to the frame
     origin if the entry's markers are there)."""
-    import exudyn.itemInterface as ii
     r6 = np.kron(np.eye(2), frame.rotation)
     out = {}
     for name, point in entry.feet.items():
@@ -230,7 +232,7 @@ def _add_mounts(mbs, ground, frame, mounts, entry: MountedHousingEntry, markers)
     return out
 
 
-def mount_loads(model) -> dict:
+def mount_loads(model: BuiltModel) -> dict:
     """Loads on the mounts' supports at the model's current state, housing frame.
 
     Parameters
@@ -244,7 +246,6 @@ def mount_loads(model) -> dict:
         Foot name -> (F_x, F_y, F_z, M_x, M_y, M_z) the housing puts on the mount, at the
         foot centre (N, N m).
     """
-    import exudyn as exu
     entry = model.registry.housing
     if not isinstance(entry, MountedHousingEntry):
         raise ModelError("the model's housing is not on mounts (flexible coupling with "

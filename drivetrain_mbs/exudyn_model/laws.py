@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
+
+from ..components.bearing import BearingStiffness
+from ..components.bearing_damping import BearingDamping
 
 # bearing frame (x, y radial, z axial, tilt x, tilt y) -> model coordinates
 # (u_x axial, u_y, u_z, theta_x spin, theta_y, theta_z)
@@ -10,7 +15,8 @@ BEARING_TO_MODEL = (1, 2, 0, 4, 5)
 """Model coordinate index of each bearing-frame coordinate."""
 
 
-def bearing_stiffness_6x6(law, load=None, speed: float = 0.0) -> np.ndarray:
+def bearing_stiffness_6x6(law: BearingStiffness, load: np.ndarray | None = None,
+                          speed: float = 0.0) -> np.ndarray:
     """Tangent bearing stiffness in model coordinates, spin left free.
 
     Parameters
@@ -35,7 +41,27 @@ def bearing_stiffness_6x6(law, load=None, speed: float = 0.0) -> np.ndarray:
     return out
 
 
-def bearing_user_function(law, speed: float, damping=None):
+def bearing_damping_6x6(damping: BearingDamping) -> np.ndarray:
+    """A viscous bearing damping in model coordinates (spin included).
+
+    Parameters
+    ----------
+    damping : BearingDamping
+        Translational (x, y radial, z axial) and rotational components.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, 6)
+        Damping on (u_x, u_y, u_z, theta_x, theta_y, theta_z) (N s/m, N m s/rad).
+    """
+    idx = list(BEARING_TO_MODEL) + [3]
+    out = np.zeros((6, 6))
+    out[np.ix_(idx, idx)] = damping.matrix()
+    return out
+
+
+def bearing_user_function(law: BearingStiffness, speed: float,
+                          damping: np.ndarray | None = None) -> Callable:
     """Exudyn spring-force user function evaluating a bearing law exactly.
 
     Parameters

@@ -4,11 +4,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..components.bearing_damping import BearingDamping
+from ..errors import ModelError
+from .bearing_state import bearing_displacement, is_native, tangent_6x6
+from .kinematics import mesh_coefficients, shaft_transform
+from .laws import BEARING_TO_MODEL, bearing_damping_6x6, bearing_stiffness_6x6
+
 
 class ModelMatrices:
     """Mesh rows, gyroscopic, shaft, bearing stiffness and damping matrices of a model.
 
-    A mixin of `BuiltModel`: it uses the model's registry, coordinates and static state.
+    A mixin of `BuiltModel`: it uses the model's registry, coordinates
+    (`coordinate_index`, `station_indices`, `n_coordinates`), `static_solution` and
+    its shaft-stiffness cache.
     """
 
     def mesh_vector(self, name: str) -> np.ndarray:
@@ -24,7 +32,6 @@ class ModelMatrices:
         numpy.ndarray, shape (n_coordinates,)
             The vector (- and m/rad); see `mesh_coefficients`.
         """
-        from .builder import mesh_coefficients
         mesh = self.registry.meshes[name]
         sa, sb = (self.registry.gears[g].station for g in mesh.gears)
         local = mesh_coefficients(mesh.contact, mesh.line_of_action, sa.point, sb.point)
@@ -34,7 +41,7 @@ class ModelMatrices:
             c[i:i + 6] += part
         return c
 
-    def bearing_stiffness(self, name: str, load, speed: float) -> tuple[np.ndarray, np.ndarray]:
+    def bearing_stiffness(self, name: str, load: np.ndarray, speed: float) -> tuple[np.ndarray, np.ndarray]:
         """A bearing's tangent stiffness placed in full coordinates.
 
         Constant laws ignore the load; other laws are differentiated at the
@@ -56,12 +63,11 @@ class ModelMatrices:
         tuple of numpy.ndarray
             (indices (6,), 6x6 stiffness) of the bearing's station coordinates.
         """
-        from .bearing_state import bearing_displacement, is_native, tangent_6x6
-        from .laws import BEARING_TO_MODEL, bearing_stiffness_6x6
         part = self.registry.bearings[name]
         law = self.box.bearings[name].stiffness
-        if not is_native(law) and self._static is not None:
-            k = tangent_6x6(law, bearing_displacement(self, name, self._static.coordinates), speed)
+        static = self.static_solution
+        if not is_native(law) and static is not None:
+            k = tangent_6x6(law, bearing_displacement(self, name, static.coordinates), speed)
         else:
             law_load = np.asarray(load)[list(BEARING_TO_MODEL)]
             k = bearing_stiffness_6x6(law, law_load, speed)
@@ -80,25 +86,24 @@ class ModelMatrices:
         numpy.ndarray, shape (n_coordinates, n_coordinates)
             Stiffness (N/m, N m/rad) of that kind, for Kelvin-Voigt damping.
         """
-        from .builder import _FLIP
-        cache = self.__dict__.setdefault("_shaft_stiffness", {})
+        cache = self._shaft_stiffness
         if group in cache:
             return cache[group]
         offsets = {"axial": (0,), "torsion": (3,), "bending": (1, 2, 4, 5)}[group]
         out = np.zeros((self.n_coordinates, self.n_coordinates))
         for entry in self.registry.shafts.values():
             n = len(entry.stations)
-            t = np.kron(np.eye(n), np.eye(6) if entry.direction > 0 else _FLIP)
+            t = shaft_transform(n, entry.direction)
             mask = np.zeros(6 * n, dtype=bool)
             for o in offsets:
                 mask[o::6] = True
             k = t.T @ (entry.fe.stiffness * np.outer(mask, mask)) @ t
-            idx = np.concatenate([np.arange(6) + self.coordinate_index(st) for st in entry.stations])
+            idx = self.station_indices(entry.stations)
             out[np.ix_(idx, idx)] += k
         cache[group] = out
         return out
 
-    def bearing_damping(self, name: str, damping) -> tuple[np.ndarray, np.ndarray]:
+    def bearing_damping(self, name: str, damping: BearingDamping) -> tuple[np.ndarray, np.ndarray]:
         """A viscous bearing damping placed in full coordinates.
 
         Parameters
@@ -113,10 +118,7 @@ class ModelMatrices:
         tuple of numpy.ndarray
             (indices (6,), 6x6 damping in model coordinates) (N s/m, N m s/rad).
         """
-        from .laws import BEARING_TO_MODEL
-        idx = list(BEARING_TO_MODEL) + [3]
-        d = np.zeros((6, 6))
-        d[np.ix_(idx, idx)] = damping.matrix()
+        d = bearing_damping_6x6(damping)
         return np.arange(6) + self.coordinate_index(self.registry.bearings[name].station), d
 
     def bearing_selector(self, name: str) -> np.ndarray:
@@ -135,7 +137,7 @@ class ModelMatrices:
         s = np.zeros((6, self.n_coordinates))
         i = self.coordinate_index(self.registry.bearings[name].station)
         s[:, i:i + 6] = np.eye(6)
-        node = self._bore_node(name)
+        node = self.bore_node(name)
         if node is not None:
             j = int(self.mbs.GetNodeODE2Index(node))
             s[:, j:j + 6] -= np.eye(6)
@@ -158,7 +160,7 @@ class ModelMatrices:
             housing; station and bore node (12) and [[B, -B], [-B, B]] on a flexible one.
         """
         i = np.arange(6) + self.coordinate_index(self.registry.bearings[name].station)
-        node = self._bore_node(name)
+        node = self.bore_node(name)
         if node is None:
             return i, block
         j = np.arange(6) + int(self.mbs.GetNodeODE2Index(node))
@@ -174,14 +176,25 @@ class ModelMatrices:
         """
         entry = self.registry.housing
         if entry is None:
-            from ..errors import ModelError
             raise ModelError("the model has no flexible housing", "options.housing")
         start = 6 * len(self.registry.stations()) + entry.skip
         h = np.zeros((entry.housing.n_coordinates, self.n_coordinates))
         h[:, start:start + len(entry.transform)] = np.linalg.inv(entry.transform)
         return h
 
-    def _bore_node(self, bearing: str):
+    def bore_node(self, bearing: str) -> int | None:
+        """The bore node a bearing's connector acts on (flexible or series housing).
+
+        Parameters
+        ----------
+        bearing : str
+            Bearing name.
+
+        Returns
+        -------
+        int or None
+            Exudyn node of the bore; None on a rigid housing or the FFRF body.
+        """
         entry = self.registry.housing
         return None if entry is None else entry.bearing_nodes.get(bearing)
 
@@ -202,15 +215,14 @@ class ModelMatrices:
         numpy.ndarray, shape (n_coordinates, n_coordinates)
             Skew-symmetric G (N m s/rad).
         """
-        from .builder import _FLIP
         g = np.zeros((self.n_coordinates, self.n_coordinates))
         speed_in = self.operating.input_speed if input_speed is None else input_speed
         speeds = {s: speed_in * r for s, r in self.box.topology.speed_ratio.items()}
         for name, entry in self.registry.shafts.items():
             # G per unit spin about the shaft's own axis, turned into model coordinates
-            t = np.kron(np.eye(len(entry.stations)), np.eye(6) if entry.direction > 0 else _FLIP)
+            t = shaft_transform(len(entry.stations), entry.direction)
             local = t.T @ entry.fe.gyroscopic @ t * speeds[name]
-            idx = np.concatenate([np.arange(6) + self.coordinate_index(st) for st in entry.stations])
+            idx = self.station_indices(entry.stations)
             g[np.ix_(idx, idx)] += local
         for part in list(self.registry.gears.values()) + list(self.registry.disks.values()):
             spin = speeds[part.station.shaft] * self.registry.shafts[part.station.shaft].direction

@@ -12,11 +12,20 @@ error. With zero backlash both flanks stay in contact and the law is linear in g
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
+import exudyn as exu
 import numpy as np
 
 from .._validation import check_real, check_sequence
+from ..components.gear_pair import GearPair
+from ..components.mesh_damping import mesh_damping
+from ..components.mesh_models import PotentialEnergyStiffness
+from ..components.mesh_stiffness import mesh_stiffness
+from ..components.periodic import fourier_amplitudes
+from ..components.transmission_error import transmission_error
+from ..operating_state import MeshState
 
 
 @dataclass(frozen=True)
@@ -141,7 +150,20 @@ class MeshLaw:
             return min(k * (g + self.backlash) + c * delta_rate, 0.0)
         return 0.0
 
-    def symbolic(self):
+    def python_function(self) -> Callable:
+        """The law as a plain Python spring-force user function (the reference, slower).
+
+        Returns
+        -------
+        callable
+            ``f(mbs, t, item, deltaL, deltaL_t, stiffness, damping, offset)`` returning
+            `force` (N).
+        """
+        def force(mbs, t, item, delta, delta_t, stiffness, damping, offset):
+            return self.force(t, delta, delta_t)
+        return force
+
+    def symbolic(self) -> Callable:
         """The same law as an Exudyn symbolic spring-force function.
 
         Returns
@@ -150,7 +172,6 @@ class MeshLaw:
             ``f(mbs, t, item, deltaL, deltaL_t, stiffness, damping, offset)`` built
             from ``exudyn.symbolic`` for `CreateSymbolicUserFunction`.
         """
-        import exudyn as exu
         sym = exu.symbolic
         law = self
 
@@ -184,7 +205,7 @@ def _series(harmonics, angle):
     return float(total) if total.ndim == 0 else total
 
 
-def mesh_law_for(pair, mesh_state, harmonics: int = 8, points: int = 180,
+def mesh_law_for(pair: GearPair, mesh_state: MeshState, harmonics: int = 8, points: int = 180,
                  ste: list | None = None) -> MeshLaw:
     """The mesh law of a gear pair at its operating state, from its component models.
 
@@ -218,12 +239,6 @@ def mesh_law_for(pair, mesh_state, harmonics: int = 8, points: int = 180,
         The law; mesh angle 0 at t = 0 is the instant a tooth pair enters
         contact at gear B's tip (the convention of `mesh_stiffness`).
     """
-    from ..components.mesh_damping import mesh_damping
-    from ..components.mesh_models import PotentialEnergyStiffness
-    from ..components.mesh_stiffness import mesh_stiffness
-    from ..components.periodic import fourier_amplitudes
-    from ..components.transmission_error import transmission_error
-
     torque = abs(mesh_state.torque_a)
     excitation = ()
     if isinstance(pair.stiffness, PotentialEnergyStiffness) and torque > 0.0:

@@ -2,16 +2,33 @@
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
 
+import exudyn as exu
 import numpy as np
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
-from ..errors import ModelError, SolverError
+from .._validation import check_choice
+from ..components.excitation import OperatingPoint
+from ..errors import ModelError
+from ..gearbox import Gearbox
+from ..operating_state import OperatingState
+from .bearing_state import set_bearing_laws
+from .containers import matrix
 from .damping import damped_law, set_bearing_damping, set_housing_damping, shaft_damping_block
+from .frame import ModelFrame
 from .matrices import ModelMatrices
+from .mesh_law import MeshLaw
+from .options import BuildOptions
+from .phase import PHASES, Phase, TransientSetup
 from .registry import Registry, Station
-from .time_integration import TransientSolution, _python_mesh, time_per_step  # noqa: F401 (re-exported)
+from .settings import solver_settings
+from .statics import solve
+from .time_integration import (TransientSolution, engine_order_function, integrate,
+                               set_dalembert)
 
 
 @dataclass(frozen=True)
@@ -40,6 +57,11 @@ class BuiltModel(ModelMatrices):
     Created by `build`; analyses use its methods, so that no code outside
     `drivetrain_mbs.exudyn_model` needs Exudyn item or coordinate numbers.
 
+    One Exudyn system serves every analysis: `set_phase` switches it between the
+    static, dynamic (linearization) and transient (time integration) set-ups
+    (`drivetrain_mbs.exudyn_model.phase`); `solve_static`, `linearize` and
+    `integrate` set their phase themselves.
+
     Parameters
     ----------
     system_container : exudyn.SystemContainer
@@ -58,10 +80,25 @@ class BuiltModel(ModelMatrices):
         Named parts.
     state : OperatingState
         Speeds, torques and mesh loads at the operating point.
+
+    Attributes
+    ----------
+    system_container, mbs, box, operating, options, frame, registry, state
+        The parameters, unchanged for the model's life.
+
+    Notes
+    -----
+    The model's changing state, all of it private and declared in ``__init__``:
+    the static solution (`static_solution`), the phase last set up (`phase`) and
+    the transient set-up it was set up with (`transient_setup`), the native
+    bearing forms chosen by ``bearing_laws="auto"`` (`bearing_law_choice`), the
+    engine-order load function of the current run, and caches of Exudyn user
+    functions (`cached_user_function`) and shaft stiffness matrices.
     """
 
-    def __init__(self, system_container, mbs, box, operating, options, frame, registry: Registry,
-                 state) -> None:
+    def __init__(self, system_container: exu.SystemContainer, mbs: exu.MainSystem,
+                 box: Gearbox, operating: OperatingPoint, options: BuildOptions,
+                 frame: ModelFrame, registry: Registry, state: OperatingState) -> None:
         self.system_container = system_container
         self.mbs = mbs
         self.box = box
@@ -71,10 +108,69 @@ class BuiltModel(ModelMatrices):
         self.registry = registry
         self.state = state
         self._static: StaticSolution | None = None
-        self._user_functions: dict = {}
-        self._mesh_functions: dict = {}
-        self._ramp = (0.0, 0.0)  # input angular acceleration (rad/s^2), duration (s) of a run-up
-        self._damping = None  # DampingSpec of time integration (None: the components' own)
+        self._phase: Phase | None = None
+        self._transient = TransientSetup()
+        self._bearing_law_choice: dict[str, dict] = {}
+        self._excitation_function: object | None = None  # engine-order load of a run
+        self._user_functions: dict[Hashable, object] = {}  # Exudyn user functions by key
+        self._shaft_stiffness: dict[str, np.ndarray] = {}  # `shaft_stiffness` by group
+
+    # --- declared state ---------------------------------------------------------------
+    @property
+    def static_solution(self) -> StaticSolution | None:
+        """The last static solution (`solve_static`), None before the first."""
+        return self._static
+
+    @property
+    def phase(self) -> Phase | None:
+        """The phase the Exudyn system was last set up for (`set_phase`), None before."""
+        return self._phase
+
+    @property
+    def transient_setup(self) -> TransientSetup:
+        """Run-up and damping the transient phase was last set up with (default: none)."""
+        return self._transient
+
+    @property
+    def bearing_law_choice(self) -> dict[str, dict]:
+        """Bearing name -> native form chosen by ``bearing_laws="auto"`` and both forms'
+        stiffness errors, ``{"law": "compact" or "tangent", "compact": e, "tangent": e}``
+        (fractions; inf where a form failed), filled by the transient set-up (a copy)."""
+        return dict(self._bearing_law_choice)
+
+    def record_bearing_law_choice(self, name: str, choice: dict) -> None:
+        """Record the native form chosen for a bearing (see `bearing_law_choice`).
+
+        Parameters
+        ----------
+        name : str
+            Bearing name.
+        choice : dict
+            ``{"law": ..., "compact": error, "tangent": error}``.
+        """
+        self._bearing_law_choice[name] = dict(choice)
+
+    def cached_user_function(self, key: Hashable, create: Callable[[], object]) -> object:
+        """An Exudyn user function of this model, created once per key.
+
+        Symbolic user functions are compiled against the system; the cache keeps
+        each alive and avoids rebuilding it on every transient set-up.
+
+        Parameters
+        ----------
+        key : hashable
+            What the function depends on (e.g. mesh name and law parameters).
+        create : callable
+            Called without arguments to make the function the first time.
+
+        Returns
+        -------
+        object
+            The cached function.
+        """
+        if key not in self._user_functions:
+            self._user_functions[key] = create()
+        return self._user_functions[key]
 
     # --- coordinates ----------------------------------------------------------------
     @property
@@ -98,6 +194,21 @@ class BuiltModel(ModelMatrices):
         """
         return int(self.mbs.GetNodeODE2Index(station.node))
 
+    def station_indices(self, stations: Sequence[Station]) -> np.ndarray:
+        """The ODE2 indices of several stations' coordinates, station by station.
+
+        Parameters
+        ----------
+        stations : sequence of Station
+            Stations of the registry (e.g. a shaft's).
+
+        Returns
+        -------
+        numpy.ndarray of int, shape (6 n,)
+            Six indices per station, in `DOFS` order.
+        """
+        return np.concatenate([np.arange(6) + self.coordinate_index(st) for st in stations])
+
     def station_coordinates(self, station: Station, q: np.ndarray) -> np.ndarray:
         """The six coordinates of a station in a coordinate vector (m, rad).
 
@@ -116,7 +227,7 @@ class BuiltModel(ModelMatrices):
         i = self.coordinate_index(station)
         return q[i:i + 6]
 
-    def held_coordinates(self, phase: str = "dynamic") -> list[int]:
+    def held_coordinates(self, phase: Phase = "dynamic") -> list[int]:
         """Coordinates held by the drive boundaries.
 
         Parameters
@@ -139,7 +250,7 @@ class BuiltModel(ModelMatrices):
         return [self.coordinate_index(d.station) + 3 for d in drives.values()
                 if d.boundary == "speed"]
 
-    def drive_torques(self, phase: str) -> dict[str, float]:
+    def drive_torques(self, phase: Phase) -> dict[str, float]:
         """Torques applied at the drive stations about the model x axis (N m).
 
         Parameters
@@ -186,9 +297,38 @@ class BuiltModel(ModelMatrices):
         mesh = self.registry.meshes[name]
         return mesh.stiffness * float(self.mesh_vector(name) @ q[:self.n_coordinates])
 
-    # --- static solution -------------------------------------------------------------
-    def _set_phase(self, phase: str) -> None:
-        """Boundaries, loads, bearing laws and mesh laws of an analysis phase."""
+    # --- phases -----------------------------------------------------------------------
+    def set_phase(self, phase: Phase, setup: TransientSetup | None = None) -> None:
+        """Set up boundaries, loads, bearing, mesh and shaft laws for an analysis phase.
+
+        Parameters
+        ----------
+        phase : {"static", "dynamic", "transient"}
+            The phase (`drivetrain_mbs.exudyn_model.phase`).
+        setup : TransientSetup, optional
+            Run-up and damping of a ``"transient"`` phase; default none (constant
+            speed, the components' own damping). Only the transient phase takes one.
+        """
+        check_choice(phase, "phase", PHASES)
+        if setup is not None and phase != "transient":
+            raise ModelError("only the transient phase takes a TransientSetup", "setup")
+        self._phase = phase
+        if phase == "transient":
+            self._transient = TransientSetup() if setup is None else setup
+        damping = self._transient.damping if phase == "transient" else None
+        self._set_drives(phase)
+        set_bearing_damping(self, phase, damping)  # before the laws: their functions use it
+        set_bearing_laws(self, phase)
+        set_housing_damping(self, phase, damping)
+        self._set_mesh_laws(phase)
+        self._set_shaft_damping(phase)
+        if phase == "transient":
+            self._set_excitations(self._transient.ramp)
+        else:
+            self._reset_excitations()
+
+    def _set_drives(self, phase: Phase) -> None:
+        """Drive constraints (held from the static state) and static torque loads."""
         drives = self.registry.drives
         held = set(self.held_coordinates(phase))
         q = None if self._static is None else self._static.coordinates
@@ -199,50 +339,66 @@ class BuiltModel(ModelMatrices):
                                         0.0 if q is None or phase == "static" else float(q[i]))
         for role, torque in self.drive_torques(phase).items():
             self.mbs.SetLoadParameter(drives[role].load, "loadVector", [torque, 0.0, 0.0])
-        set_bearing_damping(self, phase, self._damping)  # before the laws: their functions use it
-        self._set_bearing_laws(phase)
-        set_housing_damping(self, phase, self._damping)
-        self._set_mesh_laws(phase)
-        self._set_shaft_damping(phase)
-        if phase != "transient":
-            from .time_integration import reset_excitations
-            reset_excitations(self)
 
-    def _set_shaft_damping(self, phase: str) -> None:
+    def _set_shaft_damping(self, phase: Phase) -> None:
         """Gyroscopic terms and shaft material damping as damping matrices of the per-shaft
         elements, in time integration only (the linear analyses add both themselves)."""
-        from .builder import matrix
-        alpha, duration = self._ramp
-        mean_speed = self.operating.input_speed + 0.5 * alpha * duration
+        setup = self._transient
+        mean_speed = self.operating.input_speed + setup.mean_speed_increase
         transient = phase == "transient"
         g = self.gyroscopic(mean_speed) if transient else None
         for entry in self.registry.shafts.values():
-            idx = np.concatenate([np.arange(6) + self.coordinate_index(st) for st in entry.stations])
+            idx = self.station_indices(entry.stations)
             block = g[np.ix_(idx, idx)] if g is not None else np.zeros((len(idx), len(idx)))
-            material = shaft_damping_block(self, entry, self._damping) if transient else None
+            material = shaft_damping_block(self, entry, setup.damping) if transient else None
             if material is not None:
                 block = block + material
             self.mbs.SetObjectParameter(entry.lumped, "dampingMatrix", matrix(block))
 
-    def _set_mesh_laws(self, phase: str) -> None:
+    def _set_mesh_laws(self, phase: Phase) -> None:
         """Nonlinear mesh model: the native MeshLaw in time integration, k_0 otherwise."""
-        from exudyn.advancedUtilities import CreateSymbolicUserFunction
         for name, mesh in self.registry.meshes.items():
             if mesh.spring is None:
                 continue
-            if phase == "transient":
-                law = self._ramped_law(name)
-                key = (name, law.acceleration, law.damping, law.proportional_damping)
-                if key not in self._mesh_functions:
-                    self._mesh_functions[key] = (
-                        CreateSymbolicUserFunction(self.mbs, law.symbolic(),
-                                                   "springForceUserFunction", mesh.spring)
-                        if self.options.mesh_function == "symbolic" else _python_mesh(law))
-                uf = self._mesh_functions[key]
-            else:
-                uf = 0
+            uf = self._mesh_function(name, mesh.spring) if phase == "transient" else 0
             self.mbs.SetObjectParameter(mesh.spring, "springForceUserFunction", uf)
 
+    def _mesh_function(self, name: str, spring: int) -> object:
+        """The spring user function of a nonlinear mesh in the current run-up."""
+        law = self._ramped_law(name)
+        key = ("mesh", name, law.acceleration, law.damping, law.proportional_damping)
+        if self.options.mesh_function == "symbolic":
+            return self.cached_user_function(key, lambda: CreateSymbolicUserFunction(
+                self.mbs, law.symbolic(), "springForceUserFunction", spring))
+        return self.cached_user_function(key, law.python_function)
+
+    def _ramped_law(self, name: str) -> MeshLaw:
+        """A mesh's law with the mesh-angle acceleration of the current run-up."""
+        mesh = self.registry.meshes[name]
+        gear = self.box.meshes[name].gear_a
+        ratio = abs(self.box.topology.speed_ratio[gear.shaft])
+        alpha = self._transient.ramp * np.sign(self.operating.input_speed or 1.0)
+        law = damped_law(self, name, mesh.law, self._transient.damping)
+        return dataclasses.replace(law, acceleration=gear.teeth * ratio * alpha)
+
+    def _set_excitations(self, ramp: float) -> None:
+        """Engine-order input torque (native symbolic load) and d'Alembert loads of a run-up."""
+        drive = self.registry.drives["input"]
+        function = engine_order_function(self, ramp)
+        if function is not None:
+            self._excitation_function = function
+            self.mbs.SetLoadParameter(drive.excitation, "loadUserFunction", function)
+        set_dalembert(self, ramp)
+
+    def _reset_excitations(self) -> None:
+        """Remove the time-integration loads (engine orders, d'Alembert) for the other phases."""
+        if self._excitation_function is not None:
+            self.mbs.SetLoadParameter(self.registry.drives["input"].excitation,
+                                      "loadUserFunction", 0)
+            self._excitation_function = None
+        set_dalembert(self, 0.0)
+
+    # --- analyses ---------------------------------------------------------------------
     def solve_static(self) -> StaticSolution:
         """Static equilibrium under the operating torque (one drive end held).
 
@@ -255,8 +411,7 @@ class BuiltModel(ModelMatrices):
         StaticSolution
             Coordinates, bearing loads and mesh forces.
         """
-        from .statics import solve
-        self._set_phase("static")
+        self.set_phase("static")
         q, loads = solve(self)
         meshes = {name: self.mesh_force(name, q) for name in self.registry.meshes}
         self._static = StaticSolution(q, loads, meshes)
@@ -271,7 +426,6 @@ class BuiltModel(ModelMatrices):
             (M, K, D), each (n_coordinates, n_coordinates), in ODE2 coordinates,
             no constraints applied (see `held_coordinates`).
         """
-        import exudyn as exu
         housing = self.registry.housing
         if housing is not None and (housing.massless or not housing.bearing_nodes):
             raise ModelError("linear analyses take the rigid, per-bore series or flexible "
@@ -282,17 +436,19 @@ class BuiltModel(ModelMatrices):
         if self.options.mesh_model != "linear":
             raise ModelError("linearization needs the linear mesh model "
                              "(BuildOptions(mesh_model='linear'))", "options.mesh_model")
-        self._set_phase("dynamic")
+        self.set_phase("dynamic")
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", DeprecationWarning)
             m, k, d = exu.ComputeLinearizedSystem(self.mbs, solver_settings(self.n_coordinates),
                                                   projectIntoConstraintNullspace=False)[:3]
         return np.asarray(m), np.asarray(k), np.asarray(d)
 
-    def integrate(self, duration: float, step: float, stations=(), spectral_radius: float = 0.9,
-                  start_from_static: bool = True, ramp: float = 0.0, progress=None,
-                  damping=None):
-        """Time integration from the static equilibrium (see `transient.integrate`).
+    def integrate(self, duration: float, step: float,
+                  stations: Sequence[tuple[str, float]] = (), spectral_radius: float = 0.9,
+                  start_from_static: bool = True, ramp: float = 0.0,
+                  progress: Callable[[float], object] | None = None,
+                  damping: DampingSpec | None = None) -> TransientSolution:
+        """Time integration from the static equilibrium (see `time_integration.integrate`).
 
         Parameters
         ----------
@@ -319,55 +475,9 @@ class BuiltModel(ModelMatrices):
         TransientSolution
             Recorded histories.
         """
-        from .time_integration import integrate
         if damping is not None and getattr(damping, "modal_ratio", 0.0):
             raise ModelError("a modal damping ratio has no time-domain equivalent here; use "
                              "shaft, mesh and bearing damping", "damping.modal_ratio")
-        self._damping = damping
-        try:
-            return integrate(self, duration, step, stations, spectral_radius, start_from_static,
-                             ramp, progress)
-        finally:
-            self._damping = None
-
-    def _ramped_law(self, name: str):
-        """A mesh's law with the mesh-angle acceleration of the current run-up."""
-        import dataclasses
-        mesh = self.registry.meshes[name]
-        gear = self.box.meshes[name].gear_a
-        ratio = abs(self.box.topology.speed_ratio[gear.shaft])
-        alpha = self._ramp[0] * np.sign(self.operating.input_speed or 1.0)
-        law = damped_law(self, name, mesh.law, self._damping)
-        return dataclasses.replace(law, acceleration=gear.teeth * ratio * alpha)
-
-    def _set_bearing_laws(self, phase: str) -> None:
-        from .bearing_state import set_bearing_laws
-        set_bearing_laws(self, phase)
-
-
-
-def solver_settings(n_coordinates: int = 0):
-    """Exudyn simulation settings for static solves and linearization (no files, quiet).
-
-    Parameters
-    ----------
-    n_coordinates : int, optional
-        System size; above 600 coordinates the sparse linear solver is used.
-
-    Returns
-    -------
-    exudyn.SimulationSettings
-        The settings.
-    """
-    import exudyn as exu
-    ss = exu.SimulationSettings()
-    ss.solution.file.write = False
-    ss.staticSolver.verboseMode = 0
-    ss.staticSolver.numberOfLoadSteps = 1
-    # Residuals are forces (N). With supports near 1e12 N/m the numerical Jacobian of the
-    # geometric terms limits Newton to ~1e-8 of the load: accept 1e-7 of the initial residual.
-    ss.staticSolver.newton.absoluteTolerance = 1e-6
-    ss.staticSolver.newton.relativeTolerance = 1e-7
-    ss.linearSolver.solverType = (exu.LinearSolverType.EigenSparse if n_coordinates > 600
-                                  else exu.LinearSolverType.EXUdense)
-    return ss
+        setup = TransientSetup(float(ramp), float(duration), damping)
+        return integrate(self, setup, step, stations, spectral_radius, start_from_static,
+                         progress)

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 from .._validation import check_choice, check_int, check_real
 from ..errors import ModelError
+from .bearing_transient import BEARING_LAW_MODES
+from .mesh_law import MeshLaw
 
 SHAFT_ELEMENTS = ("timoshenko", "beam3d")
 """Shaft element kinds: consistent Timoshenko super-elements or Exudyn's beams."""
@@ -144,12 +146,10 @@ class BuildOptions:
         check_choice(self.output_boundary, "options.output_boundary", BOUNDARIES)
         check_choice(self.mesh_model, "options.mesh_model", MESH_MODELS)
         check_choice(self.mesh_function, "options.mesh_function", MESH_FUNCTIONS)
-        check_choice(self.bearing_laws, "options.bearing_laws",
-                     ("auto", "compact", "exact", "tangent"))
+        check_choice(self.bearing_laws, "options.bearing_laws", BEARING_LAW_MODES)
         check_choice(self.dofs, "options.dofs", DOF_SETS)
         check_int(self.mesh_harmonics, "options.mesh_harmonics", minimum=0, maximum=50)
         if self.mesh_laws is not None:
-            from .mesh_law import MeshLaw
             if not hasattr(self.mesh_laws, "items"):
                 raise ModelError("must map mesh names to MeshLaw objects", "options.mesh_laws")
             for name, law in self.mesh_laws.items():

@@ -5,14 +5,16 @@ from __future__ import annotations
 
 import warnings
 
+import exudyn as exu
 import numpy as np
 
 from ..errors import SolverError
 from .bearing_state import bearing_displacement, is_native, solve_nonlinear_static
 from .laws import BEARING_TO_MODEL
+from .settings import solver_settings
 
 
-def solve(model) -> tuple[np.ndarray, dict]:
+def solve(model: BuiltModel) -> tuple[np.ndarray, dict]:
     """Coordinates and bearing loads of the static equilibrium (model in its static phase).
 
     Parameters
@@ -31,7 +33,6 @@ def solve(model) -> tuple[np.ndarray, dict]:
     q = exudyn_static(model) if native else nonlinear_static(model)
     if not np.all(np.isfinite(q)):
         raise SolverError("static solution is not finite", cause="nan")
-    import exudyn as exu
     out = exu.OutputVariableType
     loads = {}
     for name, part in model.registry.bearings.items():
@@ -46,7 +47,7 @@ def solve(model) -> tuple[np.ndarray, dict]:
     return q, loads
 
 
-def exudyn_static(model) -> np.ndarray:
+def exudyn_static(model: BuiltModel) -> np.ndarray:
     """Exudyn's static solver (constant bearing laws).
 
     Parameters
@@ -59,7 +60,6 @@ def exudyn_static(model) -> np.ndarray:
     numpy.ndarray
         ODE2 coordinates (m, rad).
     """
-    from .model import solver_settings
     settings = solver_settings(model.n_coordinates)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
@@ -72,7 +72,7 @@ def exudyn_static(model) -> np.ndarray:
     return np.array(model.mbs.systemData.GetODE2Coordinates())
 
 
-def nonlinear_static(model) -> np.ndarray:
+def nonlinear_static(model: BuiltModel) -> np.ndarray:
     """The Newton iteration with the exact bearing laws, its result set into Exudyn.
 
     Parameters
@@ -85,7 +85,6 @@ def nonlinear_static(model) -> np.ndarray:
     numpy.ndarray
         ODE2 coordinates, mesh coordinates included (m, rad).
     """
-    import exudyn as exu
     n = model.n_coordinates
     torques = [(model.coordinate_index(model.registry.drives[role].station), torque)
                for role, torque in model.drive_torques("static").items()]

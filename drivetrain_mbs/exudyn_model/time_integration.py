@@ -1,20 +1,28 @@
-"""Time integration of a built model (generalized-alpha from the static state)."""
+"""Time integration of a built model (generalized-alpha from the static state).
+
+`BuiltModel.integrate` runs it; ``model: BuiltModel`` annotations here and in the
+other helper modules name the model's class without importing it (its module
+imports them).
+"""
 
 from __future__ import annotations
 
+import time
 import warnings
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
+import exudyn as exu
+import exudyn.itemInterface as ii
 import numpy as np
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
+from .._validation import check_real
 from ..errors import SolverError
-
-
-def _python_mesh(law):
-    """The mesh law as a plain Python spring-force callback (reference, slower)."""
-    def force(mbs, t, item, delta, delta_t, stiffness, damping, offset):
-        return law.force(t, delta, delta_t)
-    return force
+from .housing import point_accelerations
+from .kinematics import mesh_coefficients, shaft_transform
+from .phase import TransientSetup
+from .settings import solver_settings
 
 
 @dataclass(frozen=True)
@@ -59,17 +67,21 @@ class TransientSolution:
     mount_loads: dict = field(default_factory=dict)
 
 
-def integrate(model, duration: float, step: float, stations=(), spectral_radius: float = 0.9,
-              start_from_static: bool = True, ramp: float = 0.0,
-              progress=None) -> TransientSolution:
+def integrate(model: BuiltModel, setup: TransientSetup, step: float,
+              stations: Sequence[tuple[str, float]] = (), spectral_radius: float = 0.9,
+              start_from_static: bool = True,
+              progress: Callable[[float], object] | None = None) -> TransientSolution:
     """Time integration (generalized-alpha) from the static equilibrium.
 
     Parameters
     ----------
     model : BuiltModel
         The model.
-    duration : float
-        Simulated time (s).
+    setup : TransientSetup
+        Duration, run-up and damping of the run. A run-up's angular acceleration
+        of the nominal input speed (rad/s^2): mesh and engine angles follow it,
+        d'Alembert loads J alpha act on every inertia, the gyroscopic matrix is
+        taken at the mean speed.
     step : float
         Fixed time step (s).
     stations : sequence of (str, float), optional
@@ -78,10 +90,6 @@ def integrate(model, duration: float, step: float, stations=(), spectral_radius:
         Generalized-alpha spectral radius at infinite frequency (-).
     start_from_static : bool, optional
         Start from the static solution (solved first if needed) at rest.
-    ramp : float, optional
-        Angular acceleration of the nominal input speed (rad/s^2) for a run-up:
-        mesh and engine angles follow it, d'Alembert loads J alpha act on every
-        inertia, the gyroscopic matrix is taken at the mean speed.
     progress : callable, optional
         Called as progress(t) about a hundred times during the run (s).
 
@@ -90,25 +98,21 @@ def integrate(model, duration: float, step: float, stations=(), spectral_radius:
     TransientSolution
         Recorded histories.
     """
-    import time
-    if start_from_static and model._static is None:
+    if start_from_static and model.static_solution is None:
         model.solve_static()
     sensors = _add_sensors(model, stations)
-    model._ramp = (float(ramp), float(duration))
+    duration = setup.duration
     try:
-        model._set_phase("transient")
-        _set_excitations(model, ramp)
+        model.set_phase("transient", setup)
         ss = _transient_settings(model, duration, step, spectral_radius)
         _set_progress(model, progress, duration)
         if start_from_static:
-            import exudyn as exu
-            model.mbs.systemData.SetODE2Coordinates(list(model._static.coordinates),
+            model.mbs.systemData.SetODE2Coordinates(list(model.static_solution.coordinates),
                                                    exu.ConfigurationType.Initial)
         start = time.perf_counter()
         ok, reason = _solve(model, ss)
         elapsed = time.perf_counter() - start
     finally:
-        model._ramp = (0.0, 0.0)
         model.mbs.SetPreStepUserFunction(0)
     if not ok:
         raise SolverError(f"time integration failed: {reason}",
@@ -140,48 +144,52 @@ def _set_progress(model, progress, duration: float) -> None:
     model.mbs.SetPreStepUserFunction(pre_step)
 
 
-def _set_excitations(model, ramp: float) -> None:
-    """Engine-order input torque (native symbolic load) and d'Alembert loads of a run-up."""
-    import exudyn as exu
-    from exudyn.advancedUtilities import CreateSymbolicUserFunction
-    drive = model.registry.drives["input"]
-    excitation = model.operating.excitation
-    if excitation is not None and drive.boundary == "torque":
-        sym = exu.symbolic
-        speed0 = model.operating.input_speed
-        direction = model.registry.shafts[drive.station.shaft].direction
-        harmonics = list(zip(excitation.orders, excitation.amplitudes, excitation.phases))
-
-        def torque(mbs, t, load):
-            phi = speed0 * t + 0.5 * ramp * t * t
-            total = sym.Real(0.0)
-            for n, a, p in harmonics:
-                total = total + a * sym.cos(n * phi + p)
-            return direction * total
-
-        model._excitation_function = CreateSymbolicUserFunction(
-            model.mbs, torque, "loadUserFunction", drive.excitation)
-        model.mbs.SetLoadParameter(drive.excitation, "loadUserFunction", model._excitation_function)
-    _set_dalembert(model, ramp)
-
-
-def reset_excitations(model) -> None:
-    """Remove the time-integration loads (engine orders, d'Alembert) for the other phases.
+def engine_order_function(model: BuiltModel, ramp: float) -> object | None:
+    """The engine-order input torque as a native symbolic load function, if any.
 
     Parameters
     ----------
     model : BuiltModel
         The model.
+    ramp : float
+        Angular acceleration of the nominal input speed (rad/s^2).
+
+    Returns
+    -------
+    object or None
+        The ``loadUserFunction`` of the input's excitation load, T(t) = sum a_n
+        cos(n phi(t) + p_n) about the model x axis; None without engine orders or
+        with a speed-held input.
     """
-    if getattr(model, "_excitation_function", None) is not None:
-        model.mbs.SetLoadParameter(model.registry.drives["input"].excitation, "loadUserFunction", 0)
-        model._excitation_function = None
-    _set_dalembert(model, 0.0)
+    drive = model.registry.drives["input"]
+    excitation = model.operating.excitation
+    if excitation is None or drive.boundary != "torque":
+        return None
+    sym = exu.symbolic
+    speed0 = model.operating.input_speed
+    direction = model.registry.shafts[drive.station.shaft].direction
+    harmonics = list(zip(excitation.orders, excitation.amplitudes, excitation.phases))
+
+    def torque(mbs, t, load):
+        phi = speed0 * t + 0.5 * ramp * t * t
+        total = sym.Real(0.0)
+        for n, a, p in harmonics:
+            total = total + a * sym.cos(n * phi + p)
+        return direction * total
+
+    return CreateSymbolicUserFunction(model.mbs, torque, "loadUserFunction", drive.excitation)
 
 
-def _set_dalembert(model, ramp: float) -> None:
-    """Loads -M a_nom of the nominal angular acceleration on every shaft's inertia."""
-    from .builder import _FLIP
+def set_dalembert(model: BuiltModel, ramp: float) -> None:
+    """Loads -M a_nom of the nominal angular acceleration on every shaft's inertia.
+
+    Parameters
+    ----------
+    model : BuiltModel
+        The model.
+    ramp : float
+        Angular acceleration of the nominal input speed (rad/s^2); 0 removes the loads.
+    """
     for name, entry in model.registry.shafts.items():
         n = 6 * len(entry.stations)
         if ramp == 0.0:
@@ -190,7 +198,7 @@ def _set_dalembert(model, ramp: float) -> None:
         spin = ramp * model.box.topology.speed_ratio[name] * entry.direction
         a = np.zeros(n)
         a[3::6] = spin
-        t = np.kron(np.eye(len(entry.stations)), np.eye(6) if entry.direction > 0 else _FLIP)
+        t = shaft_transform(len(entry.stations), entry.direction)
         m_shaft = t.T @ entry.fe.mass @ t
         m_lumped = np.asarray(model.mbs.GetObjectParameter(entry.lumped, "massMatrix")
                               .Convert2DenseMatrix())
@@ -200,8 +208,6 @@ def _set_dalembert(model, ramp: float) -> None:
 
 def _add_sensors(model, stations) -> dict:
     """Sensors (stored in memory) for bearing loads, mesh forces, gears and chosen stations."""
-    import exudyn as exu
-    import exudyn.itemInterface as ii
     out = exu.OutputVariableType
     add = (lambda **kw: model.mbs.AddSensor(ii.SensorObject(storeInternal=True, **kw)))
     node = (lambda n, kind: model.mbs.AddSensor(ii.SensorNode(
@@ -236,7 +242,6 @@ def _add_sensors(model, stations) -> dict:
 
 def _collect(model, sensors: dict, per_step: float) -> TransientSolution:
     """Histories from the sensors; non-finite values are a solver failure."""
-    from .builder import mesh_coefficients
     data = model.mbs.GetSensorStoredData
     bearings = {n: np.hstack([data(f)[:, 1:], data(m)[:, 1:]])
                 for n, (f, m) in sensors["bearings"].items()}
@@ -256,7 +261,6 @@ def _collect(model, sensors: dict, per_step: float) -> TransientSolution:
     arrays = list(meshes.values()) + list(bearings.values()) + list(gears.values())
     housing, velocity = {}, None
     if "housing" in sensors:
-        from .housing import point_accelerations
         entry = model.registry.housing
         q_tt = np.hstack([data(s)[:, 1:] for s in sensors["housing"]])
         housing = point_accelerations(entry, q_tt)
@@ -272,7 +276,7 @@ def _collect(model, sensors: dict, per_step: float) -> TransientSolution:
                              mounts)
 
 
-def time_per_step(model, n_steps: int = 500, step: float = 2e-5) -> float:
+def time_per_step(model: BuiltModel, n_steps: int = 500, step: float = 2e-5) -> float:
     """Measured wall time of one implicit time step of a built model (s).
 
     Generalized-alpha with modified Newton on the linear model in its dynamic
@@ -292,15 +296,8 @@ def time_per_step(model, n_steps: int = 500, step: float = 2e-5) -> float:
     float
         Seconds per step.
     """
-    import time
-    model._set_phase("dynamic")
-    from .model import solver_settings
-    ss = solver_settings(model.n_coordinates)
-    ss.timeIntegration.numberOfSteps = n_steps
-    ss.timeIntegration.endTime = n_steps * step
-    ss.timeIntegration.verboseMode = 0
-    ss.timeIntegration.newton.useModifiedNewton = True
-    ss.timeIntegration.newton.absoluteTolerance = 1e-6
+    model.set_phase("dynamic")
+    ss = _time_settings(model, n_steps, step)
     start = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
@@ -308,22 +305,25 @@ def time_per_step(model, n_steps: int = 500, step: float = 2e-5) -> float:
     return (time.perf_counter() - start) / n_steps
 
 
-def _transient_settings(model, duration: float, step: float, spectral_radius: float):
-    from .._validation import check_real
-    check_real(duration, "duration", unit="s", minimum=0.0, strict_minimum=True)
-    check_real(step, "step", unit="s", minimum=0.0, strict_minimum=True, maximum=duration)
-    check_real(spectral_radius, "spectral_radius", unit="-", minimum=0.0, maximum=1.0)
-    import exudyn as exu
-    from .model import solver_settings
+def _time_settings(model, n_steps: int, step: float) -> exu.SimulationSettings:
+    """Quiet generalized-alpha settings with modified Newton for n steps of a given size."""
     ss = solver_settings(model.n_coordinates)
-    # the sparse solver halves the step cost of the EV model already (270 coordinates)
-    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-    n = int(round(duration / step))
-    ss.timeIntegration.numberOfSteps = n
-    ss.timeIntegration.endTime = n * step
+    ss.timeIntegration.numberOfSteps = n_steps
+    ss.timeIntegration.endTime = n_steps * step
     ss.timeIntegration.verboseMode = 0
     ss.timeIntegration.newton.useModifiedNewton = True
     ss.timeIntegration.newton.absoluteTolerance = 1e-6
+    return ss
+
+
+def _transient_settings(model, duration: float, step: float,
+                        spectral_radius: float) -> exu.SimulationSettings:
+    check_real(duration, "duration", unit="s", minimum=0.0, strict_minimum=True)
+    check_real(step, "step", unit="s", minimum=0.0, strict_minimum=True, maximum=duration)
+    check_real(spectral_radius, "spectral_radius", unit="-", minimum=0.0, maximum=1.0)
+    ss = _time_settings(model, int(round(duration / step)), step)
+    # the sparse solver halves the step cost of the EV model already (270 coordinates)
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     ss.timeIntegration.generalizedAlpha.spectralRadius = spectral_radius
     ss.solution.sensors.writePeriod = step
     housing = model.registry.housing
