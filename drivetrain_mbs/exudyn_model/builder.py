@@ -24,6 +24,7 @@ import numpy as np
 from ..components.excitation import OperatingPoint
 from ..components.shaft_fe import ShaftModel, station_positions
 from ..errors import ModelError
+from ..gearbox import Gearbox
 from .containers import matrix
 from .frame import ModelFrame
 from .ground import Ground
@@ -36,7 +37,8 @@ from .options import BuildOptions
 from .registry import DriveEntry, MeshEntry, Part, Registry, ShaftEntry, Station
 
 
-def build(box, operating=None, options: BuildOptions | None = None):
+def build(box: Gearbox, operating: OperatingPoint | None = None,
+          options: BuildOptions | None = None) -> BuiltModel:
     """Build the Exudyn model of a gearbox.
 
     Parameters

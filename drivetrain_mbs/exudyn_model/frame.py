@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 @dataclass(frozen=True)
@@ -25,7 +26,7 @@ class ModelFrame:
     rotation: np.ndarray
 
     @classmethod
-    def for_axis(cls, axis) -> "ModelFrame":
+    def for_axis(cls, axis: ArrayLike) -> ModelFrame:
         """Frame whose x axis is ``axis`` (y along the housing axis least aligned with it).
 
         Parameters
@@ -45,7 +46,7 @@ class ModelFrame:
         e_y /= np.linalg.norm(e_y)
         return cls(np.vstack([e_x, e_y, np.cross(e_x, e_y)]))
 
-    def to_model(self, vector) -> np.ndarray:
+    def to_model(self, vector: ArrayLike) -> np.ndarray:
         """Housing-frame vector or point (m or -) in model coordinates.
 
         Parameters
@@ -60,7 +61,7 @@ class ModelFrame:
         """
         return _real_or_complex(vector) @ self.rotation.T
 
-    def to_housing(self, vector) -> np.ndarray:
+    def to_housing(self, vector: ArrayLike) -> np.ndarray:
         """Model-frame vector or point (m or -) in housing coordinates.
 
         Parameters
@@ -76,7 +77,7 @@ class ModelFrame:
         return _real_or_complex(vector) @ self.rotation
 
 
-def _real_or_complex(vector) -> np.ndarray:
+def _real_or_complex(vector: ArrayLike) -> np.ndarray:
     """Float array, or complex when the input is (harmonic amplitudes keep their phase)."""
     array = np.asarray(vector)
     return array.astype(complex if np.iscomplexobj(array) else float, copy=False)

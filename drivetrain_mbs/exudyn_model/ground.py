@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import exudyn as exu
 import exudyn.itemInterface as ii
-import numpy as np
+from numpy.typing import ArrayLike
 
 
 class Ground:
@@ -31,7 +31,7 @@ class Ground:
         self.coordinate = mbs.AddMarker(ii.MarkerNodeCoordinate(nodeNumber=self.node, coordinate=0))
         self._mbs = mbs
 
-    def marker_at(self, point: np.ndarray) -> int:
+    def marker_at(self, point: ArrayLike) -> int:
         """Rigid-body marker on the ground at a point.
 
         Parameters

@@ -37,6 +37,7 @@ from pathlib import Path
 
 import exudyn as exu
 import numpy as np
+from numpy.typing import ArrayLike
 from housing_models.catalog import resolve
 from housing_models.reduced import ReducedHousing
 
@@ -232,7 +233,7 @@ def point_accelerations(entry: HousingEntry, q_tt: np.ndarray) -> dict:
     return {name: (p.rows @ q).T for name, p in entry.housing.measuring_points.items()}
 
 
-def surface_normal(housing: ReducedHousing, point: np.ndarray) -> np.ndarray:
+def surface_normal(housing: ReducedHousing, point: ArrayLike) -> np.ndarray:
     """Outward normal of the surface patch nearest to a point (housing frame).
 
     Parameters

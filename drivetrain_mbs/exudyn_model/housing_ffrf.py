@@ -5,6 +5,7 @@ from __future__ import annotations
 import exudyn as exu
 import exudyn.itemInterface as ii
 import numpy as np
+from numpy.typing import ArrayLike
 from housing_models.reduced import ReducedHousing
 
 from .frame import ModelFrame
@@ -12,7 +13,7 @@ from .ground import Ground
 from .housing_items import HousingEntry, modal_node, offset_transform
 
 
-def virtual_points(radius: float, axis: np.ndarray, count: int) -> np.ndarray:
+def virtual_points(radius: float, axis: ArrayLike, count: int) -> np.ndarray:
     """Offsets of the virtual points of a bore marker from its centre (housing frame).
 
     Parameters

@@ -12,12 +12,13 @@ from dataclasses import dataclass, field
 import exudyn as exu
 import exudyn.itemInterface as ii
 import numpy as np
+from numpy.typing import ArrayLike
 from housing_models.reduced import ReducedHousing
 
 from .frame import ModelFrame
 
 
-def offset_transform(rotation: np.ndarray, offset: np.ndarray) -> np.ndarray:
+def offset_transform(rotation: np.ndarray, offset: ArrayLike) -> np.ndarray:
     """Six bore coordinates (housing frame, at the bore centre) -> a point's, model frame.
 
     Parameters

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 SHAFT_FLIP = np.diag([-1.0, 1.0, -1.0, -1.0, 1.0, -1.0])
 """Station coordinates of a shaft pointing along -x in model coordinates: 180 deg about y."""
@@ -26,7 +27,8 @@ def shaft_transform(n_stations: int, direction: float) -> np.ndarray:
     return np.kron(np.eye(n_stations), np.eye(6) if direction > 0 else SHAFT_FLIP)
 
 
-def mesh_coefficients(contact, line_of_action, center_a, center_b) -> np.ndarray:
+def mesh_coefficients(contact: ArrayLike, line_of_action: ArrayLike, center_a: ArrayLike,
+                      center_b: ArrayLike) -> np.ndarray:
     """Mesh compression per unit motion of the two gear stations (12 values).
 
     delta = n . (u_A + theta_A x r_A) - n . (u_B + theta_B x r_B), r = contact - centre:

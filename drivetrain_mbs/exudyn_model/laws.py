@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..components.bearing import BearingStiffness
 from ..components.bearing_damping import BearingDamping
@@ -15,7 +16,7 @@ BEARING_TO_MODEL = (1, 2, 0, 4, 5)
 """Model coordinate index of each bearing-frame coordinate."""
 
 
-def bearing_stiffness_6x6(law: BearingStiffness, load: np.ndarray | None = None,
+def bearing_stiffness_6x6(law: BearingStiffness, load: ArrayLike | None = None,
                           speed: float = 0.0) -> np.ndarray:
     """Tangent bearing stiffness in model coordinates, spin left free.
 
@@ -61,7 +62,7 @@ def bearing_damping_6x6(damping: BearingDamping) -> np.ndarray:
 
 
 def bearing_user_function(law: BearingStiffness, speed: float,
-                          damping: np.ndarray | None = None) -> Callable:
+                          damping: ArrayLike | None = None) -> Callable:
     """Exudyn spring-force user function evaluating a bearing law exactly.
 
     Parameters

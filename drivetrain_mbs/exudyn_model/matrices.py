@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..components.bearing_damping import BearingDamping
 from ..errors import ModelError
@@ -41,7 +42,7 @@ class ModelMatrices:
             c[i:i + 6] += part
         return c
 
-    def bearing_stiffness(self, name: str, load: np.ndarray, speed: float) -> tuple[np.ndarray, np.ndarray]:
+    def bearing_stiffness(self, name: str, load: ArrayLike, speed: float) -> tuple[np.ndarray, np.ndarray]:
         """A bearing's tangent stiffness placed in full coordinates.
 
         Constant laws ignore the load; other laws are differentiated at the

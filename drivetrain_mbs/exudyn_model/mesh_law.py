@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import exudyn as exu
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import check_real, check_sequence
 from ..components.gear_pair import GearPair
@@ -75,7 +76,7 @@ class MeshLaw:
             values = tuple(complex(v) for v in check_sequence(getattr(self, key), key))
             object.__setattr__(self, key, values)
 
-    def angle(self, time):
+    def angle(self, time: ArrayLike) -> float | np.ndarray:
         """Mesh angle phi at a time (rad).
 
         Parameters
@@ -91,7 +92,7 @@ class MeshLaw:
         t = np.asarray(time)
         return self.phase + self.mesh_frequency * t + 0.5 * self.acceleration * t * t
 
-    def stiffness_at(self, angle):
+    def stiffness_at(self, angle: ArrayLike) -> float | np.ndarray:
         """Mesh stiffness k(phi) (N/m).
 
         Parameters
@@ -106,7 +107,7 @@ class MeshLaw:
         """
         return self.stiffness + _series(self.stiffness_harmonics, angle)
 
-    def ste_at(self, angle):
+    def ste_at(self, angle: ArrayLike) -> float | np.ndarray:
         """Static transmission error e(phi) along the line of action (m).
 
         Parameters

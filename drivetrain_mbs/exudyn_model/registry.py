@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
 from ..components.shaft_fe import ShaftModel
+from ..components.transmission_error import TransmissionError
+from .housing_items import HousingEntry
+from .mesh_law import MeshLaw
 
 
 @dataclass
@@ -134,10 +138,10 @@ class MeshEntry:
     contact: np.ndarray
     stiffness: float
     gears: tuple[str, str]
-    law: object = None
+    law: MeshLaw | None = None
     spring: int | None = None
     coordinate_node: int | None = None
-    transmission_error: object = None
+    transmission_error: TransmissionError | None = None
 
 
 @dataclass
@@ -161,11 +165,11 @@ class DriveEntry:
         torques (engine orders), zero outside time integration.
     """
 
-    role: str
+    role: Literal["input", "output"]
     station: Station
     constraint: int
     load: int
-    boundary: str
+    boundary: Literal["speed", "torque"]
     excitation: int = -1
 
 
@@ -189,7 +193,7 @@ class Registry:
     bearings: dict[str, Part] = field(default_factory=dict)
     meshes: dict[str, MeshEntry] = field(default_factory=dict)
     drives: dict[str, DriveEntry] = field(default_factory=dict)
-    housing: object = None
+    housing: HousingEntry | None = None
 
     def stations(self) -> list[Station]:
         """Every station of every shaft, shaft by shaft."""
