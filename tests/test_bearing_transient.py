@@ -45,12 +45,9 @@ def test_bad_bearing_law_mode():
 
 
 def _choice(law, load, speed):
-    import types
-
     from drivetrain_mbs.exudyn_model.bearing_transient import _better_native_law
-    model = types.SimpleNamespace()
-    _better_native_law(model, "B", law, speed, law.displacement_for_load(np.asarray(load), speed))
-    return model.bearing_law_choice["B"]
+    return _better_native_law("B", law, speed,
+                              law.displacement_for_load(np.asarray(load), speed))[1]
 
 
 def test_auto_takes_the_native_form_closer_to_the_law():

@@ -74,8 +74,11 @@ def transient_functions(model: BuiltModel, name: str, part: Part, law: BearingSt
         return bearing_user_function(law, speed, damping)
 
     def create():
-        native = (_native_law(law, mode, speed, displacement5) if mode != "auto" else
-                  _better_native_law(model, name, law, speed, displacement5))
+        if mode == "auto":
+            native, choice = _better_native_law(name, law, speed, displacement5)
+            model.record_bearing_law_choice(name, choice)
+        else:
+            native = _native_law(law, mode, speed, displacement5)
         return _symbolic(model, part, native, damping)
     return model.cached_user_function(("bearing", name, damping.tobytes(), mode), create)
 
@@ -84,8 +87,9 @@ WARN_ERROR = 0.5
 """Stiffness error of the better native form above which ``"auto"`` warns (fraction)."""
 
 
-def _better_native_law(model, name: str, law, speed: float, u5: np.ndarray):
-    """The compact or the tangent form, whichever follows the law better near the static load."""
+def _better_native_law(name: str, law, speed: float, u5: np.ndarray) -> tuple:
+    """The compact or the tangent form, whichever follows the law better near the static load,
+    and the choice with both forms' errors (``{"law": ..., "compact": e, "tangent": e}``)."""
     forms, errors = {}, {}
     for mode in ("compact", "tangent"):
         try:
@@ -95,14 +99,13 @@ def _better_native_law(model, name: str, law, speed: float, u5: np.ndarray):
             errors[mode] = float("inf")
     # the tangent on a tie; a form that could not be built is never chosen
     choice = min(forms, key=lambda m: (errors[m], m != "tangent"))
-    model.record_bearing_law_choice(name, {"law": choice, **errors})
     if errors[choice] > WARN_ERROR:
         warnings.warn(f"bearing {name}: neither native form follows its law within "
                       f"{WARN_ERROR:.0%} around the static load (compact "
                       f"{errors['compact']:.0%}, tangent {errors['tangent']:.0%}); "
                       "BuildOptions(bearing_laws='exact') evaluates the full law",
                       stacklevel=6)  # BuiltModel.set_phase
-    return forms[choice]
+    return forms[choice], {"law": choice, **errors}
 
 
 NEAR_CASES = ("0.8 x", "1 x", "1.2 x", "operating +")
