@@ -153,7 +153,6 @@ def _add_bodies(mbs, box, reg: Registry) -> None:
     Tait-Bryan node, whose mass matrix is recomputed every step) and, in time
     integration, the shaft's gyroscopic matrix.
     """
-
     inertia: dict[str, list] = {name: [] for name in reg.shafts}
     for gear in box.gears.values():
         station = reg.shafts[gear.shaft].station(gear.position)
@@ -186,7 +185,6 @@ def _add_bodies(mbs, box, reg: Registry) -> None:
 def _add_bearing(mbs, ground: Ground, bearing, reg: Registry, speed: float) -> Part:
     """Spring-damper station -> housing; its stiffness is the law's tangent at zero load
     until the static solution replaces it (see `BuiltModel.solve_static`)."""
-
     station = reg.shafts[bearing.shaft].station(bearing.position)
     k = bearing_stiffness_6x6(bearing.stiffness, None, speed)
     d = np.zeros((6, 6)) if bearing.damping is None else bearing_damping_6x6(bearing.damping)
