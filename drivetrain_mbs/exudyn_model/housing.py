@@ -37,9 +37,9 @@ from pathlib import Path
 
 import exudyn as exu
 import numpy as np
-from numpy.typing import ArrayLike
 from housing_models.catalog import resolve
 from housing_models.reduced import ReducedHousing
+from numpy.typing import ArrayLike
 
 from ..components.series_stiffness import SeriesStiffness
 from ..errors import ModelError

@@ -5,8 +5,8 @@ from __future__ import annotations
 import exudyn as exu
 import exudyn.itemInterface as ii
 import numpy as np
-from numpy.typing import ArrayLike
 from housing_models.reduced import ReducedHousing
+from numpy.typing import ArrayLike
 
 from .frame import ModelFrame
 from .ground import Ground

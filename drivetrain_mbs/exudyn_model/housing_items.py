@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 import exudyn as exu
 import exudyn.itemInterface as ii
 import numpy as np
-from numpy.typing import ArrayLike
 from housing_models.reduced import ReducedHousing
+from numpy.typing import ArrayLike
 
 from .frame import ModelFrame
 
