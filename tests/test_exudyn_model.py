@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.exudyn_model import BuildOptions, build
+from drivetrain_mbs.exudyn_model import BuildOptions, TransientSetup, build
 from drivetrain_mbs.units import rpm
 
 
@@ -89,3 +89,52 @@ def test_boundaries_hold_the_right_coordinates(ev_model):
     free_both = build(dm.examples.ev_two_stage(), options=BuildOptions(input_boundary="torque"))
     assert free_both.held_coordinates("dynamic") == []
     assert len(free_both.held_coordinates("static")) == 1
+
+
+def test_phases_are_set_up_through_the_public_api():
+    """`set_phase` checks its phase and set-up before any work; the model's state is read
+    through properties: no static solution before `solve_static`, the phase each analysis
+    last set up, and in the dynamic phase the speed-held input holds its static torsion."""
+    model = build(dm.examples.ev_two_stage())
+    assert model.static_solution is None and model.phase is None
+    with pytest.raises(dm.ModelError, match="phase"):
+        model.set_phase("modal")
+    with pytest.raises(dm.ModelError, match="setup"):
+        model.set_phase("static", TransientSetup(ramp=1.0))
+    static = model.solve_static()
+    assert model.static_solution is static and model.phase == "static"
+    model.linearize()
+    assert model.phase == "dynamic"
+    drive = model.registry.drives["input"]
+    i = model.coordinate_index(drive.station) + 3
+    assert model.held_coordinates("dynamic") == [i]
+    assert model.mbs.GetObjectParameter(drive.constraint, "offset") == static.coordinates[i]
+    model.set_phase("transient", TransientSetup(ramp=10.0, duration=0.1))
+    assert model.phase == "transient"
+    assert model.transient_setup.mean_speed_increase == pytest.approx(0.5, rel=1e-15)
+
+
+def test_no_module_reads_or_writes_a_models_private_state():
+    """Analyses, studies, the CLI and the model's own helper modules use a built model's
+    public API only (issue 21): no ``model._x`` / ``built._x`` / ``model.__dict__`` and no
+    ``getattr(model, "_x")`` anywhere in the package (BuiltModel's own methods use self;
+    the tree before the change had 15 such places)."""
+    import ast
+    import pathlib
+
+    root = pathlib.Path(dm.__file__).parent
+    found = []
+    for path in sorted(root.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Attribute):
+                owner, name = node.value, node.attr
+            elif (isinstance(node, ast.Call) and getattr(node.func, "id", None) == "getattr"
+                  and len(node.args) >= 2 and isinstance(node.args[1], ast.Constant)):
+                owner, name = node.args[0], str(node.args[1].value)
+            else:
+                continue
+            private = name.startswith("_") and not name.startswith("__")
+            if (isinstance(owner, ast.Name) and owner.id in ("model", "built")
+                    and (private or name == "__dict__")):
+                found.append(f"{path.relative_to(root)}:{node.lineno} {owner.id}.{name}")
+    assert not found
