@@ -69,7 +69,8 @@ def duplicate_bearings(model: BuiltModel, scale: float = 1e-9) -> None:
         model.mbs.Assemble()
 
 
-def step_cost_split(box: Gearbox, options: BuildOptions, duration: float = 0.01, step: float = 2e-5) -> dict:
+def step_cost_split(box: Gearbox, options: BuildOptions, duration: float = 0.01,
+                    step: float = 2e-5) -> dict:
     """Cost per step of a run and its split (see the module documentation).
 
     Parameters

@@ -42,7 +42,8 @@ class ModelMatrices:
             c[i:i + 6] += part
         return c
 
-    def bearing_stiffness(self, name: str, load: ArrayLike, speed: float) -> tuple[np.ndarray, np.ndarray]:
+    def bearing_stiffness(self, name: str, load: ArrayLike,
+                          speed: float) -> tuple[np.ndarray, np.ndarray]:
         """A bearing's tangent stiffness placed in full coordinates.
 
         Constant laws ignore the load; other laws are differentiated at the
