@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
+from numpy.typing import ArrayLike
+
+from ..components.bearings.bearing import BearingStiffness
+from ..components.bearings.bearing_damping import BearingDamping
 
 # bearing frame (x, y radial, z axial, tilt x, tilt y) -> model coordinates
 # (u_x axial, u_y, u_z, theta_x spin, theta_y, theta_z)
@@ -10,7 +16,8 @@ BEARING_TO_MODEL = (1, 2, 0, 4, 5)
 """Model coordinate index of each bearing-frame coordinate."""
 
 
-def bearing_stiffness_6x6(law, load=None, speed: float = 0.0) -> np.ndarray:
+def bearing_stiffness_6x6(law: BearingStiffness, load: ArrayLike | None = None,
+                          speed: float = 0.0) -> np.ndarray:
     """Tangent bearing stiffness in model coordinates, spin left free.
 
     Parameters
@@ -35,7 +42,27 @@ def bearing_stiffness_6x6(law, load=None, speed: float = 0.0) -> np.ndarray:
     return out
 
 
-def bearing_user_function(law, speed: float, damping=None):
+def bearing_damping_6x6(damping: BearingDamping) -> np.ndarray:
+    """A viscous bearing damping in model coordinates (spin included).
+
+    Parameters
+    ----------
+    damping : BearingDamping
+        Translational (x, y radial, z axial) and rotational components.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, 6)
+        Damping on (u_x, u_y, u_z, theta_x, theta_y, theta_z) (N s/m, N m s/rad).
+    """
+    idx = list(BEARING_TO_MODEL) + [3]
+    out = np.zeros((6, 6))
+    out[np.ix_(idx, idx)] = damping.matrix()
+    return out
+
+
+def bearing_user_function(law: BearingStiffness, speed: float,
+                          damping: ArrayLike | None = None) -> Callable:
     """Exudyn spring-force user function evaluating a bearing law exactly.
 
     Parameters

@@ -12,11 +12,21 @@ error. With zero backlash both flanks stay in contact and the law is linear in g
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
+import exudyn as exu
 import numpy as np
+from numpy.typing import ArrayLike
 
 from drivetrain_base.validation import check_real, check_sequence
+from ..components.gearing.gear_pair import GearPair
+from ..components.gearing.mesh_damping import mesh_damping
+from ..components.gearing.mesh_models import PotentialEnergyStiffness
+from ..components.gearing.mesh_stiffness import mesh_stiffness
+from ..components.gearing.periodic import fourier_amplitudes
+from ..components.gearing.transmission_error import transmission_error
+from ..operating_state import MeshState
 
 
 @dataclass(frozen=True)
@@ -66,7 +76,7 @@ class MeshLaw:
             values = tuple(complex(v) for v in check_sequence(getattr(self, key), key))
             object.__setattr__(self, key, values)
 
-    def angle(self, time):
+    def angle(self, time: ArrayLike) -> float | np.ndarray:
         """Mesh angle phi at a time (rad).
 
         Parameters
@@ -82,7 +92,7 @@ class MeshLaw:
         t = np.asarray(time)
         return self.phase + self.mesh_frequency * t + 0.5 * self.acceleration * t * t
 
-    def stiffness_at(self, angle):
+    def stiffness_at(self, angle: ArrayLike) -> float | np.ndarray:
         """Mesh stiffness k(phi) (N/m).
 
         Parameters
@@ -97,7 +107,7 @@ class MeshLaw:
         """
         return self.stiffness + _series(self.stiffness_harmonics, angle)
 
-    def ste_at(self, angle):
+    def ste_at(self, angle: ArrayLike) -> float | np.ndarray:
         """Static transmission error e(phi) along the line of action (m).
 
         Parameters
@@ -141,7 +151,20 @@ class MeshLaw:
             return min(k * (g + self.backlash) + c * delta_rate, 0.0)
         return 0.0
 
-    def symbolic(self):
+    def python_function(self) -> Callable:
+        """The law as a plain Python spring-force user function (the reference, slower).
+
+        Returns
+        -------
+        callable
+            ``f(mbs, t, item, deltaL, deltaL_t, stiffness, damping, offset)`` returning
+            `force` (N).
+        """
+        def force(mbs, t, item, delta, delta_t, stiffness, damping, offset):
+            return self.force(t, delta, delta_t)
+        return force
+
+    def symbolic(self) -> Callable:
         """The same law as an Exudyn symbolic spring-force function.
 
         Returns
@@ -150,7 +173,6 @@ class MeshLaw:
             ``f(mbs, t, item, deltaL, deltaL_t, stiffness, damping, offset)`` built
             from ``exudyn.symbolic`` for `CreateSymbolicUserFunction`.
         """
-        import exudyn as exu
         sym = exu.symbolic
         law = self
 
@@ -184,7 +206,7 @@ def _series(harmonics, angle):
     return float(total) if total.ndim == 0 else total
 
 
-def mesh_law_for(pair, mesh_state, harmonics: int = 8, points: int = 180,
+def mesh_law_for(pair: GearPair, mesh_state: MeshState, harmonics: int = 8, points: int = 180,
                  ste: list | None = None) -> MeshLaw:
     """The mesh law of a gear pair at its operating state, from its component models.
 
@@ -218,12 +240,6 @@ def mesh_law_for(pair, mesh_state, harmonics: int = 8, points: int = 180,
         The law; mesh angle 0 at t = 0 is the instant a tooth pair enters
         contact at gear B's tip (the convention of `mesh_stiffness`).
     """
-    from ..components.gearing.mesh_damping import mesh_damping
-    from ..components.gearing.mesh_models import PotentialEnergyStiffness
-    from ..components.gearing.mesh_stiffness import mesh_stiffness
-    from ..components.gearing.periodic import fourier_amplitudes
-    from ..components.gearing.transmission_error import transmission_error
-
     torque = abs(mesh_state.torque_a)
     excitation = ()
     if isinstance(pair.stiffness, PotentialEnergyStiffness) and torque > 0.0:

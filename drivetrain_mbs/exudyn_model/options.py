@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from drivetrain_base.validation import check_choice, check_int, check_real
 from ..components.bearings.stiffness_law import BEARING_LAW_MODES, BearingLawMode
 from ..errors import ModelError
+from .mesh_law import MeshLaw
 
 SHAFT_ELEMENTS = ("timoshenko", "beam3d")
 """Shaft element kinds: consistent Timoshenko super-elements or Exudyn's beams."""
@@ -149,7 +150,6 @@ class BuildOptions:
         check_choice(self.dofs, "options.dofs", DOF_SETS)
         check_int(self.mesh_harmonics, "options.mesh_harmonics", minimum=0, maximum=50)
         if self.mesh_laws is not None:
-            from .mesh_law import MeshLaw
             if not hasattr(self.mesh_laws, "items"):
                 raise ModelError("must map mesh names to MeshLaw objects", "options.mesh_laws")
             for name, law in self.mesh_laws.items():
