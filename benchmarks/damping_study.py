@@ -40,6 +40,7 @@ The maxima the study reports are resolved between the grid speeds (issue 15):
 from __future__ import annotations
 
 import argparse
+import importlib
 import math
 import time
 import warnings
@@ -48,15 +49,16 @@ import numpy as np
 
 import drivetrain_mbs as dm
 from drivetrain_mbs._threads import single_blas
-from drivetrain_mbs.analyses import harmonic
 from drivetrain_mbs.analyses.damping_study import ARTICLE_SPEEDS, article_cases
-from drivetrain_mbs.analyses.harmonic import response_of
+from drivetrain_mbs.analyses.forced_response import response_of
 from drivetrain_mbs.analyses.harmonic_solver import ENRICHMENT, ModalSolver, mesh_sources
 from drivetrain_mbs.analyses.linearization import linearize
 from drivetrain_mbs.analyses.peaks import refine_maxima
 from drivetrain_mbs.components.excitation import OperatingPoint
 
 warnings.simplefilter("ignore", DeprecationWarning)
+# the module, not the function of the same name that drivetrain_mbs.analyses exports
+harmonic = importlib.import_module("drivetrain_mbs.analyses.forced_response")
 
 MODELS = ("ev_two_stage", "ev_two_stage_rolling")
 CASES = ("undamped", "mesh 1000 N s/m", "combined")

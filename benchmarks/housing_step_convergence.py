@@ -27,9 +27,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import drivetrain_mbs as dm  # noqa: E402
 from drivetrain_mbs.analyses.time_step import choose_step  # noqa: E402
-from drivetrain_mbs.analyses.transient import default_options  # noqa: E402
+from drivetrain_mbs.analyses.simulate import default_options  # noqa: E402
 from drivetrain_mbs.exudyn_model import build  # noqa: E402
-from drivetrain_mbs.cli_transient import _headline_signals  # noqa: E402  (the CLI's table rows)
+from drivetrain_mbs.cli.transient_command import _headline_signals  # noqa: E402  (the CLI's table rows)
 
 warnings.simplefilter("ignore", DeprecationWarning)
 MOUNTS = dm.HousingMounts(dm.Mount(2e6, damping=300.0))

@@ -19,7 +19,7 @@ import warnings
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # one core, as the target states
 
 import drivetrain_mbs as dm  # noqa: E402
-from drivetrain_mbs.analyses.transient import default_options  # noqa: E402
+from drivetrain_mbs.analyses.simulate import default_options  # noqa: E402
 from drivetrain_mbs.exudyn_model import build  # noqa: E402
 from drivetrain_mbs.exudyn_model.cost import seconds_per_step, step_cost_split  # noqa: E402
 

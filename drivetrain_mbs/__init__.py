@@ -28,7 +28,7 @@ from .components import HousingMounts, Mount
 from .errors import ModelError, ResolutionWarning, SolverError
 from .gearbox import Gearbox
 from .namemap import NameMap
-from .operating_state import MeshState, OperatingState
+from .gearbox.operating_state import MeshState, OperatingState
 from . import examples  # noqa: E402  (needs Gearbox)
 from .analyses import (CampbellResult, DampingSpec, DampingStudy, ForcedResponse,  # noqa: E402
                        Linearization, ModalResult, StaticResult, TimeResponse, campbell, compare,

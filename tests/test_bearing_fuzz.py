@@ -11,7 +11,7 @@ import copy
 from hypothesis import given
 from hypothesis import strategies as st
 
-from drivetrain_mbs.io import gearbox_to_dict
+from drivetrain_mbs.gearbox.model_file import gearbox_to_dict
 from test_bearing_laws import _rolling_box
 from test_model_fuzz import _get, _leaves, _load, dotted, toml_values
 

@@ -281,7 +281,7 @@ def test_the_free_housing_counts_its_frame_apart_from_its_modes():
     """A free housing (`floating_housing`) has six frame coordinates after the bores: they
     are not modes, so n_modes is the grounded housing's, and the ERP's ``modes=0`` keeps
     the rigid motion (frame) while dropping every elastic mode."""
-    from drivetrain_mbs.analyses.nvh import _mode_mask
+    from drivetrain_mbs.analyses.erp_spectrum import _mode_mask
     grounded = hm.catalog.load("ev_two_stage").truncated(12)
     free = grounded.floating_housing()
     assert free.is_free and not grounded.is_free

@@ -181,7 +181,7 @@ def test_damping_lowers_the_erp_at_the_critical_speed(ev_sweep, tmp_path):
     assert np.nanmax(mesh.cell_data["erp_density_W_m2"][0]) > 0
     fig = a.plot(others=[b])
     assert len(fig.axes) == 1
-    from drivetrain_mbs.plotting_nvh import plot_erp_fields
+    from drivetrain_mbs.plotting.erp_plots import plot_erp_fields
     assert len(plot_erp_fields([field_b, a.field_at(critical)]).axes) == 3
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.analyses.harmonic import response_of
+from drivetrain_mbs.analyses.forced_response import response_of
 from drivetrain_mbs.analyses.peaks import refine_maxima
 
 rpm = math.pi / 30

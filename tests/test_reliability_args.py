@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 
 import drivetrain_mbs as dm
 from drivetrain_mbs import ModelError, _jit
-from drivetrain_mbs.analyses import arguments
+from drivetrain_mbs.analyses import argument_checks as arguments
 from drivetrain_mbs.units import rpm
 
 @pytest.fixture(scope="module")

@@ -16,7 +16,7 @@ import pytest
 
 import drivetrain_mbs as dm
 import housing_models as hm
-from drivetrain_mbs.io import gearbox_to_dict
+from drivetrain_mbs.gearbox.model_file import gearbox_to_dict
 
 # ------------------------------------------------------------------ model files
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.io import gearbox_to_dict
+from drivetrain_mbs.gearbox.model_file import gearbox_to_dict
 from drivetrain_mbs.studies import Arrays, ResultStore, Study, registered
 from drivetrain_mbs.studies.paths import apply_overrides, digest, set_path, split_path
 from drivetrain_mbs.studies.store import STORE_SCHEMA, decode_case, encode_case

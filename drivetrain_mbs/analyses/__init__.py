@@ -4,17 +4,17 @@ from .campbell import CampbellResult, Crossing, campbell
 from .damping_spec import DampingSpec
 from .damping_study import DampingStudy, article_cases, damping_study
 from .comparison import Comparison
-from .harmonic import ForcedResponse, Peak, forced_response
+from .forced_response import ForcedResponse, Peak, forced_response
 from .signals import Spectrum, Waterfall
 from .time_response import TimeResponse
-from .transient import compare, simulate
+from .simulate import compare, simulate
 from .linearization import Linearization, linearize
 from .modal import ModalResult, modal
 from .erp_field import ErpField
 from .erp_region import Region
 from .housing_response import HousingResponse, housing_response
-from .nvh import ErpSpectrum, erp, erp_db, erp_spectrum, surface_erp
-from .nvh_time import ErpHistory, erp_history
+from .erp_spectrum import ErpSpectrum, erp, erp_db, erp_spectrum, surface_erp
+from .erp_history import ErpHistory, erp_history
 from .static import BearingLoad, GearState, MeshLoad, MountLoad, StaticResult, static
 
 __all__ = ["ErpField", "ErpHistory", "ErpSpectrum", "HousingResponse", "Region", "erp",

@@ -117,7 +117,7 @@ def campbell(box, speeds, torque: float | None = None, options=None, n_modes: in
         Tracked branches, order lines and crossings.
     """
     from ..components.excitation import OperatingPoint
-    from .arguments import check_box
+    from .argument_checks import check_box
     check_box(box)
     speeds, torque, n_modes = _checked(speeds, torque, n_modes, harmonics, basis_size)
     op0 = box.operating
@@ -135,7 +135,7 @@ def campbell(box, speeds, torque: float | None = None, options=None, n_modes: in
 
 def _checked(speeds, torque, n_modes, harmonics, basis_size):
     """The arguments of `campbell`, checked before any work (see `arguments`)."""
-    from . import arguments as a
+    from . import argument_checks as a
     speeds = a.check_speeds(speeds, at_least=2, ascending=True)
     n_modes = check_int(n_modes, "n_modes", minimum=1)
     for i, h in enumerate(check_sequence(harmonics, "harmonics")):

@@ -43,7 +43,7 @@ class Comparison:
         str
             One row per signal.
         """
-        from ..report import table
+        from ..gearbox.summary import table
         return table(self._header(), self._cells())
 
     def to_markdown(self) -> str:
@@ -86,6 +86,6 @@ class Comparison:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_time import plot_signals
+        from ..plotting.time_plots import plot_signals
         runs = dict(zip(self.labels, (self.run_a, self.run_b)))
         return plot_signals(runs, list(names), True, axes)

@@ -324,7 +324,7 @@ def damping_study(box, torques=None, speeds=None, cases: dict | None = None, har
     DampingStudy
         Dynamic factors, resolved maxima, the baseline and the damping measures.
     """
-    from . import arguments as a
+    from . import argument_checks as a
     start = time.perf_counter()
     a.check_box(box)
     torques = a.check_torques(torques if torques is not None else np.arange(40.0, 321.0, 40.0),
@@ -353,7 +353,7 @@ def damping_study(box, torques=None, speeds=None, cases: dict | None = None, har
 def _one_torque(box, torque, speeds, cases, harmonics, options, n_modes, tolerance) -> dict:
     """Every case at one torque: grid curves, resolved maxima, the baseline."""
     from ..components.excitation import OperatingPoint
-    from .harmonic import response_of
+    from .forced_response import response_of
     from .harmonic_solver import zero_sources
     from .harmonic_solver import ModalSolver, mesh_sources
     from .linearization import linearize
@@ -382,7 +382,7 @@ def _one_torque(box, torque, speeds, cases, harmonics, options, n_modes, toleran
 
 def _baseline(reference, lin, sources, spec, solver, speeds, meshes) -> list[float]:
     """The reference's maximum: resolved when damped, else on the article's grid."""
-    from .harmonic import response_of
+    from .forced_response import response_of
     if reference.bounded:
         return [reference.maximum[m] for m in meshes]
     if len(speeds) == len(ARTICLE_SPEEDS) and np.allclose(speeds, ARTICLE_SPEEDS, rtol=1e-12):

@@ -78,7 +78,7 @@ class ErpField:
         """
         import meshio
 
-        from .nvh import erp_db
+        from .erp_spectrum import erp_db
         s = _surface(self.housing)
         dens = self.triangle_density()
         with np.errstate(invalid="ignore"):
@@ -105,7 +105,7 @@ class ErpField:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_nvh import plot_erp_fields
+        from ..plotting.erp_plots import plot_erp_fields
         return plot_erp_fields([self], axes=None if ax is None else [ax], vmax=vmax, db=db)
 
 

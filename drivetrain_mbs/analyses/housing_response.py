@@ -72,7 +72,7 @@ def housing_response(response, housing=None, damping: bool = True) -> HousingRes
     HousingResponse
         Housing coordinates per speed and source.
     """
-    from .arguments import check_flag, check_housing, check_result
+    from .argument_checks import check_flag, check_housing, check_result
     check_result(response, "response", ("linearization", "bearing_force", "speeds", "sources",
                                         "excitation_frequencies"),
                  "a ForcedResponse", "dm.forced_response")

@@ -205,7 +205,7 @@ def linearize(box, operating=None, options=None, *,
         The linear model.
     """
     from ..exudyn_model import build
-    from .arguments import check_box
+    from .argument_checks import check_box
     model = build(check_box(box), operating, options)
     return linearize_model(model, release=release)
 

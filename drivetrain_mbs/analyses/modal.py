@@ -103,7 +103,7 @@ class ModalResult:
         str
             Plain-text table like the damping article's Table 4.
         """
-        from ..report import table
+        from ..gearbox.summary import table
         speeds = (self.critical_speeds(mesh, harmonic) * 30 / math.pi
                   if self.linearization.model.box.meshes else np.full(len(self.frequencies), np.nan))
         rows = []
@@ -156,7 +156,7 @@ def modal(box, operating=None, options=None, max_frequency: float = 10_000.0,
         Modes up to ``max_frequency``.
     """
     from .._validation import check_real
-    from .arguments import check_flag
+    from .argument_checks import check_flag
     check_real(max_frequency, "max_frequency", unit="Hz", minimum=0.0, strict_minimum=True)
     check_flag(gyroscopic, "gyroscopic")
     return modes_of(linearize(box, operating, options), max_frequency, gyroscopic)

@@ -179,7 +179,7 @@ class Waterfall:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_time import plot_waterfall
+        from ..plotting.time_plots import plot_waterfall
         return plot_waterfall(self, ax, orders)
 
 

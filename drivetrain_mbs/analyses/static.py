@@ -161,7 +161,7 @@ def static(box, operating=None, options=None) -> StaticResult:
         shaft deflection lines.
     """
     from ..exudyn_model import build
-    from .arguments import check_box
+    from .argument_checks import check_box
     model = build(check_box(box), operating, options)
     return static_result(model, model.solve_static())
 

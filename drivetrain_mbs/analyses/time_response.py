@@ -244,7 +244,7 @@ class TimeResponse:
         str
             Plain-text table.
         """
-        from ..report import table
+        from ..gearbox.summary import table
         rows = [[n, self.units.get(n, ""), f"{np.mean(x):.4g}", f"{self.max(n):.4g}",
                  f"{self.rms(n):.4g}", f"{self.peak_to_peak(n):.4g}"]
                 for n, x in self.signals.items()]
@@ -291,7 +291,7 @@ class TimeResponse:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_time import plot_signals
+        from ..plotting.time_plots import plot_signals
         names = names or [n for n in self.signals if n.endswith(".force") and "-" in n]
         return plot_signals({"": self}, names, spectrum, axes)
 

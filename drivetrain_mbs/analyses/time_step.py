@@ -334,7 +334,7 @@ class StepConvergence:
         str
             Plain text.
         """
-        from ..report import table
+        from ..gearbox.summary import table
         rows = [[n, f"{a:.4g}", f"{b:.4g}", f"{100 * c:+.2f}", f"{100 * e:+.2f}"]
                 for n, a, b, c, e in zip(self.names, self.rms, self.rms_half, self.change,
                                          self.error)]

@@ -105,7 +105,7 @@ class LoadDistribution:
         matplotlib.figure.Figure
             The figure.
         """
-        from .bearing_plots import plot_load_distribution
+        from ..plotting.bearing_plots import plot_load_distribution
         return plot_load_distribution(self, ax)
 
 
@@ -203,5 +203,5 @@ class StiffnessCurve:
         matplotlib.figure.Figure
             The figure.
         """
-        from .bearing_plots import plot_stiffness_curve
+        from ..plotting.bearing_plots import plot_stiffness_curve
         return plot_stiffness_curve(self, ax)

@@ -1,13 +1,13 @@
 """Model paths: override values of a model file's nested dict by key path.
 
-A path addresses the model-file layout of `drivetrain_mbs.io` with dots
+A path addresses the model-file layout of `drivetrain_mbs.gearbox.model_file` with dots
 between keys and ``[i]`` for list items, e.g. ``bearings.B3.damping``,
 ``gears.G1.profile_shift``, ``operating.input_torque``, ``housing`` (also
 ``housing.coupling``) or ``shafts.input.segments[2].outer_diameter``; ``*`` in place of a component
 name sets the field of every component of that section
 (``bearings.*.stiffness.radial``). Every table on the way must exist; the
 last key may be new (a field that the model file left at its default). The
-overridden dict is then built by `~drivetrain_mbs.io.gearbox_from_dict`, so
+overridden dict is then built by `~drivetrain_mbs.gearbox.model_file.gearbox_from_dict`, so
 a bad value raises the usual `ModelError` naming its path.
 
 Everything here is plain data: values are JSON-able (numbers, strings,

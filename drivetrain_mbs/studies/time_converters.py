@@ -32,7 +32,7 @@ def time_response_arrays(run) -> Arrays:
                        "signal unit")
     data["seconds_per_step"] = ((), np.array(run.info.get("seconds_per_step", np.nan)), "s")
     if run.housing_velocity is not None:
-        from ..analyses.nvh_time import erp_history
+        from ..analyses.erp_history import erp_history
         data["erp"] = ((), np.array(erp_history(run).mean), "W")
     coords = {"signal": ("signal", np.array(names, dtype=str), "-"),
               "unit": ("signal", np.array([run.units.get(n, "") for n in names], dtype=str), "-"),
@@ -43,7 +43,7 @@ def time_response_arrays(run) -> Arrays:
 
 def register_simulate() -> None:
     """Register `simulate` for studies (arguments: duration, step, housing, discard, ...)."""
-    from ..analyses.transient import simulate
+    from ..analyses.simulate import simulate
     from . import arguments
     from .registry import register_analysis
     register_analysis("simulate", simulate, time_response_arrays,

@@ -5,8 +5,8 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
-from .errors import ModelError
-from .namemap import NameMap
+from ..errors import ModelError
+from ..namemap import NameMap
 
 
 @dataclass(frozen=True)

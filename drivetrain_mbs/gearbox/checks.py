@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .errors import ModelError
+from ..errors import ModelError
 from .topology import Topology
 
 CENTER_DISTANCE_TOLERANCE = 1e-5

@@ -26,7 +26,7 @@ def plot_erp_spectrum(spectra, ax=None, db: bool = True):
     """
     import matplotlib.pyplot as plt
 
-    from .analyses.nvh import erp_db
+    from ..analyses.erp_spectrum import erp_db
     if ax is None:
         _, ax = plt.subplots(figsize=(8, 4.2))
 
@@ -117,7 +117,7 @@ def plot_erp_fields(fields, axes=None, vmax: float | None = None, db: bool = Tru
         width = 0.86 / len(fields)
         axes = [fig.add_axes([0.02 + i * width, 0.04, width, 0.84], projection="3d")
                 for i in range(len(fields))]
-    from .analyses.nvh import erp_db
+    from ..analyses.erp_spectrum import erp_db
     densities = [f.triangle_density() for f in fields]
     missing = [np.isnan(d) for d in densities]
     top = vmax or max(float(np.nanmax(d)) for d in densities) or 1.0

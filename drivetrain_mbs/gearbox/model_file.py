@@ -48,20 +48,20 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from . import components  # noqa: F401  (imports, and so registers, every stiffness law)
-from ._files import atomic_write
-from .components.bearing import Bearing, BearingCatalog, BearingDamping, BearingStiffness
-from .components.excitation import EngineExcitation, OperatingPoint
-from .components.gear import Gear
-from .components.gear_pair import GearPair
-from .components.material import Material
-from .components.mesh_damping import MeshDamping
-from .components.mesh_models import MeshStiffnessModel
-from .components.microgeometry import PairModifications, ToothModification
-from .components.mounts import HousingMounts, Mount
-from .components.shaft import Disk, Shaft, ShaftSegment
-from .errors import ModelError
-from .gearbox import Gearbox
+from .. import components  # noqa: F401  (imports, and so registers, every stiffness law)
+from .._files import atomic_write
+from ..components.bearing import Bearing, BearingCatalog, BearingDamping, BearingStiffness
+from ..components.excitation import EngineExcitation, OperatingPoint
+from ..components.gear import Gear
+from ..components.gear_pair import GearPair
+from ..components.material import Material
+from ..components.mesh_damping import MeshDamping
+from ..components.mesh_models import MeshStiffnessModel
+from ..components.microgeometry import PairModifications, ToothModification
+from ..components.mounts import HousingMounts, Mount
+from ..components.shaft import Disk, Shaft, ShaftSegment
+from ..errors import ModelError
+from . import Gearbox
 
 SCHEMA_VERSION = 1
 """Version of the model-file layout written by this library."""

@@ -76,7 +76,7 @@ def simulate(box, operating=None, duration: float = 0.1, step: float | None = No
         Gear, mesh and bearing signals.
     """
     from ..exudyn_model import build
-    from .arguments import check_box
+    from .argument_checks import check_box
     check_box(box)
     op = operating or box.operating
     if op is None:
@@ -138,7 +138,7 @@ def _checked(box, op, duration, step, probes, discard, ramp_to, spectral_radius,
              damping):
     """The arguments of `simulate`, checked before any work (see `arguments`); a given step
     also against the memory its step count needs."""
-    from . import arguments as a
+    from . import argument_checks as a
     a.check_operating(op)
     duration, probes = a.check_run(box, duration, probes, discard, ramp_to, spectral_radius,
                                    progress)
@@ -150,7 +150,7 @@ def _checked(box, op, duration, step, probes, discard, ramp_to, spectral_radius,
 
 def _check_step_count(box, duration: float, step: float, probes) -> None:
     """Refuse a run whose stored signals would not fit in memory (given or chosen step)."""
-    from . import arguments as a
+    from . import argument_checks as a
     a.check_step_count(duration, step, a.stored_values(box, probes))
 
 
@@ -290,7 +290,7 @@ def compare(run_a: TimeResponse, run_b: TimeResponse, labels=("a", "b"), signals
     Comparison
         The table (the housing-coupling paper's Tables 5-7 style), with spectra.
     """
-    from .arguments import check_result
+    from .argument_checks import check_result
     from .comparison import Comparison
     for key, run in (("run_a", run_a), ("run_b", run_b)):
         check_result(run, key, ("signals", "units", "max", "rms"), "a TimeResponse",

@@ -25,9 +25,9 @@ import numpy as np
 from .._threads import single_blas
 from .._validation import check_int, check_real
 from ..errors import ModelError
-from .arguments import check_array
+from .argument_checks import check_array
 from .erp_region import Region, patch_mask
-from .harmonic import ForcedResponse, critical_speeds, response_of
+from .forced_response import ForcedResponse, critical_speeds, response_of
 from .peaks import (TOLERANCE, Refinement, ResolvedPeak, grid_line, labelled_peak,
                     local_maxima, refine_maxima)
 
@@ -391,7 +391,7 @@ class ErpSpectrum:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_nvh import plot_erp_spectrum
+        from ..plotting.erp_plots import plot_erp_spectrum
         return plot_erp_spectrum([self, *others], ax, db)
 
 
@@ -474,7 +474,7 @@ class _Radiation:
 
 def _at_speeds(response, speeds, forced: bool):
     """The forced response of the same linearization, sources and solver at other speeds."""
-    from .arguments import check_speeds
+    from .argument_checks import check_speeds
     if not forced:
         raise ModelError("ERP at other speeds needs a ForcedResponse (the housing alone has "
                          "no model to solve again)", "speeds")

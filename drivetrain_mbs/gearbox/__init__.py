@@ -6,16 +6,16 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
-from ._validation import check_choice, check_instance, check_name, check_sequence
-from .components.bearing import Bearing
-from .components.excitation import OperatingPoint
-from .components.gear import Gear
-from .components.gear_pair import GearPair
-from .components.mounts import HousingMounts
-from .components.shaft import Disk, Shaft
-from .errors import ModelError
-from .gearbox_checks import check_gearbox
-from .namemap import NameMap
+from .._validation import check_choice, check_instance, check_name, check_sequence
+from ..components.bearing import Bearing
+from ..components.excitation import OperatingPoint
+from ..components.gear import Gear
+from ..components.gear_pair import GearPair
+from ..components.mounts import HousingMounts
+from ..components.shaft import Disk, Shaft
+from ..errors import ModelError
+from .checks import check_gearbox
+from ..namemap import NameMap
 from .operating_state import OperatingState, compute_operating_state
 from .topology import Topology
 
@@ -196,19 +196,19 @@ class Gearbox:
         return tuple(sorted(items, key=lambda c: c.position))
 
     def save(self, path: str | Path) -> None:
-        """Write the model to a TOML file (see `drivetrain_mbs.io`).
+        """Write the model to a TOML file (see `drivetrain_mbs.gearbox.model_file`).
 
         Parameters
         ----------
         path : str or Path
             Target file; parent folders must exist.
         """
-        from .io import save_gearbox
+        from .model_file import save_gearbox
         save_gearbox(self, path)
 
     @classmethod
     def load(cls, path: str | Path) -> "Gearbox":
-        """Read a model from a TOML file (see `drivetrain_mbs.io`).
+        """Read a model from a TOML file (see `drivetrain_mbs.gearbox.model_file`).
 
         Parameters
         ----------
@@ -220,7 +220,7 @@ class Gearbox:
         Gearbox
             The validated model.
         """
-        from .io import load_gearbox
+        from .model_file import load_gearbox
         return load_gearbox(path)
 
     def plot(self, axes=None):
@@ -236,7 +236,7 @@ class Gearbox:
         matplotlib.figure.Figure
             The figure.
         """
-        from .plotting import plot_layout
+        from ..plotting import plot_layout
         return plot_layout(self, axes)
 
     def describe(self, operating: OperatingPoint | None = None) -> str:
@@ -252,5 +252,5 @@ class Gearbox:
         str
             Multi-line text with shafts, gears, meshes and bearings.
         """
-        from .report import describe
+        from .summary import describe
         return describe(self, operating)

@@ -48,10 +48,10 @@ def run_erp(args) -> int:
     int
         Exit status.
     """
-    from .analyses import DampingSpec, Region, erp_spectrum, forced_response
-    from .cli_run import _prepare, _save, _speeds, _write_csv
-    from .exudyn_model import BuildOptions
-    from .report import table
+    from ..analyses import DampingSpec, Region, erp_spectrum, forced_response
+    from .run_command import _prepare, _save, _speeds, _write_csv
+    from ..exudyn_model import BuildOptions
+    from ..gearbox.summary import table
     box, op = _prepare(args)
     options = BuildOptions(housing="flexible")
     region = None if args.near is None else Region.near_bearings(box, args.near, args.radius)
@@ -97,7 +97,7 @@ MAXIMA_HEADER = ["case", "grid_max_W", "grid_max_dB", "grid_speed_rpm", "resolve
 
 def _maximum_row(spectrum) -> list[str]:
     """Grid and resolved maximum of a spectrum's summed ERP, as text cells."""
-    from .analyses import erp_db
+    from ..analyses import erp_db
     i = int(spectrum.summed.argmax())
     grid = [spectrum.label, f"{spectrum.maximum_grid:.6g}", f"{erp_db(spectrum.maximum_grid):.2f}",
             f"{spectrum.speeds[i] / _RPM:.1f}"]
@@ -125,7 +125,7 @@ def _write_maxima_md(path, cases: dict, rows) -> None:
 
 
 def _write_fields(fields, out, stem: str, save) -> None:
-    from .plotting_nvh import plot_erp_fields
+    from ..plotting.erp_plots import plot_erp_fields
     save(plot_erp_fields(fields), out / f"{stem}.png")
     for f in fields:
         name = f.title.split()[0] if f.title else "field"
@@ -134,9 +134,9 @@ def _write_fields(fields, out, stem: str, save) -> None:
 
 
 def _time_domain(box, op, speed, args, region, save) -> None:
-    from .analyses import DampingSpec, erp_history, simulate
-    from .analyses.transient import default_options
-    from .components.excitation import OperatingPoint
+    from ..analyses import DampingSpec, erp_history, simulate
+    from ..analyses.simulate import default_options
+    from ..components.excitation import OperatingPoint
     import dataclasses
     point = OperatingPoint(speed, op.input_torque if op else 0.0, op.excitation if op else None)
     histories = []

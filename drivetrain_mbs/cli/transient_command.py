@@ -62,9 +62,9 @@ def run_transient(args) -> int:
     """
     import dataclasses
 
-    from .analyses import compare, simulate
-    from .analyses.transient import default_options
-    from .cli_run import _prepare, _save
+    from ..analyses import compare, simulate
+    from ..analyses.simulate import default_options
+    from .run_command import _prepare, _save
     box, op = _prepare(args)
     discard = args.discard if args.discard == "auto" else float(args.discard)
     try:
@@ -161,7 +161,7 @@ def _write_computation(out: Path, runs: dict) -> None:
 
 
 def _write_outputs(out: Path, runs: dict, names, save, save_runs: bool) -> None:
-    from .analyses import compare
+    from ..analyses import compare
     _write_computation(out, runs)
     for label, run in runs.items() if save_runs else ():
         name = f"transient_{_tag(label)}"

@@ -16,7 +16,7 @@ import numpy as np
 from .._validation import check_choice
 from ..errors import ModelError
 from .erp_region import Region, patch_mask
-from .nvh import C_AIR, RHO_AIR, _mode_mask, erp_factor
+from .erp_spectrum import C_AIR, RHO_AIR, _mode_mask, erp_factor
 
 
 @dataclass(frozen=True)
@@ -108,7 +108,7 @@ class ErpHistory:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_nvh import plot_erp_history
+        from ..plotting.erp_plots import plot_erp_history
         return plot_erp_history([self, *others], ax, log)
 
 
@@ -144,7 +144,7 @@ def erp_history(run, housing=None, region: Region | None = None, modes: int | No
     ErpHistory
         Patch normal velocities and ERP over time.
     """
-    from .arguments import check_housing, check_result
+    from .argument_checks import check_housing, check_result
     check_result(run, "run", ("time", "housing_velocity", "info"), "a TimeResponse",
                  "dm.simulate")
     check_housing(housing)

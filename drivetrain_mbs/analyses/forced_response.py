@@ -578,7 +578,7 @@ def _relevant_seeds(result: ForcedResponse, solver: ModalSolver, d: np.ndarray,
 
 def _checked(box, torque, speeds, damping, points, unbalance, n_modes, method, linearization):
     """The arguments of `forced_response`, checked before any work (see `arguments`)."""
-    from . import arguments as a
+    from . import argument_checks as a
     a.check_box(box)
     torque = a.check_torque(torque)
     if linearization is not None:

@@ -47,10 +47,10 @@ def add_run_parser(sub) -> None:
             p.add_argument("--torques", nargs="+", type=float, default=None,
                            help="input torques in N m (default 40 to 320 in steps of 40)")
         if name == "erp":
-            from .cli_erp import add_erp_arguments
+            from .erp_command import add_erp_arguments
             add_erp_arguments(p)
         if name == "transient":
-            from .cli_transient import add_transient_arguments
+            from .transient_command import add_transient_arguments
             add_transient_arguments(p)
         if name == "modal":
             p.add_argument("--max-frequency", type=float, default=10_000.0, help="Hz")
@@ -58,7 +58,7 @@ def add_run_parser(sub) -> None:
 
 
 def _prepare(args):
-    from .cli import _operating, load_model
+    from . import _operating, load_model
     box = load_model(args.model)
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
@@ -83,8 +83,8 @@ def _save(fig, path: Path) -> None:
 
 
 def _static(args) -> int:
-    from .analyses import static
-    from .report import table
+    from ..analyses import static
+    from ..gearbox.summary import table
     box, op = _prepare(args)
     result = static(box, op)
     rows = [[n, f"{b.radial:.1f}", f"{b.axial:.1f}", f"{b.tilting:.2f}"]
@@ -103,7 +103,7 @@ def _static(args) -> int:
 
 
 def _modal(args) -> int:
-    from .analyses import modal
+    from ..analyses import modal
     box, op = _prepare(args)
     result = modal(box, op, max_frequency=args.max_frequency)
     print(result.table())
@@ -119,12 +119,12 @@ def _modal(args) -> int:
 
 
 def _campbell(args) -> int:
-    from .analyses import campbell
+    from ..analyses import campbell
     box, op = _prepare(args)
     start, stop, n = args.range
     speeds = np.linspace(start, stop, int(n)) * _RPM
     result = campbell(box, speeds, torque=op.input_torque if op else None)
-    from .report import table
+    from ..gearbox.summary import table
     rows = [[c.order, c.mode + 1, f"{c.speed / _RPM:.1f}", f"{c.frequency:.1f}"]
             for c in result.crossings]
     print(table(["order", "branch", "speed rpm", "frequency Hz"], rows))
@@ -141,8 +141,8 @@ def _speeds(args) -> np.ndarray:
 
 
 def _forced(args) -> int:
-    from .analyses import DampingSpec, forced_response
-    from .report import table
+    from ..analyses import DampingSpec, forced_response
+    from ..gearbox.summary import table
     box, op = _prepare(args)
     result = forced_response(box, torque=op.input_torque if op else None, speeds=_speeds(args),
                              damping=DampingSpec.none() if args.undamped else DampingSpec())
@@ -171,7 +171,7 @@ def _forced(args) -> int:
 
 def _source_table(result) -> str:
     """Largest dynamic mesh force of every source over the sweep, and its order (-)."""
-    from .report import table
+    from ..gearbox.summary import table
     rows = [[s.name, f"{s.factor:.4g}"] + [f"{np.abs(f[:, j]).max():.4g}"
                                           for f in result.mesh_force.values()]
             for j, s in enumerate(result.sources)]
@@ -180,17 +180,17 @@ def _source_table(result) -> str:
 
 
 def _erp(args) -> int:
-    from .cli_erp import run_erp
+    from .erp_command import run_erp
     return run_erp(args)
 
 
 def _transient(args) -> int:
-    from .cli_transient import run_transient
+    from .transient_command import run_transient
     return run_transient(args)
 
 
 def _study(args) -> int:
-    from .analyses import damping_study
+    from ..analyses import damping_study
     box, op = _prepare(args)
     done = (lambda i, n: print(f"  torque {i}/{n} done", flush=True))
     study = damping_study(box, torques=args.torques, speeds=_speeds(args), progress=done)

@@ -14,8 +14,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from ._version import __version__
-from .errors import ModelError, SolverError
+from .._version import __version__
+from ..errors import ModelError, SolverError
 
 _RPM = 3.141592653589793 / 30.0
 
@@ -34,8 +34,8 @@ def load_model(spec: str | None):
     Gearbox
         The model.
     """
-    from . import examples
-    from .gearbox import Gearbox
+    from .. import examples
+    from ..gearbox import Gearbox
     if spec is None:
         return examples.ev_two_stage()
     if spec in examples.BUILDERS and not Path(spec).exists():
@@ -44,7 +44,7 @@ def load_model(spec: str | None):
 
 
 def _operating(box, args):
-    from .components.excitation import OperatingPoint
+    from ..components.excitation import OperatingPoint
     op = box.operating
     if args.speed is None and args.torque is None:
         return op
@@ -84,9 +84,9 @@ def build_parser() -> argparse.ArgumentParser:
     describe.add_argument("--plot", metavar="FILE", default=None,
                           help="also save a layout picture (PNG, PDF or SVG by suffix)")
     describe.set_defaults(func=_describe)
-    from .cli_run import add_run_parser
+    from .run_command import add_run_parser
     add_run_parser(sub)
-    from .cli_study import add_study_parser
+    from .study_command import add_study_parser
     add_study_parser(sub)
     return parser
 
