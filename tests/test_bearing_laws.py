@@ -17,7 +17,8 @@ from scipy.integrate import quad
 
 import drivetrain_mbs as dm
 from drivetrain_mbs import ModelError
-from drivetrain_mbs.gearbox.model_file import gearbox_from_dict, gearbox_to_dict
+from drivetrain_mbs.gearbox import gearbox_from_dict
+from drivetrain_mbs.gearbox.model_file import gearbox_to_dict
 from drivetrain_mbs.units import deg, mm, rpm
 
 B6210 = dm.DeepGrooveBallBearing(50 * mm, 90 * mm, 20 * mm, 37.1e3, 23.2e3, ball_count=10,

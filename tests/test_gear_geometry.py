@@ -253,7 +253,8 @@ def test_a_gear_cannot_mesh_with_itself_and_spur_hands_are_ignored():
 ])
 def test_mismatched_gears_in_a_model_file_name_the_mesh_field(key, value, message):
     import drivetrain_mbs as dm
-    from drivetrain_mbs.gearbox.model_file import gearbox_from_dict, gearbox_to_dict
+    from drivetrain_mbs.gearbox import gearbox_from_dict
+    from drivetrain_mbs.gearbox.model_file import gearbox_to_dict
     doc = gearbox_to_dict(dm.examples.ev_two_stage())
     assert doc["gears"]["G1"]["hand"] == "left"
     doc["gears"]["G2"][key] = value

@@ -201,10 +201,10 @@ def test_ends_and_housing_are_checked():
 def test_output_shaft_must_differ_from_the_input_shaft_when_there_are_several():
     _expect("output_shaft", "is the input shaft 'in' as well", output_shaft="in")
     _expect("output_shaft", "is the input shaft 'out' as well", input_shaft="out")
-    doc = dm.io.gearbox_to_dict(dm.examples.ev_two_stage())
+    doc = dm.gearbox.model_file.gearbox_to_dict(dm.examples.ev_two_stage())
     doc["output_shaft"] = doc["input_shaft"]
     with pytest.raises(ModelError, match="output_shaft: is the input shaft 'input' as well"):
-        dm.io.gearbox_from_dict(doc)
+        dm.gearbox.gearbox_from_dict(doc)
     rotor = Gearbox([single_stage().shafts["in"]], [], [], [Bearing("B1", "in", 10 * mm, K),
                                                             Bearing("B2", "in", 90 * mm, K)],
                     input_shaft="in", output_shaft="in")      # one shaft: the same, and valid

@@ -7,12 +7,8 @@ import pytest
 
 import drivetrain_mbs as dm
 from drivetrain_mbs import BearingDamping, ModelError
-from drivetrain_mbs.gearbox.model_file import (
-    SCHEMA_VERSION,
-    gearbox_from_dict,
-    gearbox_to_dict,
-    to_toml,
-)
+from drivetrain_mbs.gearbox import gearbox_from_dict
+from drivetrain_mbs.gearbox.model_file import SCHEMA_VERSION, gearbox_to_dict, to_toml
 
 
 @pytest.fixture(scope="module")

@@ -6,7 +6,8 @@ import dataclasses
 import pytest
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.gearbox.model_file import gearbox_from_dict, gearbox_to_dict
+from drivetrain_mbs.gearbox import gearbox_from_dict
+from drivetrain_mbs.gearbox.model_file import gearbox_to_dict
 
 
 @pytest.fixture(scope="module")

@@ -18,7 +18,8 @@ from hypothesis import strategies as st
 import drivetrain_mbs as dm
 from drivetrain_mbs import (Bearing, BearingCatalog, ConstantStiffness, Disk, Gear, Material,
                             ModelError, OperatingPoint, ShaftSegment)
-from drivetrain_mbs.gearbox.model_file import gearbox_from_dict, gearbox_to_dict
+from drivetrain_mbs.gearbox import gearbox_from_dict
+from drivetrain_mbs.gearbox.model_file import gearbox_to_dict
 from drivetrain_mbs.units import deg, mm
 
 BOX = dm.examples.ev_two_stage()

@@ -44,12 +44,12 @@ def test_paths_set_nested_values_lists_and_wildcards(ev):
     radial = {n: b["stiffness"]["radial"] for n, b in out["bearings"].items()}
     assert radial.pop("B3") == 2.5e8 and set(radial.values()) == {1.5e8}
     assert out["shafts"]["input"]["segments"][1]["outer_diameter"] == 0.05
-    box = dm.io.gearbox_from_dict(out)
+    box = dm.gearbox.gearbox_from_dict(out)
     assert box.gears["G1"].face_width == 0.024
     assert box.bearings["B3"].stiffness.radial == 2.5e8
     shifted = apply_overrides(doc, {"gears.G1.profile_shift": 0.1})  # breaks the center distance
     with pytest.raises(dm.ModelError, match="meshes.G1-G2.center_distance: center distance"):
-        dm.io.gearbox_from_dict(shifted)
+        dm.gearbox.gearbox_from_dict(shifted)
     assert split_path('meshes.G1-G2.damping') == ["meshes", "G1-G2", "damping"]
     assert apply_overrides(doc, {"housing.coupling": "series"})["housing"] == "series"
 
@@ -219,7 +219,7 @@ def test_bad_input_is_a_recorded_failure_and_the_others_finish(ev, tmp_path):
     radial = ds["bearing_radial"].sel(bearing="B3")
     assert np.isnan(radial.sel({"bearings.B3.stiffness.radial": -5.0}))
     with one_thread():
-        direct = dm.static(dm.io.gearbox_from_dict(
+        direct = dm.static(dm.gearbox.gearbox_from_dict(
             apply_overrides(gearbox_to_dict(ev), {"bearings.B3.stiffness.radial": 3e8})))
     assert radial.sel({"bearings.B3.stiffness.radial": 3e8}) == direct.bearings["B3"].radial
     table = study.table()

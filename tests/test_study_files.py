@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.gearbox.model_file import gearbox_from_dict
+from drivetrain_mbs.gearbox import gearbox_from_dict
 from drivetrain_mbs.studies import bundled_studies, load_study
 from drivetrain_mbs.studies.paths import apply_overrides
 from drivetrain_mbs.units import rpm

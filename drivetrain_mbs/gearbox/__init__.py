@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
+from typing import Any
 
 from .._validation import check_choice, check_instance, check_name, check_sequence
 from ..components.bearing import Bearing
@@ -16,7 +18,10 @@ from ..components.shaft import Disk, Shaft
 from ..errors import ModelError
 from .checks import check_gearbox
 from ..namemap import NameMap
+from ..plotting import plot_layout
+from .model_file import gearbox_fields, read_model_file, save_gearbox
 from .operating_state import OperatingState, compute_operating_state
+from .summary import describe
 from .topology import Topology
 
 HOUSING_COUPLINGS = ("rigid", "series", "flexible")
@@ -203,7 +208,6 @@ class Gearbox:
         path : str or Path
             Target file; parent folders must exist.
         """
-        from .model_file import save_gearbox
         save_gearbox(self, path)
 
     @classmethod
@@ -220,8 +224,7 @@ class Gearbox:
         Gearbox
             The validated model.
         """
-        from .model_file import load_gearbox
-        return load_gearbox(path)
+        return cls(**read_model_file(path))
 
     def plot(self, axes=None):
         """Draw the layout: end view of the gears, developed side view of the shafts.
@@ -236,7 +239,6 @@ class Gearbox:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_layout
         return plot_layout(self, axes)
 
     def describe(self, operating: OperatingPoint | None = None) -> str:
@@ -252,5 +254,39 @@ class Gearbox:
         str
             Multi-line text with shafts, gears, meshes and bearings.
         """
-        from .summary import describe
         return describe(self, operating)
+
+
+def gearbox_from_dict(doc: Mapping[str, Any], folder: str | Path | None = None) -> Gearbox:
+    """Build a gearbox from the parsed contents of a model file.
+
+    Parameters
+    ----------
+    doc : mapping
+        Parsed TOML document (layout in `drivetrain_mbs.gearbox.model_file`).
+    folder : str or Path, optional
+        Folder a relative ``housing_model`` path is relative to (the model
+        file's); by default the working directory.
+
+    Returns
+    -------
+    Gearbox
+        The model.
+    """
+    return Gearbox(**gearbox_fields(doc, folder))
+
+
+def load_gearbox(path: str | Path) -> Gearbox:
+    """Read and validate a gearbox model file.
+
+    Parameters
+    ----------
+    path : str or Path
+        TOML model file.
+
+    Returns
+    -------
+    Gearbox
+        The model.
+    """
+    return Gearbox.load(path)

@@ -61,7 +61,6 @@ from ..components.microgeometry import PairModifications, ToothModification
 from ..components.mounts import HousingMounts, Mount
 from ..components.shaft import Disk, Shaft, ShaftSegment
 from ..errors import ModelError
-from . import Gearbox
 
 SCHEMA_VERSION = 1
 """Version of the model-file layout written by this library."""
@@ -76,8 +75,8 @@ _SEAL = re.compile(r"^# sealed (?P<seal>[0-9a-f]{16}): the file ends with the li
 
 
 # --------------------------------------------------------------------- reading
-def load_gearbox(path: str | Path) -> Gearbox:
-    """Read and validate a gearbox model file.
+def read_model_file(path: str | Path) -> dict[str, Any]:
+    """Read and validate a gearbox model file into the fields of a `Gearbox`.
 
     Parameters
     ----------
@@ -86,8 +85,9 @@ def load_gearbox(path: str | Path) -> Gearbox:
 
     Returns
     -------
-    Gearbox
-        The model.
+    dict
+        The keyword arguments of `Gearbox` (``drivetrain_mbs.gearbox.load_gearbox``
+        builds the model from them).
     """
     file = Path(path)
     try:
@@ -101,7 +101,7 @@ def load_gearbox(path: str | Path) -> Gearbox:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ModelError(f"not valid TOML: {exc}", str(file)) from None
-    return gearbox_from_dict(doc, folder=file.parent)
+    return gearbox_fields(doc, folder=file.parent)
 
 
 def _check_sealed(text: str, where: str) -> None:
@@ -116,8 +116,8 @@ def _check_sealed(text: str, where: str) -> None:
                          "be trusted", where)
 
 
-def gearbox_from_dict(doc: Mapping[str, Any], folder: str | Path | None = None) -> Gearbox:
-    """Build a gearbox from the parsed contents of a model file.
+def gearbox_fields(doc: Mapping[str, Any], folder: str | Path | None = None) -> dict[str, Any]:
+    """Validate the parsed contents of a model file into the fields of a `Gearbox`.
 
     Parameters
     ----------
@@ -129,8 +129,9 @@ def gearbox_from_dict(doc: Mapping[str, Any], folder: str | Path | None = None) 
 
     Returns
     -------
-    Gearbox
-        The model.
+    dict
+        The keyword arguments of `Gearbox` (``drivetrain_mbs.gearbox.gearbox_from_dict``
+        builds the model from them).
     """
     doc = _as_table(doc, "")
     _check_keys(doc, "", _TOP_KEYS, {"schema_version", "shafts", "bearings"})
@@ -152,8 +153,8 @@ def gearbox_from_dict(doc: Mapping[str, Any], folder: str | Path | None = None) 
         kwargs["operating"] = _operating(doc["operating"])
     if "housing_mounts" in doc:
         kwargs["housing_mounts"] = _mounts(doc["housing_mounts"])
-    return Gearbox(shafts=shafts, gears=list(gears.values()), meshes=meshes,
-                   bearings=bearings, disks=disks, **kwargs)
+    return dict(shafts=shafts, gears=list(gears.values()), meshes=meshes,
+                bearings=bearings, disks=disks, **kwargs)
 
 
 def _check_schema(value: Any) -> None:

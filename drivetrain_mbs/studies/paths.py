@@ -7,7 +7,7 @@ between keys and ``[i]`` for list items, e.g. ``bearings.B3.damping``,
 name sets the field of every component of that section
 (``bearings.*.stiffness.radial``). Every table on the way must exist; the
 last key may be new (a field that the model file left at its default). The
-overridden dict is then built by `~drivetrain_mbs.gearbox.model_file.gearbox_from_dict`, so
+overridden dict is then built by `~drivetrain_mbs.gearbox.gearbox_from_dict`, so
 a bad value raises the usual `ModelError` naming its path.
 
 Everything here is plain data: values are JSON-able (numbers, strings,

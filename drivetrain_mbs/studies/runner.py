@@ -102,7 +102,7 @@ def execute_case(task: str) -> tuple[str, str, bytes | str]:
     started, t0, c0 = time.time(), time.perf_counter(), time.thread_time()
     try:
         with ThreadLimit(spec.get("threads", 1)):
-            from ..gearbox.model_file import gearbox_from_dict
+            from ..gearbox import gearbox_from_dict
             from .registry import analysis_entry
             from .store import encode_case
             entry = analysis_entry(spec["analysis"], spec.get("module"))

@@ -341,8 +341,8 @@ def _manifest(store) -> dict:
 
 def _model_dict(model) -> dict:
     """Validated, plain model-file dict of a gearbox, dict, model file or example name."""
-    from ..gearbox import Gearbox
-    from ..gearbox.model_file import gearbox_from_dict, gearbox_to_dict
+    from ..gearbox import Gearbox, gearbox_from_dict
+    from ..gearbox.model_file import gearbox_to_dict
     if isinstance(model, (str, Path)):
         from .. import examples
         name = str(model)
