@@ -49,7 +49,8 @@ import numpy as np
 
 import drivetrain_mbs as dm
 from drivetrain_mbs._threads import single_blas
-from drivetrain_mbs.analyses.damping_study import ARTICLE_SPEEDS, article_cases
+from drivetrain_mbs.analyses.damping_spec import article_cases
+from drivetrain_mbs.analyses.damping_study import ARTICLE_SPEEDS
 from drivetrain_mbs.analyses.forced_response import response_of
 from drivetrain_mbs.analyses.harmonic_solver import ENRICHMENT, ModalSolver, mesh_sources
 from drivetrain_mbs.analyses.linearization import linearize

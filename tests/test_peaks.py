@@ -175,7 +175,7 @@ def test_reduced_speed_stiffness_equals_the_full_assembly():
 def test_reduced_damping_is_kept_only_for_an_equal_matrix():
     """`ModalSolver.reduced_damping` equals phi^T D phi + diag(2 zeta omega) and is not served
     stale when the matrix changes in place or the modal ratio changes (EV axle, combined case)."""
-    from drivetrain_mbs.analyses.damping_study import article_cases
+    from drivetrain_mbs.analyses.damping_spec import article_cases
     from drivetrain_mbs.analyses.harmonic_solver import ModalSolver
     from drivetrain_mbs.analyses.linearization import linearize
     from drivetrain_mbs.components.excitation import OperatingPoint

@@ -18,7 +18,10 @@ from collections.abc import Mapping
 import numpy as np
 
 from .._validation import check_choice, check_int, check_real, check_sequence
+from ..components.excitation import OperatingPoint
 from ..errors import ModelError
+from ..gearbox import Gearbox
+from .damping_spec import DampingSpec, article_cases
 
 MAX_SPEED = 1e5
 """Largest input speed magnitude (rad/s), as `OperatingPoint` (about 955,000 rpm)."""
@@ -56,7 +59,6 @@ def check_box(box, path: str = "box"):
     Gearbox
         ``box``.
     """
-    from ..gearbox import Gearbox
     if not isinstance(box, Gearbox):
         raise ModelError(f"must be a Gearbox (dm.Gearbox.load(file) or dm.examples), got "
                          f"{type(box).__name__}", path)
@@ -78,7 +80,6 @@ def check_operating(operating, path: str = "operating"):
     OperatingPoint
         ``operating``.
     """
-    from ..components.excitation import OperatingPoint
     if not isinstance(operating, OperatingPoint):
         raise ModelError(f"must be an OperatingPoint, got {type(operating).__name__}", path)
     return operating
@@ -206,7 +207,6 @@ def check_damping(damping, path: str = "damping"):
     DampingSpec
         The damping.
     """
-    from .damping_spec import DampingSpec
     word = damping if isinstance(damping, str) else None
     if damping is None or word == "default":
         return DampingSpec()
@@ -233,7 +233,6 @@ def check_cases(cases, path: str = "cases") -> dict:
     dict
         Case name -> DampingSpec.
     """
-    from .damping_study import article_cases
     if cases is None or (isinstance(cases, str) and cases == "article"):
         return article_cases()
     if not isinstance(cases, Mapping):

@@ -11,9 +11,14 @@ from scipy.optimize import linear_sum_assignment
 
 from .._threads import single_blas
 from .._validation import check_int, check_sequence
+from ..components.excitation import OperatingPoint
 from ..errors import ModelError
+from ..plotting import plot_campbell
+from . import argument_checks as checks
+from .argument_checks import check_box
 from .linearization import Linearization, linearize
-from .modal import _complex_modes
+from .modal import _complex_modes, modes_of
+from .mode_energy import _whirl
 
 
 @dataclass(frozen=True)
@@ -81,7 +86,6 @@ class CampbellResult:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_campbell
         return plot_campbell(self, ax)
 
 
@@ -116,8 +120,6 @@ def campbell(box, speeds, torque: float | None = None, options=None, n_modes: in
     CampbellResult
         Tracked branches, order lines and crossings.
     """
-    from ..components.excitation import OperatingPoint
-    from .argument_checks import check_box
     check_box(box)
     speeds, torque, n_modes = _checked(speeds, torque, n_modes, harmonics, basis_size)
     op0 = box.operating
@@ -126,7 +128,6 @@ def campbell(box, speeds, torque: float | None = None, options=None, n_modes: in
     basis = _basis(lin, basis_size or max(3 * n_modes, 60))
     freqs, shapes, whirl = _sweep(lin, basis, speeds, n_modes)
     freqs, shapes, whirl, mac_min = _track(freqs, shapes, whirl)
-    from .modal import modes_of
     labels = modes_of(lin).labels[:n_modes]
     orders = _order_lines(box, harmonics)
     return CampbellResult(speeds, freqs, labels, whirl, orders,
@@ -135,14 +136,13 @@ def campbell(box, speeds, torque: float | None = None, options=None, n_modes: in
 
 def _checked(speeds, torque, n_modes, harmonics, basis_size):
     """The arguments of `campbell`, checked before any work (see `arguments`)."""
-    from . import argument_checks as a
-    speeds = a.check_speeds(speeds, at_least=2, ascending=True)
+    speeds = checks.check_speeds(speeds, at_least=2, ascending=True)
     n_modes = check_int(n_modes, "n_modes", minimum=1)
     for i, h in enumerate(check_sequence(harmonics, "harmonics")):
         check_int(h, f"harmonics[{i}]", minimum=1, maximum=20)
     if basis_size is not None:
         check_int(basis_size, "basis_size", minimum=n_modes)
-    return speeds, a.check_torque(torque), n_modes
+    return speeds, checks.check_torque(torque), n_modes
 
 
 def _basis(lin: Linearization, size: int) -> np.ndarray:
@@ -151,7 +151,6 @@ def _basis(lin: Linearization, size: int) -> np.ndarray:
 
 
 def _sweep(lin: Linearization, basis: np.ndarray, speeds: np.ndarray, n_modes: int):
-    from .mode_energy import _whirl
     g_unit = lin.model.gyroscopic(1.0)[np.ix_(lin.free, lin.free)]
     m_r = basis.T @ lin.mass @ basis
     g_r = basis.T @ g_unit @ basis

@@ -5,6 +5,8 @@ from __future__ import annotations
 import csv
 from dataclasses import dataclass
 from pathlib import Path
+from ..gearbox.summary import table
+from ..plotting.time_plots import plot_signals
 
 
 @dataclass(frozen=True)
@@ -43,7 +45,6 @@ class Comparison:
         str
             One row per signal.
         """
-        from ..gearbox.summary import table
         return table(self._header(), self._cells())
 
     def to_markdown(self) -> str:
@@ -86,6 +87,5 @@ class Comparison:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting.time_plots import plot_signals
         runs = dict(zip(self.labels, (self.run_a, self.run_b)))
         return plot_signals(runs, list(names), True, axes)

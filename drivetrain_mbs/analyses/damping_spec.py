@@ -27,6 +27,7 @@ import numpy as np
 
 from .._validation import check_instance, check_real
 from ..components.bearing import BearingDamping
+from ..components.mesh_damping import MeshDamping, mesh_damping
 from ..errors import ModelError
 
 
@@ -77,7 +78,6 @@ class DampingSpec:
             object.__setattr__(self, "mesh", check_real(self.mesh, "damping.mesh", unit="N s/m",
                                                         minimum=0.0, plausible=(1.0, 1e6)))
         elif self.mesh is not None:
-            from ..components.mesh_damping import MeshDamping
             check_instance(self.mesh, "damping.mesh", MeshDamping, "a coefficient or a MeshDamping")
         if isinstance(self.bearing, str):
             object.__setattr__(self, "bearing", BearingDamping.preset(self.bearing))
@@ -143,6 +143,33 @@ def _mesh_coefficient(spec, pair, lin) -> float:
     model = spec if spec is not None else pair.damping
     if model is None:
         return 0.0
-    from ..components.mesh_damping import mesh_damping
     torque = abs(lin.model.state.meshes[pair.name].torque_a)
     return float(mesh_damping(pair, model, torque=torque or None, points=90).mean)
+
+
+_ZERO_BEARING = BearingDamping((0.0,) * 3, (0.0,) * 3)
+
+
+def article_cases() -> dict[str, DampingSpec]:
+    """The damping article's twelve cases: undamped, three shaft, three mesh, four bearing
+    levels and the combination (shaft 1e-5 s, mesh 1,000 N s/m, bearings D3).
+
+    The article names the top shaft level (1e-5 s) and the mesh levels (500, 1,000,
+    2,000 N s/m); the two lower shaft levels (1e-7 and 1e-6 s) are this library's
+    choice.
+
+    Returns
+    -------
+    dict
+        Case name -> DampingSpec, the undamped case first.
+    """
+    none = dict(shaft=0.0, mesh=0.0, bearing=_ZERO_BEARING)
+    cases = {"undamped": DampingSpec.none()}
+    for k_w in (1e-7, 1e-6, 1e-5):
+        cases[f"shaft {k_w:g} s"] = DampingSpec(**dict(none, shaft=k_w))
+    for c in (500.0, 1000.0, 2000.0):
+        cases[f"mesh {c:g} N s/m"] = DampingSpec(**dict(none, mesh=c))
+    for preset in ("D1", "D2", "D3", "D4"):
+        cases[f"bearing {preset}"] = DampingSpec(**dict(none, bearing=preset))
+    cases["combined"] = DampingSpec(shaft=1e-5, mesh=1000.0, bearing="D3")
+    return cases

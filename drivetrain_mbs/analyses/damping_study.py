@@ -26,41 +26,18 @@ import numpy as np
 
 from .._threads import single_blas
 from .._validation import check_int
-from ..components.bearing import BearingDamping
+from ..components.excitation import OperatingPoint
 from ..errors import ModelError
-from .damping_spec import DampingSpec
+from ..plotting import plot_damping_measure, plot_study_cases
+from . import argument_checks as checks
+from .forced_response import response_of
+from .harmonic_solver import ModalSolver, mesh_sources, zero_sources
+from .linearization import linearize
 from .peaks import TOLERANCE
-
-_ZERO_BEARING = BearingDamping((0.0,) * 3, (0.0,) * 3)
 
 ARTICLE_SPEEDS = np.linspace(100.0, 10_000.0, 200) * math.pi / 30
 """The damping article's speed grid, 200 speeds from 100 to 10,000 rpm (rad/s): where the
 undamped baseline is evaluated (an undamped resonance peak is unbounded)."""
-
-
-def article_cases() -> dict[str, DampingSpec]:
-    """The damping article's twelve cases: undamped, three shaft, three mesh, four bearing
-    levels and the combination (shaft 1e-5 s, mesh 1,000 N s/m, bearings D3).
-
-    The article names the top shaft level (1e-5 s) and the mesh levels (500, 1,000,
-    2,000 N s/m); the two lower shaft levels (1e-7 and 1e-6 s) are this library's
-    choice.
-
-    Returns
-    -------
-    dict
-        Case name -> DampingSpec, the undamped case first.
-    """
-    none = dict(shaft=0.0, mesh=0.0, bearing=_ZERO_BEARING)
-    cases = {"undamped": DampingSpec.none()}
-    for k_w in (1e-7, 1e-6, 1e-5):
-        cases[f"shaft {k_w:g} s"] = DampingSpec(**dict(none, shaft=k_w))
-    for c in (500.0, 1000.0, 2000.0):
-        cases[f"mesh {c:g} N s/m"] = DampingSpec(**dict(none, mesh=c))
-    for preset in ("D1", "D2", "D3", "D4"):
-        cases[f"bearing {preset}"] = DampingSpec(**dict(none, bearing=preset))
-    cases["combined"] = DampingSpec(shaft=1e-5, mesh=1000.0, bearing="D3")
-    return cases
 
 
 def _group(case: str) -> str:
@@ -264,7 +241,6 @@ class DampingStudy:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_damping_measure
         return plot_damping_measure(self, [c for c in self.cases if _group(c) == group], axes)
 
     def plot_cases(self, torque: float, group: str, axes=None):
@@ -284,7 +260,6 @@ class DampingStudy:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_study_cases
         i = int(np.argmin(np.abs(self.torques - torque)))
         names = [self.cases[0]] + [c for c in self.cases[1:] if _group(c) == group]
         return plot_study_cases(self, i, names, axes)
@@ -324,15 +299,14 @@ def damping_study(box, torques=None, speeds=None, cases: dict | None = None, har
     DampingStudy
         Dynamic factors, resolved maxima, the baseline and the damping measures.
     """
-    from . import argument_checks as a
     start = time.perf_counter()
-    a.check_box(box)
-    torques = a.check_torques(torques if torques is not None else np.arange(40.0, 321.0, 40.0),
+    checks.check_box(box)
+    torques = checks.check_torques(torques if torques is not None else np.arange(40.0, 321.0, 40.0),
                               loaded=True)
-    speeds = a.check_speeds(speeds if speeds is not None else ARTICLE_SPEEDS)
-    cases = a.check_cases(cases)
+    speeds = checks.check_speeds(speeds if speeds is not None else ARTICLE_SPEEDS)
+    cases = checks.check_cases(cases)
     check_int(harmonics, "harmonics", minimum=1, maximum=20)
-    a.check_modes(n_modes)
+    checks.check_modes(n_modes)
     if progress is not None and not callable(progress):
         raise ModelError(f"must be callable as progress(done, total), got {progress!r}", "progress")
     parts = []
@@ -352,11 +326,6 @@ def damping_study(box, torques=None, speeds=None, cases: dict | None = None, har
 
 def _one_torque(box, torque, speeds, cases, harmonics, options, n_modes, tolerance) -> dict:
     """Every case at one torque: grid curves, resolved maxima, the baseline."""
-    from ..components.excitation import OperatingPoint
-    from .forced_response import response_of
-    from .harmonic_solver import zero_sources
-    from .harmonic_solver import ModalSolver, mesh_sources
-    from .linearization import linearize
     lin = linearize(box, OperatingPoint(speeds[0], torque), options)
     sources = mesh_sources(lin, harmonics)
     top = max(float(np.max(np.abs(speeds))), float(ARTICLE_SPEEDS[-1]))
@@ -382,7 +351,6 @@ def _one_torque(box, torque, speeds, cases, harmonics, options, n_modes, toleran
 
 def _baseline(reference, lin, sources, spec, solver, speeds, meshes) -> list[float]:
     """The reference's maximum: resolved when damped, else on the article's grid."""
-    from .forced_response import response_of
     if reference.bounded:
         return [reference.maximum[m] for m in meshes]
     if len(speeds) == len(ARTICLE_SPEEDS) and np.allclose(speeds, ARTICLE_SPEEDS, rtol=1e-12):

@@ -14,6 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ModelError
+from ..plotting.erp_plots import plot_erp_fields
+from .erp_power import erp_db
 
 
 @dataclass(frozen=True)
@@ -78,7 +80,6 @@ class ErpField:
         """
         import meshio
 
-        from .erp_spectrum import erp_db
         s = _surface(self.housing)
         dens = self.triangle_density()
         with np.errstate(invalid="ignore"):
@@ -105,7 +106,6 @@ class ErpField:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting.erp_plots import plot_erp_fields
         return plot_erp_fields([self], axes=None if ax is None else [ax], vmax=vmax, db=db)
 
 

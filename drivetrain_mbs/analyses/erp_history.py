@@ -15,8 +15,12 @@ import numpy as np
 
 from .._validation import check_choice
 from ..errors import ModelError
+from ..plotting.erp_plots import plot_erp_history
+from .argument_checks import check_housing, check_result
+from .erp_field import ErpField
+from .erp_power import C_AIR, RHO_AIR, erp_factor
 from .erp_region import Region, patch_mask
-from .erp_spectrum import C_AIR, RHO_AIR, _mode_mask, erp_factor
+from .erp_spectrum import _mode_mask
 
 
 @dataclass(frozen=True)
@@ -82,7 +86,6 @@ class ErpHistory:
         ErpField
             The contour data.
         """
-        from .erp_field import ErpField
         t = self.max_instant()[0] if time is None else float(time)
         i = int(np.argmin(np.abs(self.time - t)))
         areas = self.housing.patches.areas[self.patches]
@@ -108,7 +111,6 @@ class ErpHistory:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting.erp_plots import plot_erp_history
         return plot_erp_history([self, *others], ax, log)
 
 
@@ -144,7 +146,6 @@ def erp_history(run, housing=None, region: Region | None = None, modes: int | No
     ErpHistory
         Patch normal velocities and ERP over time.
     """
-    from .argument_checks import check_housing, check_result
     check_result(run, "run", ("time", "housing_velocity", "info"), "a TimeResponse",
                  "dm.simulate")
     check_housing(housing)

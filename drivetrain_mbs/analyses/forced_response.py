@@ -9,13 +9,18 @@ import numpy as np
 
 from .._threads import single_blas
 from .._validation import check_instance, check_int, check_sequence
+from ..components.excitation import OperatingPoint
 from ..errors import ModelError
 from ..namemap import NameMap
+from ..plotting import plot_bearing_p2p, plot_dynamic_factor
+from . import argument_checks as checks
 from .damping_spec import DampingSpec, _mesh_coefficient
 from .harmonic_solver import (ModalSolver, Source, direct_solve, engine_sources, mesh_sources,
                               unbalance_sources, zero_sources)
-from .peaks import (TOLERANCE, Refinement, ResolvedPeak, grid_line, labelled_peak,
-                    local_maxima, refine_maxima)
+from .linearization import Linearization, linearize
+from .modal import modes_of
+from .peaks import (TOLERANCE, Refinement, ResolvedPeak, grid_line, labelled_peak, local_maxima,
+                    refine_maxima)
 
 
 @dataclass(frozen=True)
@@ -148,7 +153,6 @@ class ForcedResponse:
         list of Peak
             Descending by value.
         """
-        from .modal import modes_of
         name = mesh or next(iter(self.mesh_force))
         df = self.dynamic_factor[name]
         inner = [i for i in range(len(df)) if (i == 0 or df[i] >= df[i - 1])
@@ -225,7 +229,6 @@ class ForcedResponse:
             Descending by value; without damping the resonances next to the
             largest grid maxima, at the critical speeds, with value ``inf``.
         """
-        from .modal import modes_of
         names = list(self.mesh_force) + list(self.bearing_force)
         q = names.index(bearing if bearing is not None else (mesh or names[0]))
         modes = modes_of(self.linearization)
@@ -293,7 +296,6 @@ class ForcedResponse:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_dynamic_factor
         return plot_dynamic_factor({"": self}, axes)
 
     def plot_bearings(self, ax=None):
@@ -309,7 +311,6 @@ class ForcedResponse:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_bearing_p2p
         return plot_bearing_p2p(self, ax)
 
 
@@ -578,25 +579,21 @@ def _relevant_seeds(result: ForcedResponse, solver: ModalSolver, d: np.ndarray,
 
 def _checked(box, torque, speeds, damping, points, unbalance, n_modes, method, linearization):
     """The arguments of `forced_response`, checked before any work (see `arguments`)."""
-    from . import argument_checks as a
-    a.check_box(box)
-    torque = a.check_torque(torque)
+    checks.check_box(box)
+    torque = checks.check_torque(torque)
     if linearization is not None:
-        from .linearization import Linearization
         check_instance(linearization, "linearization", Linearization, "a Linearization")
         op, torque = linearization.model.operating, linearization.model.operating.input_torque
     else:
         op = box.operating
-    a.check_engine_orders(op, torque)
-    a.check_modes(n_modes)
-    a.check_method(method)
-    return (a.check_speeds(speeds), a.check_damping(damping), a.check_stations(box, points),
-            a.check_unbalance(box, unbalance))
+    checks.check_engine_orders(op, torque)
+    checks.check_modes(n_modes)
+    checks.check_method(method)
+    return (checks.check_speeds(speeds), checks.check_damping(damping), checks.check_stations(box, points),
+            checks.check_unbalance(box, unbalance))
 
 
 def _linearize(box, torque, speeds, options):
-    from ..components.excitation import OperatingPoint
-    from .linearization import linearize
     op0 = box.operating
     t = (op0.input_torque if op0 else 0.0) if torque is None else float(torque)
     first = _speeds(speeds)[0]

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import eig, eigh
 
+from ..components.transmission_error import transmission_error
 from ..errors import ModelError
 
 
@@ -109,7 +110,6 @@ def mesh_sources(lin, harmonics: int, points: int = 180) -> list[Source]:
     list of Source
         One per mesh and harmonic.
     """
-    from ..components.transmission_error import transmission_error
     model, box = lin.model, lin.model.box
     out = []
     for name in box.meshes:

@@ -22,6 +22,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
+from ..exudyn_model.housing import load_housing
+from .argument_checks import check_flag, check_housing, check_result
 
 
 @dataclass(frozen=True)
@@ -72,7 +74,6 @@ def housing_response(response, housing=None, damping: bool = True) -> HousingRes
     HousingResponse
         Housing coordinates per speed and source.
     """
-    from .argument_checks import check_flag, check_housing, check_result
     check_result(response, "response", ("linearization", "bearing_force", "speeds", "sources",
                                         "excitation_frequencies"),
                  "a ForcedResponse", "dm.forced_response")
@@ -81,7 +82,6 @@ def housing_response(response, housing=None, damping: bool = True) -> HousingRes
     model = response.linearization.model
     box = model.box
     if housing is None:
-        from ..exudyn_model.housing import load_housing
         housing = load_housing(box, model.options)
     if not response.bearing_force:
         raise ModelError("the forced response has no bearing forces (bearings=False)", "response")

@@ -13,6 +13,8 @@ from typing import Literal
 import numpy as np
 
 from .._validation import check_choice, check_sequence
+from ..exudyn_model import build
+from .argument_checks import check_box
 
 DriveRole = Literal["input", "output"]
 """A drive station of the model: ``"input"`` or ``"output"``."""
@@ -204,8 +206,6 @@ def linearize(box, operating=None, options=None, *,
     Linearization
         The linear model.
     """
-    from ..exudyn_model import build
-    from .argument_checks import check_box
     model = build(check_box(box), operating, options)
     return linearize_model(model, release=release)
 

@@ -9,7 +9,11 @@ import numpy as np
 from scipy.linalg import eig, eigh
 
 from .._threads import single_blas
+from .._validation import check_real
 from ..errors import ModelError, SolverError
+from ..gearbox.summary import table
+from ..plotting import plot_mode
+from .argument_checks import check_flag
 from .linearization import Linearization, linearize
 from .mode_energy import classify
 
@@ -103,7 +107,6 @@ class ModalResult:
         str
             Plain-text table like the damping article's Table 4.
         """
-        from ..gearbox.summary import table
         speeds = (self.critical_speeds(mesh, harmonic) * 30 / math.pi
                   if self.linearization.model.box.meshes else np.full(len(self.frequencies), np.nan))
         rows = []
@@ -128,7 +131,6 @@ class ModalResult:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_mode
         return plot_mode(self, index, axes)
 
 
@@ -155,8 +157,6 @@ def modal(box, operating=None, options=None, max_frequency: float = 10_000.0,
     ModalResult
         Modes up to ``max_frequency``.
     """
-    from .._validation import check_real
-    from .argument_checks import check_flag
     check_real(max_frequency, "max_frequency", unit="Hz", minimum=0.0, strict_minimum=True)
     check_flag(gyroscopic, "gyroscopic")
     return modes_of(linearize(box, operating, options), max_frequency, gyroscopic)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from ..exudyn_model.housing import surface_normal
 
 
 def named_signals(model, raw) -> tuple[dict, dict]:
@@ -76,7 +77,6 @@ def _housing_points(model, raw, put) -> None:
     """Measuring-point accelerations of a coupled housing: normal component and x, y, z."""
     if not raw.housing_points:
         return
-    from ..exudyn_model.housing import surface_normal
     housing = model.registry.housing.housing
     for name, acc in raw.housing_points.items():
         normal = surface_normal(housing, housing.measuring_points[name].position)

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
+from ..plotting.time_plots import plot_waterfall
 
 
 @dataclass(frozen=True)
@@ -179,7 +180,6 @@ class Waterfall:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting.time_plots import plot_waterfall
         return plot_waterfall(self, ax, orders)
 
 

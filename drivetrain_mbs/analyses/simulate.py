@@ -8,10 +8,14 @@ import sys
 import time as _time
 import warnings
 
-import numpy as np
 
 from .._validation import check_real
 from ..errors import ModelError, ResolutionWarning
+from ..exudyn_model import BuildOptions, build
+from . import argument_checks as checks
+from .argument_checks import check_box, check_result
+from .comparison import Comparison
+from .run_signals import named_signals
 from .signals import steady_state_time
 from .time_response import TimeResponse
 from .time_step import CHECK_WINDOW, choose_step, compare_steps
@@ -75,8 +79,6 @@ def simulate(box, operating=None, duration: float = 0.1, step: float | None = No
     TimeResponse
         Gear, mesh and bearing signals.
     """
-    from ..exudyn_model import build
-    from .argument_checks import check_box
     check_box(box)
     op = operating or box.operating
     if op is None:
@@ -138,20 +140,18 @@ def _checked(box, op, duration, step, probes, discard, ramp_to, spectral_radius,
              damping):
     """The arguments of `simulate`, checked before any work (see `arguments`); a given step
     also against the memory its step count needs."""
-    from . import argument_checks as a
-    a.check_operating(op)
-    duration, probes = a.check_run(box, duration, probes, discard, ramp_to, spectral_radius,
+    checks.check_operating(op)
+    duration, probes = checks.check_run(box, duration, probes, discard, ramp_to, spectral_radius,
                                    progress)
-    a.check_engine_orders(op)
+    checks.check_engine_orders(op)
     if step is not None:
-        _check_step_count(box, duration, a.check_step(step, duration), probes)
-    return duration, probes, a.check_damping(damping)
+        _check_step_count(box, duration, checks.check_step(step, duration), probes)
+    return duration, probes, checks.check_damping(damping)
 
 
 def _check_step_count(box, duration: float, step: float, probes) -> None:
     """Refuse a run whose stored signals would not fit in memory (given or chosen step)."""
-    from . import argument_checks as a
-    a.check_step_count(duration, step, a.stored_values(box, probes))
+    checks.check_step_count(duration, step, checks.stored_values(box, probes))
 
 
 def default_options(operating):
@@ -171,7 +171,6 @@ def default_options(operating):
     BuildOptions
         The options.
     """
-    from ..exudyn_model import BuildOptions
     engine = operating.excitation is not None
     return BuildOptions(mesh_model="nonlinear", input_boundary="torque" if engine else "speed",
                         output_boundary="speed" if engine else "torque")
@@ -218,7 +217,6 @@ class _Progress:
 
 def _response(model, raw, op, ramp: float, choice, duration: float) -> TimeResponse:
     """Named housing-frame signals from the raw model-frame histories."""
-    from .run_signals import named_signals
     box, t = model.box, raw.time
     signals, units = named_signals(model, raw)
     speed = op.input_speed + ramp * t
@@ -290,8 +288,6 @@ def compare(run_a: TimeResponse, run_b: TimeResponse, labels=("a", "b"), signals
     Comparison
         The table (the housing-coupling paper's Tables 5-7 style), with spectra.
     """
-    from .argument_checks import check_result
-    from .comparison import Comparison
     for key, run in (("run_a", run_a), ("run_b", run_b)):
         check_result(run, key, ("signals", "units", "max", "rms"), "a TimeResponse",
                      "dm.simulate")

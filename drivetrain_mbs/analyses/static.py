@@ -6,7 +6,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..exudyn_model import build
+from ..exudyn_model.housing_mounts import mount_loads
+from ..exudyn_model.laws import BEARING_TO_MODEL
 from ..namemap import NameMap
+from ..plotting import plot_deflections
+from .argument_checks import check_box
 
 
 @dataclass(frozen=True)
@@ -138,7 +143,6 @@ class StaticResult:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_deflections
         return plot_deflections(self, ax)
 
 
@@ -160,8 +164,6 @@ def static(box, operating=None, options=None) -> StaticResult:
         Bearing loads, mesh forces and misalignments, gear displacements,
         shaft deflection lines.
     """
-    from ..exudyn_model import build
-    from .argument_checks import check_box
     model = build(check_box(box), operating, options)
     return static_result(model, model.solve_static())
 
@@ -197,7 +199,6 @@ def static_result(model, solution) -> StaticResult:
         gears[name] = GearState(frame.to_housing(u[:3]), frame.to_housing(tilt))
     mounts = {}
     if getattr(model.registry.housing, "mounts", None):
-        from ..exudyn_model.housing_mounts import mount_loads
         mounts = {n: MountLoad(v[:3], v[3:]) for n, v in mount_loads(model).items()}
     return StaticResult(model.operating, NameMap(_bearing_loads(model, solution).items()),
                         NameMap(_mesh_loads(model, solution, gears).items()),
@@ -206,7 +207,6 @@ def static_result(model, solution) -> StaticResult:
 
 
 def _bearing_loads(model, solution) -> dict:
-    from ..exudyn_model.laws import BEARING_TO_MODEL
     out = {}
     for name, bearing in model.box.bearings.items():
         load = solution.bearing_loads[name]

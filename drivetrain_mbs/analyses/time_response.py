@@ -10,7 +10,10 @@ from types import SimpleNamespace
 import numpy as np
 
 from ..errors import ModelError
+from ..gearbox.summary import table
+from ..plotting.time_plots import plot_signals
 from .signals import Spectrum, Waterfall, amplitude_spectrum, order_spectrum, waterfall
+from .time_step import StepConvergence, describe_run
 
 SCHEMA_VERSION = 1
 """Version of the time-response file layout."""
@@ -244,7 +247,6 @@ class TimeResponse:
         str
             Plain-text table.
         """
-        from ..gearbox.summary import table
         rows = [[n, self.units.get(n, ""), f"{np.mean(x):.4g}", f"{self.max(n):.4g}",
                  f"{self.rms(n):.4g}", f"{self.peak_to_peak(n):.4g}"]
                 for n, x in self.signals.items()]
@@ -258,7 +260,6 @@ class TimeResponse:
         StepConvergence or None
             Acceleration RMS at the run's step and at half of it; None if not computed.
         """
-        from .time_step import StepConvergence
         data = self.info.get("step_convergence")
         return None if data is None else StepConvergence.from_info(data)
 
@@ -271,7 +272,6 @@ class TimeResponse:
         str
             Plain text, one item per line.
         """
-        from .time_step import describe_run
         return describe_run(self.info, self.step_convergence())
 
     def plot(self, names=None, spectrum: bool = False, axes=None):
@@ -291,7 +291,6 @@ class TimeResponse:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting.time_plots import plot_signals
         names = names or [n for n in self.signals if n.endswith(".force") and "-" in n]
         return plot_signals({"": self}, names, spectrum, axes)
 

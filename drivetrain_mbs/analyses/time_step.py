@@ -34,6 +34,7 @@ from typing import Literal
 import numpy as np
 
 from ..errors import ModelError, ResolutionWarning
+from ..gearbox.summary import table
 
 PERIOD_ERROR = 0.005
 """Frequency (period) error of the integrator at the highest resolved frequency, auto step."""
@@ -334,7 +335,6 @@ class StepConvergence:
         str
             Plain text.
         """
-        from ..gearbox.summary import table
         rows = [[n, f"{a:.4g}", f"{b:.4g}", f"{100 * c:+.2f}", f"{100 * e:+.2f}"]
                 for n, a, b, c, e in zip(self.names, self.rms, self.rms_half, self.change,
                                          self.error)]

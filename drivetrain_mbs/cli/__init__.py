@@ -12,50 +12,17 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 from .._version import __version__
 from ..errors import ModelError, SolverError
-
-_RPM = 3.141592653589793 / 30.0
-
-
-def load_model(spec: str | None):
-    """Load a model from a file path or a bundled example name.
-
-    Parameters
-    ----------
-    spec : str or None
-        Path of a TOML model file, the name of a bundled example
-        (``ev_two_stage``, ``vehicle_3axis``), or None for ``ev_two_stage``.
-
-    Returns
-    -------
-    Gearbox
-        The model.
-    """
-    from .. import examples
-    from ..gearbox import Gearbox
-    if spec is None:
-        return examples.ev_two_stage()
-    if spec in examples.BUILDERS and not Path(spec).exists():
-        return examples.BUILDERS[spec]()
-    return Gearbox.load(spec)
-
-
-def _operating(box, args):
-    from ..components.excitation import OperatingPoint
-    op = box.operating
-    if args.speed is None and args.torque is None:
-        return op
-    speed = args.speed * _RPM if args.speed is not None else (op.input_speed if op else 0.0)
-    torque = args.torque if args.torque is not None else (op.input_torque if op else 0.0)
-    return OperatingPoint(speed, torque, op.excitation if op else None)
+from .run_command import add_run_parser
+from .shared import load_model, operating_point
+from .study_command import add_study_parser
 
 
 def _describe(args) -> int:
     box = load_model(args.model)
-    print(box.describe(_operating(box, args)), end="")
+    print(box.describe(operating_point(box, args)), end="")
     if args.plot:
         fig = box.plot()
         fig.tight_layout()
@@ -84,9 +51,7 @@ def build_parser() -> argparse.ArgumentParser:
     describe.add_argument("--plot", metavar="FILE", default=None,
                           help="also save a layout picture (PNG, PDF or SVG by suffix)")
     describe.set_defaults(func=_describe)
-    from .run_command import add_run_parser
     add_run_parser(sub)
-    from .study_command import add_study_parser
     add_study_parser(sub)
     return parser
 
@@ -115,6 +80,3 @@ def main(argv: list[str] | None = None) -> int:
         print(f"drivetrain-mbs: solver failed: {exc}", file=sys.stderr)
         return 3
 
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

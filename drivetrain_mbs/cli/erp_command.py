@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
-import math
-
-_RPM = math.pi / 30.0
+from ..analyses import (DampingSpec, Region, erp_db, erp_history, erp_spectrum, forced_response,
+                        simulate)
+from ..analyses.simulate import default_options
+from ..components.excitation import OperatingPoint
+from ..exudyn_model import BuildOptions
+from ..gearbox.summary import table
+from ..plotting.erp_plots import plot_erp_fields
+from .shared import RPM, prepare, save_figure, speed_range, write_csv
 
 
 def add_erp_arguments(p) -> None:
@@ -48,45 +53,41 @@ def run_erp(args) -> int:
     int
         Exit status.
     """
-    from ..analyses import DampingSpec, Region, erp_spectrum, forced_response
-    from .run_command import _prepare, _save, _speeds, _write_csv
-    from ..exudyn_model import BuildOptions
-    from ..gearbox.summary import table
-    box, op = _prepare(args)
+    box, op = prepare(args)
     options = BuildOptions(housing="flexible")
     region = None if args.near is None else Region.near_bearings(box, args.near, args.radius)
     torque = op.input_torque if op else None
     responses, cases = {}, {}
     for label, damping in (("damped", DampingSpec()), ("undamped", DampingSpec.none())):
         print(f"{label}: forced response with the flexible housing", flush=True)
-        responses[label] = forced_response(box, torque=torque, speeds=_speeds(args),
+        responses[label] = forced_response(box, torque=torque, speeds=speed_range(args),
                                            harmonics=args.harmonics, damping=damping,
                                            options=options, resolve=False)
         cases[label] = erp_spectrum(responses[label], region=region, modes=args.modes,
                                     label=label)
     damped, undamped = cases["damped"], cases["undamped"]
-    rows = [[f"{s / _RPM:.0f}", f"{d:.2f}", f"{u:.2f}"]
+    rows = [[f"{s / RPM:.0f}", f"{d:.2f}", f"{u:.2f}"]
             for s, d, u in zip(damped.speeds, damped.db(), undamped.db())]
     print(table(["speed rpm", "ERP damped dB", "ERP undamped dB"], rows[:: max(len(rows) // 20, 1)]))
     maxima = [_maximum_row(spectrum) for spectrum in (damped, undamped)]
     print(table(MAXIMA_HEADER, maxima))
-    at = damped.peak_speed() if args.at is None else args.at * _RPM
+    at = damped.peak_speed() if args.at is None else args.at * RPM
     there = {label: erp_spectrum(responses[label], region=region, modes=args.modes, label=label,
                                  resolve=False, speeds=[at]) for label in cases}
-    print(f"at {at / _RPM:.1f} rpm: damped {there['damped'].summed[0]:.4g} W "
+    print(f"at {at / RPM:.1f} rpm: damped {there['damped'].summed[0]:.4g} W "
           f"({there['damped'].db()[0]:.1f} dB), undamped {there['undamped'].summed[0]:.4g} W "
           f"({there['undamped'].db()[0]:.1f} dB)")
     if args.out is not None:
-        _write_csv(args.out / "erp_vs_speed.csv", ["speed_rpm", "erp_damped_W", "erp_undamped_W"],
-                   [[f"{s / _RPM:.3f}", f"{d:.6g}", f"{u:.6g}"] for s, d, u in
+        write_csv(args.out / "erp_vs_speed.csv", ["speed_rpm", "erp_damped_W", "erp_undamped_W"],
+                   [[f"{s / RPM:.3f}", f"{d:.6g}", f"{u:.6g}"] for s, d, u in
                     zip(damped.speeds, damped.summed, undamped.summed)])
-        _write_csv(args.out / "erp_maxima.csv", MAXIMA_HEADER, maxima)
+        write_csv(args.out / "erp_maxima.csv", MAXIMA_HEADER, maxima)
         _write_maxima_md(args.out / "erp_maxima.md", cases, maxima)
-        _save(damped.plot(others=[undamped]), args.out / "erp_vs_speed.png")
+        save_figure(damped.plot(others=[undamped]), args.out / "erp_vs_speed.png")
         _write_fields([there["undamped"].field_at(at), there["damped"].field_at(at)], args.out,
-                      "erp_contour", _save)
+                      "erp_contour", save_figure)
     if args.time:
-        _time_domain(box, op, at, args, region, _save)
+        _time_domain(box, op, at, args, region, save_figure)
     return 0
 
 
@@ -97,17 +98,16 @@ MAXIMA_HEADER = ["case", "grid_max_W", "grid_max_dB", "grid_speed_rpm", "resolve
 
 def _maximum_row(spectrum) -> list[str]:
     """Grid and resolved maximum of a spectrum's summed ERP, as text cells."""
-    from ..analyses import erp_db
     i = int(spectrum.summed.argmax())
     grid = [spectrum.label, f"{spectrum.maximum_grid:.6g}", f"{erp_db(spectrum.maximum_grid):.2f}",
-            f"{spectrum.speeds[i] / _RPM:.1f}"]
+            f"{spectrum.speeds[i] / RPM:.1f}"]
     peak = spectrum.resolved_peaks(count=1)[0]
     mode = f"{peak.mode} ({peak.mode_frequency:.1f} Hz, {peak.source})"
     if not spectrum.bounded:
-        return grid + ["inf", "inf", f"{peak.speed / _RPM:.1f}", mode,
+        return grid + ["inf", "inf", f"{peak.speed / RPM:.1f}", mode,
                        "unbounded (no damping); speed: the critical speed next to the grid peak"]
     status = "converged" if peak.converged else "NOT converged"
-    return grid + [f"{peak.value:.6g}", f"{erp_db(peak.value):.2f}", f"{peak.speed / _RPM:.1f}",
+    return grid + [f"{peak.value:.6g}", f"{erp_db(peak.value):.2f}", f"{peak.speed / RPM:.1f}",
                    mode, f"{status} (last change {peak.tolerance:.1e})"]
 
 
@@ -125,7 +125,6 @@ def _write_maxima_md(path, cases: dict, rows) -> None:
 
 
 def _write_fields(fields, out, stem: str, save) -> None:
-    from ..plotting.erp_plots import plot_erp_fields
     save(plot_erp_fields(fields), out / f"{stem}.png")
     for f in fields:
         name = f.title.split()[0] if f.title else "field"
@@ -134,14 +133,11 @@ def _write_fields(fields, out, stem: str, save) -> None:
 
 
 def _time_domain(box, op, speed, args, region, save) -> None:
-    from ..analyses import DampingSpec, erp_history, simulate
-    from ..analyses.simulate import default_options
-    from ..components.excitation import OperatingPoint
     import dataclasses
     point = OperatingPoint(speed, op.input_torque if op else 0.0, op.excitation if op else None)
     histories = []
     for label, damping in (("damped", DampingSpec()), ("undamped", DampingSpec.none())):
-        print(f"{label}: {args.duration:g} s time-domain run at {speed / _RPM:.0f} rpm", flush=True)
+        print(f"{label}: {args.duration:g} s time-domain run at {speed / RPM:.0f} rpm", flush=True)
         options = dataclasses.replace(default_options(point), housing="flexible")
         run = simulate(box, point, duration=args.duration, step=args.step,
                        discard=args.duration / 2, options=options, damping=damping,

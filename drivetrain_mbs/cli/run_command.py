@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
-import csv
-import math
 from pathlib import Path
 
 import numpy as np
 
-_RPM = math.pi / 30.0
+from ..analyses import DampingSpec, campbell, damping_study, forced_response, modal, static
+from ..gearbox.summary import table
+from .erp_command import add_erp_arguments, run_erp
+from .shared import RPM, prepare, save_figure, speed_range, write_csv
+from .transient_command import add_transient_arguments, run_transient
 
 
 def add_run_parser(sub) -> None:
@@ -47,45 +49,16 @@ def add_run_parser(sub) -> None:
             p.add_argument("--torques", nargs="+", type=float, default=None,
                            help="input torques in N m (default 40 to 320 in steps of 40)")
         if name == "erp":
-            from .erp_command import add_erp_arguments
             add_erp_arguments(p)
         if name == "transient":
-            from .transient_command import add_transient_arguments
             add_transient_arguments(p)
         if name == "modal":
             p.add_argument("--max-frequency", type=float, default=10_000.0, help="Hz")
         p.set_defaults(func=func)
 
 
-def _prepare(args):
-    from . import _operating, load_model
-    box = load_model(args.model)
-    if args.out is not None:
-        args.out.mkdir(parents=True, exist_ok=True)
-    return box, _operating(box, args)
-
-
-def _write_csv(path: Path, header, rows) -> None:
-    with path.open("w", newline="", encoding="utf-8") as f:
-        writer = csv.writer(f)
-        writer.writerow(header)
-        writer.writerows(rows)
-    print(f"wrote {path}")
-
-
-def _save(fig, path: Path) -> None:
-    import warnings
-    with warnings.catch_warnings():  # 3-D axes (housing contours) do not take tight_layout
-        warnings.simplefilter("ignore", UserWarning)
-        fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    print(f"wrote {path}")
-
-
 def _static(args) -> int:
-    from ..analyses import static
-    from ..gearbox.summary import table
-    box, op = _prepare(args)
+    box, op = prepare(args)
     result = static(box, op)
     rows = [[n, f"{b.radial:.1f}", f"{b.axial:.1f}", f"{b.tilting:.2f}"]
             for n, b in result.bearings.items()]
@@ -95,60 +68,48 @@ def _static(args) -> int:
     print()
     print(table(["mesh", "force N", "nominal N", "deflection um", "misalignment um"], mesh_rows))
     if args.out is not None:
-        _write_csv(args.out / "bearing_loads.csv", ["bearing", "radial_N", "axial_N", "tilting_Nm"], rows)
-        _write_csv(args.out / "mesh_loads.csv",
+        write_csv(args.out / "bearing_loads.csv", ["bearing", "radial_N", "axial_N", "tilting_Nm"], rows)
+        write_csv(args.out / "mesh_loads.csv",
                    ["mesh", "force_N", "nominal_N", "deflection_um", "misalignment_um"], mesh_rows)
-        _save(result.plot(), args.out / "deflection.png")
+        save_figure(result.plot(), args.out / "deflection.png")
     return 0
 
 
 def _modal(args) -> int:
-    from ..analyses import modal
-    box, op = _prepare(args)
+    box, op = prepare(args)
     result = modal(box, op, max_frequency=args.max_frequency)
     print(result.table())
     if args.out is not None:
-        speeds = (result.critical_speeds() / _RPM if box.meshes
+        speeds = (result.critical_speeds() / RPM if box.meshes
                   else np.full(len(result.frequencies), np.nan))
         rows = [[i + 1, f"{f:.3f}", f"{n:.2f}", lab] for i, (f, n, lab) in
                 enumerate(zip(result.frequencies, speeds, result.labels))]
-        _write_csv(args.out / "modes.csv", ["mode", "frequency_Hz", "critical_speed_rpm", "label"], rows)
+        write_csv(args.out / "modes.csv", ["mode", "frequency_Hz", "critical_speed_rpm", "label"], rows)
         for i in range(min(6, len(result.frequencies))):
-            _save(result.plot_mode(i), args.out / f"mode_{i + 1:02d}.png")
+            save_figure(result.plot_mode(i), args.out / f"mode_{i + 1:02d}.png")
     return 0
 
 
 def _campbell(args) -> int:
-    from ..analyses import campbell
-    box, op = _prepare(args)
-    start, stop, n = args.range
-    speeds = np.linspace(start, stop, int(n)) * _RPM
-    result = campbell(box, speeds, torque=op.input_torque if op else None)
-    from ..gearbox.summary import table
-    rows = [[c.order, c.mode + 1, f"{c.speed / _RPM:.1f}", f"{c.frequency:.1f}"]
+    box, op = prepare(args)
+    result = campbell(box, speed_range(args), torque=op.input_torque if op else None)
+    rows = [[c.order, c.mode + 1, f"{c.speed / RPM:.1f}", f"{c.frequency:.1f}"]
             for c in result.crossings]
     print(table(["order", "branch", "speed rpm", "frequency Hz"], rows))
     if args.out is not None:
-        _write_csv(args.out / "campbell_crossings.csv",
+        write_csv(args.out / "campbell_crossings.csv",
                    ["order", "branch", "speed_rpm", "frequency_Hz"], rows)
-        _save(result.plot(), args.out / "campbell.png")
+        save_figure(result.plot(), args.out / "campbell.png")
     return 0
 
 
-def _speeds(args) -> np.ndarray:
-    start, stop, n = args.range
-    return np.linspace(start, stop, int(n)) * _RPM
-
-
 def _forced(args) -> int:
-    from ..analyses import DampingSpec, forced_response
-    from ..gearbox.summary import table
-    box, op = _prepare(args)
-    result = forced_response(box, torque=op.input_torque if op else None, speeds=_speeds(args),
+    box, op = prepare(args)
+    result = forced_response(box, torque=op.input_torque if op else None, speeds=speed_range(args),
                              damping=DampingSpec.none() if args.undamped else DampingSpec())
     print(result.describe())
     for mesh in result.mesh_force:
-        rows = [[f"{p.speed / _RPM:.1f}", f"{p.value:.4g}", f"{p.grid_value:.3f}", p.source,
+        rows = [[f"{p.speed / RPM:.1f}", f"{p.value:.4g}", f"{p.grid_value:.3f}", p.source,
                  f"{p.frequency:.1f}", f"{p.mode_frequency:.1f}", p.label]
                 for p in result.resolved_peaks(mesh)]
         print(f"Dynamic factor peaks of {mesh} (resolved max {result.maximum[mesh]:.4g}, "
@@ -160,18 +121,17 @@ def _forced(args) -> int:
     if args.out is not None:
         header = ["speed_rpm"] + [f"DF_{m}" for m in result.mesh_force] + [
             f"p2p_{b}_N" for b in result.bearing_force_p2p]
-        cols = [result.speeds / _RPM] + list(result.dynamic_factor.values()) + list(
+        cols = [result.speeds / RPM] + list(result.dynamic_factor.values()) + list(
             result.bearing_force_p2p.values())
-        _write_csv(args.out / "forced_response.csv", header,
+        write_csv(args.out / "forced_response.csv", header,
                    [[f"{v:.6g}" for v in row] for row in zip(*cols)])
-        _save(result.plot(), args.out / "dynamic_factor.png")
-        _save(result.plot_bearings(), args.out / "bearing_p2p.png")
+        save_figure(result.plot(), args.out / "dynamic_factor.png")
+        save_figure(result.plot_bearings(), args.out / "bearing_p2p.png")
     return 0
 
 
 def _source_table(result) -> str:
     """Largest dynamic mesh force of every source over the sweep, and its order (-)."""
-    from ..gearbox.summary import table
     rows = [[s.name, f"{s.factor:.4g}"] + [f"{np.abs(f[:, j]).max():.4g}"
                                           for f in result.mesh_force.values()]
             for j, s in enumerate(result.sources)]
@@ -180,20 +140,17 @@ def _source_table(result) -> str:
 
 
 def _erp(args) -> int:
-    from .erp_command import run_erp
     return run_erp(args)
 
 
 def _transient(args) -> int:
-    from .transient_command import run_transient
     return run_transient(args)
 
 
 def _study(args) -> int:
-    from ..analyses import damping_study
-    box, op = _prepare(args)
+    box, op = prepare(args)
     done = (lambda i, n: print(f"  torque {i}/{n} done", flush=True))
-    study = damping_study(box, torques=args.torques, speeds=_speeds(args), progress=done)
+    study = damping_study(box, torques=args.torques, speeds=speed_range(args), progress=done)
     nominal = op.input_torque if op else None
     print(study.to_markdown(nominal))
     print(f"{len(study.torques)} torques x {len(study.cases)} cases x {len(study.speeds)} speeds "
@@ -203,9 +160,9 @@ def _study(args) -> int:
         (args.out / "damping_table.md").write_text(study.to_markdown(nominal), encoding="utf-8")
         print(f"wrote {args.out / 'damping_table.md'}")
         for group in ("shaft", "mesh", "bearing"):
-            _save(study.plot_measure(group), args.out / f"damping_measure_{group}.png")
-            _save(study.plot_cases(nominal or study.torques[-1], group),
+            save_figure(study.plot_measure(group), args.out / f"damping_measure_{group}.png")
+            save_figure(study.plot_cases(nominal or study.torques[-1], group),
                   args.out / f"dynamic_factor_{group}.png")
-        _save(study.plot_cases(nominal or study.torques[-1], "combined"),
+        save_figure(study.plot_cases(nominal or study.torques[-1], "combined"),
               args.out / "dynamic_factor_combined.png")
     return 0

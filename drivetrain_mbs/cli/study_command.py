@@ -5,6 +5,9 @@ from __future__ import annotations
 import signal
 import sys
 from pathlib import Path
+from ..errors import ModelError
+from ..studies import StudyInterrupted, bundled_studies, load_study
+from ..studies.study_file import study_name
 
 
 def add_study_parser(sub) -> None:
@@ -15,7 +18,6 @@ def add_study_parser(sub) -> None:
     sub : argparse._SubParsersAction
         The top-level sub-parsers.
     """
-    from ..studies import bundled_studies
     p = sub.add_parser(
         "study", help="run a study file (grid of cases) on local cores or a Dask cluster",
         description="Run every case of a study file that the result store does not hold yet, "
@@ -64,8 +66,6 @@ def run_study_command(args) -> int:
     int
         0 all cases done, 4 some cases failed (recorded), 5 interrupted.
     """
-    from ..studies import StudyInterrupted, load_study
-    from ..studies.study_file import study_name
     out = args.out or Path(study_name(args.study))
     study = load_study(args.study, store=out / "store")
     print(f"study {study.name}: {study.entry.name}, {len(study.cases)} cases over "
@@ -111,6 +111,5 @@ def _client(address: str):
     try:
         from distributed import Client
     except ImportError:
-        from ..errors import ModelError
         raise ModelError("needs Dask: pip install 'drivetrain_mbs[dask]'", "--scheduler") from None
     return Client(address)

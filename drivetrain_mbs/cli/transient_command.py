@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
-import math
 import re
 import sys
 from pathlib import Path
 
-_RPM = math.pi / 30.0
+from ..analyses import compare, simulate
+from ..analyses.simulate import default_options
+from .shared import RPM, prepare, save_figure
+
 COUPLING_CHOICES = ("rigid", "series", "flexible")
 """Housing couplings offered on the command line."""
 
@@ -62,10 +64,7 @@ def run_transient(args) -> int:
     """
     import dataclasses
 
-    from ..analyses import compare, simulate
-    from ..analyses.simulate import default_options
-    from .run_command import _prepare, _save
-    box, op = _prepare(args)
+    box, op = prepare(args)
     discard = args.discard if args.discard == "auto" else float(args.discard)
     try:
         plan = _plan(args, box.housing)
@@ -82,7 +81,7 @@ def run_transient(args) -> int:
         runs[label] = simulate(box, op, duration=args.duration, step=args.step,
                                discard=discard, options=options,
                                progress=False if args.quiet else None,
-                               ramp_to=None if args.ramp_to is None else args.ramp_to * _RPM,
+                               ramp_to=None if args.ramp_to is None else args.ramp_to * RPM,
                                band=args.band, check_step=args.check_step)
         print(f"  {runs[label].info['seconds_per_step'] * 1e6:.0f} us per step")
         print("  " + runs[label].describe().replace("\n", "\n  "))
@@ -94,9 +93,9 @@ def run_transient(args) -> int:
         table = compare(*runs.values(), labels=tuple(runs), signals=names)
         print(table.table())
     if args.out is not None:
-        _write_outputs(args.out, runs, names, _save, args.save_runs)
+        _write_outputs(args.out, runs, names, save_figure, args.save_runs)
         if args.ramp_to is not None:
-            _write_waterfalls(args.out, runs, names, _save)
+            _write_waterfalls(args.out, runs, names, save_figure)
     return 0
 
 
@@ -161,7 +160,6 @@ def _write_computation(out: Path, runs: dict) -> None:
 
 
 def _write_outputs(out: Path, runs: dict, names, save, save_runs: bool) -> None:
-    from ..analyses import compare
     _write_computation(out, runs)
     for label, run in runs.items() if save_runs else ():
         name = f"transient_{_tag(label)}"

@@ -16,9 +16,9 @@ from ..components.gear_pair import GearPair
 from ..components.mounts import HousingMounts
 from ..components.shaft import Disk, Shaft
 from ..errors import ModelError
-from .checks import check_gearbox
 from ..namemap import NameMap
 from ..plotting import plot_layout
+from .checks import check_gearbox
 from .model_file import gearbox_fields, read_model_file, save_gearbox
 from .operating_state import OperatingState, compute_operating_state
 from .summary import describe

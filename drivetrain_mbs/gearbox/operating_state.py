@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import mesh_frame
 from ..namemap import NameMap
+from .checks import mesh_frame
 
 
 @dataclass(frozen=True)

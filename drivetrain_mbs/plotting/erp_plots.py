@@ -7,6 +7,12 @@ import math
 import numpy as np
 
 
+def _level(power):
+    """ERP level (dB re 1e-12 W, the reference of `drivetrain_mbs.erp_db`) of positive powers."""
+    level = 10.0 * np.log10(np.asarray(power, dtype=float) / 1e-12)
+    return float(level) if level.ndim == 0 else level
+
+
 def plot_erp_spectrum(spectra, ax=None, db: bool = True):
     """ERP against input speed for one or more cases; the first also per source.
 
@@ -26,12 +32,11 @@ def plot_erp_spectrum(spectra, ax=None, db: bool = True):
     """
     import matplotlib.pyplot as plt
 
-    from ..analyses.erp_spectrum import erp_db
     if ax is None:
         _, ax = plt.subplots(figsize=(8, 4.2))
 
     def scale(p):
-        return erp_db(np.maximum(p, 1e-30)) if db else p
+        return _level(np.maximum(p, 1e-30)) if db else p
 
     for k, spec in enumerate(spectra):
         rpm = spec.speeds * 30 / math.pi
@@ -117,13 +122,12 @@ def plot_erp_fields(fields, axes=None, vmax: float | None = None, db: bool = Tru
         width = 0.86 / len(fields)
         axes = [fig.add_axes([0.02 + i * width, 0.04, width, 0.84], projection="3d")
                 for i in range(len(fields))]
-    from ..analyses.erp_spectrum import erp_db
     densities = [f.triangle_density() for f in fields]
     missing = [np.isnan(d) for d in densities]
     top = vmax or max(float(np.nanmax(d)) for d in densities) or 1.0
     if db:
-        densities = [erp_db(np.maximum(np.nan_to_num(d, nan=0.0), 1e-30)) for d in densities]
-        norm = colors.Normalize(erp_db(top) - span, erp_db(top))
+        densities = [_level(np.maximum(np.nan_to_num(d, nan=0.0), 1e-30)) for d in densities]
+        norm = colors.Normalize(_level(top) - span, _level(top))
     else:
         norm = colors.Normalize(0.0, top)
     for ax, f, dens, off in zip(axes, fields, densities, missing):

@@ -90,7 +90,7 @@ def decode_cases(value: Any, path: str = "analysis.cases") -> dict:
     dict
         Case name -> DampingSpec.
     """
-    from ..analyses.damping_study import article_cases
+    from ..analyses.damping_spec import article_cases
     if value is None or value == "article":
         return article_cases()
     if not isinstance(value, Mapping) or not value:
