@@ -458,6 +458,7 @@ def check_housing(housing, path: str = "housing"):
     ReducedHousing or None
         The housing.
     """
+    # local: housing_models imports drivetrain_mbs until drivetrain_base
     from housing_models import ReducedHousing
     if housing is not None and not isinstance(housing, ReducedHousing):
         raise ModelError(f"must be a ReducedHousing (housing_models.ReducedHousing.load), got "

@@ -167,8 +167,9 @@ def erp_history(run, housing=None, region: Region | None = None, modes: int | No
 
 
 def _run_housing(run):
+    # local: housing_models imports drivetrain_mbs until drivetrain_base
     from housing_models import ReducedHousing
-    from housing_models.catalog import resolve
+    from housing_models.catalog import resolve  # local: as the line above
     reference = run.info.get("housing_model")
     if reference is None:
         raise ModelError("the run names no housing model: pass housing=...", "housing")

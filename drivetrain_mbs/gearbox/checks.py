@@ -247,7 +247,8 @@ BORE_TOLERANCE = 1e-3
 
 def _check_housing_bores(box) -> None:
     """Every bearing names a bore of the housing model, centred on it and of its size."""
-    from housing_models.catalog import housing_header   # lazy: housing_models builds on us
+    # local: housing_models imports drivetrain_mbs until drivetrain_base
+    from housing_models.catalog import housing_header
     header = housing_header(box.housing_model)
     bores = {i["name"]: i for i in header["interfaces"] if i["kind"] == "bore"}
     for b in box.bearings.values():
@@ -270,6 +271,7 @@ def _check_housing_bores(box) -> None:
 def _check_mounts(box) -> None:
     """The mounts name feet of the housing model, hold all its rigid motions, and the
     housing file has the floating-frame inertia (schema 2)."""
+    # local: housing_models imports drivetrain_mbs until drivetrain_base
     from housing_models.catalog import housing_header
     header = housing_header(box.housing_model)
     if not header.get("floating", False):

@@ -330,6 +330,7 @@ def _operating(value: Any) -> OperatingPoint:
 
 def _housing_file(reference: Any, folder: Path) -> Any:
     """A relative housing-file path made absolute against the model file's folder."""
+    # local: housing_models imports drivetrain_mbs until drivetrain_base
     from housing_models.catalog import NAMES
     if not isinstance(reference, str) or reference in NAMES or Path(reference).is_absolute():
         return reference
@@ -338,6 +339,7 @@ def _housing_file(reference: Any, folder: Path) -> Any:
 
 def _relative_housing(reference: str, folder: Path) -> str:
     """A housing-file path written relative to the model file's folder where it can be."""
+    # local: housing_models imports drivetrain_mbs until drivetrain_base
     from housing_models.catalog import NAMES
     if reference in NAMES:
         return reference
