@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .axes import given_or_grid, given_or_new
+
 _MM = 1e-3
 
 
@@ -93,12 +95,7 @@ def _side_view(box, ax, e_x, e_y, e_z, origin, rectangle) -> None:
 
 
 def _axes_per_shaft(names, axes, height=2.2):
-    import matplotlib.pyplot as plt
-    if axes is None:
-        fig, axes = plt.subplots(len(names), 1, figsize=(8, height * len(names)), squeeze=False,
-                                 sharex=False)
-        axes = axes[:, 0]
-    return list(axes)
+    return list(given_or_grid(axes, len(names), 1, (8, height * len(names))))
 
 
 def plot_mode(result, index: int, axes=None):
@@ -157,9 +154,7 @@ def plot_deflections(result, ax=None):
     matplotlib.figure.Figure
         The figure.
     """
-    import matplotlib.pyplot as plt
-    if ax is None:
-        _, ax = plt.subplots(figsize=(8, 4))
+    ax = given_or_new(ax, (8, 4))
     for name, rows in result.deflections.items():
         radial = np.linalg.norm(rows[:, 1:4], axis=1)
         ax.plot(rows[:, 0] / _MM, radial / 1e-6, marker=".", label=name)
@@ -184,9 +179,7 @@ def plot_campbell(result, ax=None):
     matplotlib.figure.Figure
         The figure.
     """
-    import matplotlib.pyplot as plt
-    if ax is None:
-        _, ax = plt.subplots(figsize=(9, 6))
+    ax = given_or_new(ax, (9, 6))
     rpm = result.speeds * 30 / np.pi
     ax.plot(rpm, result.frequencies, color="C0", lw=1)
     top = float(result.frequencies.max()) * 1.05
@@ -219,10 +212,7 @@ def plot_periodic_curve(curve, ax=None):
     matplotlib.axes.Axes
         The axes.
     """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7, 3.5))
+    ax = given_or_new(ax, (7, 3.5))
     scale, unit = _CURVE_SCALES.get(curve._unit, (1.0, curve._unit))
     position = np.asarray(curve.angle) / curve.period
     ax.plot(np.append(position, 1.0), np.append(curve.samples, curve.samples[0]) * scale,
@@ -253,12 +243,9 @@ def plot_dynamic_factor(responses: dict, axes=None):
     matplotlib.figure.Figure
         The figure (the damping article's Figures 4-7 and 11 style).
     """
-    import matplotlib.pyplot as plt
     first = next(iter(responses.values()))
     meshes = list(first.mesh_force)
-    if axes is None:
-        _, axes = plt.subplots(1, len(meshes), figsize=(6 * len(meshes), 4), squeeze=False)
-        axes = axes[0]
+    axes = given_or_grid(axes, 1, len(meshes), (6 * len(meshes), 4))
     for ax, mesh in zip(axes, meshes):
         marks = []
         for label, response in responses.items():
@@ -310,9 +297,7 @@ def plot_bearing_p2p(response, ax=None):
     matplotlib.figure.Figure
         The figure (the damping article's Figures 12-13 style).
     """
-    import matplotlib.pyplot as plt
-    if ax is None:
-        _, ax = plt.subplots(figsize=(8, 4.5))
+    ax = given_or_new(ax, (8, 4.5))
     rpm = response.speeds * 30 / np.pi
     for name, p2p in response.bearing_force_p2p.items():
         ax.plot(rpm, p2p, lw=1, label=name)
@@ -339,11 +324,7 @@ def plot_damping_measure(study, cases, axes=None):
     matplotlib.figure.Figure
         The figure (the damping article's Figures 8-10 style).
     """
-    import matplotlib.pyplot as plt
-    if axes is None:
-        _, axes = plt.subplots(1, len(study.meshes), figsize=(6 * len(study.meshes), 4),
-                               squeeze=False)
-        axes = axes[0]
+    axes = given_or_grid(axes, 1, len(study.meshes), (6 * len(study.meshes), 4))
     for m, (ax, mesh) in enumerate(zip(axes, study.meshes)):
         for case in cases:
             ax.plot(study.torques, study.measure(case)[:, m], marker="o", label=case)
@@ -376,11 +357,7 @@ def plot_study_cases(study, torque_index: int, cases, axes=None):
     matplotlib.figure.Figure
         The figure (the damping article's Figures 5-7 style).
     """
-    import matplotlib.pyplot as plt
-    if axes is None:
-        _, axes = plt.subplots(1, len(study.meshes), figsize=(6 * len(study.meshes), 4),
-                               squeeze=False)
-        axes = axes[0]
+    axes = given_or_grid(axes, 1, len(study.meshes), (6 * len(study.meshes), 4))
     rpm = study.speeds * 30 / np.pi
     for m, (ax, mesh) in enumerate(zip(axes, study.meshes)):
         marks = []

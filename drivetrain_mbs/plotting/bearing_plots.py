@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .axes import given_or_new
+
 _RPM = 30.0 / np.pi
 _UNITS = {"radial": ("radial load F_x [N]", "k_xx [N/um]", 1e-6),
           "axial": ("axial load F_z [N]", "k_zz [N/um]", 1e-6),
@@ -25,11 +27,8 @@ def plot_stiffness_curve(curve, ax=None):
     matplotlib.figure.Figure
         The figure.
     """
-    import matplotlib.pyplot as plt
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(6.0, 4.0))
-    else:
-        fig = ax.figure
+    ax = given_or_new(ax, (6.0, 4.0))
+    fig = ax.figure
     xlabel, ylabel, scale = _UNITS[curve.direction]
     for speed, row in zip(curve.speeds, curve.stiffness):
         ax.loglog(curve.loads, row * scale, marker="o", ms=3, label=f"{speed * _RPM:,.0f} rpm")
@@ -57,12 +56,8 @@ def plot_load_distribution(dist, ax=None):
     matplotlib.figure.Figure
         The figure.
     """
-    import matplotlib.pyplot as plt
-    if ax is None:
-        fig = plt.figure(figsize=(5.5, 5.0))
-        ax = fig.add_subplot(projection="polar")
-    else:
-        fig = ax.figure
+    ax = given_or_new(ax, (5.5, 5.0), projection="polar")
+    fig = ax.figure
     width = 2.0 * np.pi / dist.azimuth.size * 0.6
     ax.bar(dist.azimuth, dist.outer_load, width=width, color="0.8", label="outer raceway")
     ax.bar(dist.azimuth, dist.inner_load, width=width * 0.6, color="C0", label="inner raceway")

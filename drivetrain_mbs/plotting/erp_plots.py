@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from .axes import given_or_new
+
 
 def _level(power):
     """ERP level (dB re 1e-12 W, the reference of `drivetrain_mbs.erp_db`) of positive powers."""
@@ -30,10 +32,7 @@ def plot_erp_spectrum(spectra, ax=None, db: bool = True):
     matplotlib.figure.Figure
         The figure.
     """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(figsize=(8, 4.2))
+    ax = given_or_new(ax, (8, 4.2))
 
     def scale(p):
         return _level(np.maximum(p, 1e-30)) if db else p
@@ -73,9 +72,7 @@ def plot_erp_history(histories, ax=None, log: bool | None = None):
     matplotlib.figure.Figure
         The figure.
     """
-    import matplotlib.pyplot as plt
-    if ax is None:
-        _, ax = plt.subplots(figsize=(8, 3.8))
+    ax = given_or_new(ax, (8, 3.8))
     means = [max(h.mean, 1e-300) for h in histories]
     if log is None:
         log = max(means) > 30 * min(means)

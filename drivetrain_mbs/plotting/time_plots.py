@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .axes import given_or_grid, given_or_new
+
 
 def plot_signals(runs: dict, names, spectrum: bool = False, axes=None,
                  max_frequency: float | None = None):
@@ -29,11 +31,8 @@ def plot_signals(runs: dict, names, spectrum: bool = False, axes=None,
     matplotlib.figure.Figure
         The figure.
     """
-    import matplotlib.pyplot as plt
     names = list(names)
-    if axes is None:
-        _, axes = plt.subplots(len(names), 1, figsize=(9, 2.6 * len(names)), squeeze=False)
-        axes = axes[:, 0]
+    axes = given_or_grid(axes, len(names), 1, (9, 2.6 * len(names)))
     for ax, name in zip(axes, names):
         for label, run in runs.items():
             unit = run.units.get(name, run.units.get(name + ".radial", ""))
@@ -75,9 +74,7 @@ def plot_waterfall(result, ax=None, orders=()):
     matplotlib.figure.Figure
         The figure.
     """
-    import matplotlib.pyplot as plt
-    if ax is None:
-        _, ax = plt.subplots(figsize=(8, 5))
+    ax = given_or_new(ax, (8, 5))
     rpm = result.speed * 30 / np.pi
     mesh = ax.pcolormesh(rpm, result.frequency, result.amplitude.T, shading="nearest", cmap="viridis")
     ax.figure.colorbar(mesh, ax=ax, label="amplitude")
