@@ -1,14 +1,6 @@
-"""Equivalent radiated power (ERP) of the housing surface, frequency domain.
-
-ERP (the damping article's eq. 3, the usual FE-solver convention):
-
-    ERP = f_RLF * 1/2 * rho * c * sum_i A_i v_i^2
-
-with v_i the amplitude of the normal velocity of surface patch i (so 1/2 v_i^2
-is its mean square), A_i its area, rho and c the density and speed of sound of
-the air, f_RLF the radiation loss factor (1: every patch radiates as a plane
-wave). Powers of different frequencies add. Defaults: air at 20 degC and
-1 atm, rho = 1.204 kg/m^3, c = 343 m/s; decibels re 1e-12 W.
+"""Equivalent radiated power (ERP) of the housing surface, frequency domain: `erp_spectrum`
+over a speed sweep, with the ERP formula of `drivetrain_mbs.analyses.erp_power` (the damping
+article's eq. 3; powers of different frequencies add).
 
 The housing's normal velocities come from its coordinates q (bore-centre
 motions and modal coordinates of the `ReducedHousing`) through the patch rows:
