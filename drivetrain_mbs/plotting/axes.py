@@ -12,7 +12,7 @@ def given_or_new(ax, figsize: tuple[float, float], **subplot_kw):
         Where the caller wants the plot; None for a new figure.
     figsize : tuple of float
         Size of the new figure (inch).
-    **subplot_kw
+    **subplot_kw : dict, optional
         Passed to the new Axes (e.g. ``projection="polar"``).
 
     Returns
