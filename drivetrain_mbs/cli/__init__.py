@@ -6,6 +6,11 @@ bundled example by name (default: the EV two-stage gearbox);
 analysis and writes its tables and figures; ``drivetrain-mbs study
 STUDY.toml [--workers N | --scheduler ADDRESS] [--out DIR]`` runs a study
 file (resumable) and writes its tables and figures.
+
+The sub-commands live in `run_command` (with `erp_command` and
+`transient_command` for ``run erp`` and ``run transient``) and `study_command`;
+what they share (the model argument, the operating point, the speed range,
+writing tables and figures) in `shared`.
 """
 
 from __future__ import annotations

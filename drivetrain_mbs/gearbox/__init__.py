@@ -1,4 +1,9 @@
-"""The gearbox: a validated assembly of shafts, gears, meshes and bearings."""
+"""The gearbox: a validated assembly of shafts, gears, meshes and bearings.
+
+`Gearbox` is defined here; its topology checks are in `checks` and `topology`,
+the static operating state (speeds, mesh forces) in `operating_state`, the TOML
+model files in `model_file` and the readable summary in `summary`.
+"""
 
 from __future__ import annotations
 

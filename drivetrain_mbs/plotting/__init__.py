@@ -1,7 +1,12 @@
 """Plots of model descriptions and results (matplotlib, imported lazily).
 
 Result objects delegate their ``plot()`` here, so nothing else imports
-matplotlib.
+matplotlib. The package imports no analysis or result module: every function
+takes arrays or a result duck-typed by the attributes it reads. Model layout,
+static, modal, Campbell, forced-response and damping-study figures are here;
+`erp_plots` (housing noise), `time_plots` (time histories, waterfalls) and
+`bearing_plots` (stiffness curves, load distributions) hold the others, `axes`
+the choice between the caller's axes and a new figure.
 """
 
 from __future__ import annotations
