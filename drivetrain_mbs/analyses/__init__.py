@@ -1,22 +1,22 @@
 """Analyses: each takes a Gearbox (and an operating point) and returns a result object."""
 
 from .campbell import CampbellResult, Crossing, campbell
-from .comparison import Comparison
 from .damping_spec import DampingSpec, article_cases
 from .damping_study import DampingStudy, damping_study
-from .erp_field import ErpField
-from .erp_history import ErpHistory, erp_history
-from .erp_power import erp, erp_db, surface_erp
-from .erp_region import Region
-from .erp_spectrum import ErpSpectrum, erp_spectrum
+from .comparison import Comparison
 from .forced_response import ForcedResponse, Peak, forced_response
-from .housing_response import HousingResponse, housing_response
+from .signals import Spectrum, Waterfall
+from .time_response import TimeResponse
+from .simulate import compare, simulate
 from .linearization import Linearization, linearize
 from .modal import ModalResult, modal
-from .signals import Spectrum, Waterfall
-from .simulate import compare, simulate
+from .erp_field import ErpField
+from .erp_region import Region
+from .housing_response import HousingResponse, housing_response
+from .erp_power import erp, erp_db, surface_erp
+from .erp_spectrum import ErpSpectrum, erp_spectrum
+from .erp_history import ErpHistory, erp_history
 from .static import BearingLoad, GearState, MeshLoad, MountLoad, StaticResult, static
-from .time_response import TimeResponse
 
 __all__ = ["ErpField", "ErpHistory", "ErpSpectrum", "HousingResponse", "Region", "erp",
            "erp_db", "erp_history", "erp_spectrum", "housing_response", "surface_erp",
