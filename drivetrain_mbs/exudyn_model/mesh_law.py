@@ -26,7 +26,7 @@ from ..components.gearing.mesh_models import PotentialEnergyStiffness
 from ..components.gearing.mesh_stiffness import mesh_stiffness
 from ..components.gearing.periodic import fourier_amplitudes
 from ..components.gearing.transmission_error import transmission_error
-from ..operating_state import MeshState
+from ..gearbox.operating_state import MeshState
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ from drivetrain_base.validation import check_choice
 from ..components.excitation import OperatingPoint
 from ..errors import ModelError
 from ..gearbox import Gearbox
-from ..operating_state import OperatingState
+from ..gearbox.operating_state import OperatingState
 from .bearing_state import set_bearing_laws
 from .containers import matrix
 from .damping import damped_law, set_bearing_damping, set_housing_damping, shaft_damping_block

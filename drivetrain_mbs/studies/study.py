@@ -14,7 +14,8 @@ from drivetrain_base.version import __version__
 from .. import examples
 from ..errors import ModelError
 from ..gearbox import Gearbox
-from ..io import gearbox_from_dict, gearbox_to_dict
+from ..gearbox import gearbox_from_dict
+from ..gearbox.model_file import gearbox_to_dict
 from . import outputs
 from .analysis_registry import analysis_entry
 from .cases import CASE_DIM, build_cases, explicit_cases, grid_axes

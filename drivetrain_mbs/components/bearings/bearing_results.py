@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike
 
 from drivetrain_base.validation import check_choice
 from ...errors import SolverError
-from ..bearing_plots import plot_load_distribution, plot_stiffness_curve
+from ...plotting.bearing_plots import plot_load_distribution, plot_stiffness_curve
 from .stiffness_law import BearingStiffness
 
 if TYPE_CHECKING:  # annotations only: matplotlib loads when a figure is drawn

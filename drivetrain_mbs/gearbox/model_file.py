@@ -48,25 +48,24 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from . import components  # noqa: F401  (imports, and so registers, every stiffness law)
+from .. import components  # noqa: F401  (imports, and so registers, every stiffness law)
 from drivetrain_base.atomic_files import atomic_write
-from .components.bearings.bearing import (
+from ..components.bearings.bearing import (
     Bearing,
     BearingCatalog,
     BearingDamping,
     BearingStiffness,
 )
-from .components.excitation import EngineExcitation, OperatingPoint
-from .components.gearing.gear import Gear
-from .components.gearing.gear_pair import GearPair
+from ..components.excitation import EngineExcitation, OperatingPoint
+from ..components.gearing.gear import Gear
+from ..components.gearing.gear_pair import GearPair
 from drivetrain_base.material import Material
-from .components.gearing.mesh_damping import MeshDamping
-from .components.gearing.mesh_models import MeshStiffnessModel
-from .components.gearing.microgeometry import PairModifications, ToothModification
-from .components.mounts import HousingMounts, Mount
-from .components.shaft import Disk, Shaft, ShaftSegment
-from .errors import ModelError
-from .gearbox import Gearbox
+from ..components.gearing.mesh_damping import MeshDamping
+from ..components.gearing.mesh_models import MeshStiffnessModel
+from ..components.gearing.microgeometry import PairModifications, ToothModification
+from ..components.mounts import HousingMounts, Mount
+from ..components.shaft import Disk, Shaft, ShaftSegment
+from ..errors import ModelError
 
 SCHEMA_VERSION = 1
 """Version of the model-file layout written by this library."""
@@ -81,8 +80,8 @@ _SEAL = re.compile(r"^# sealed (?P<seal>[0-9a-f]{16}): the file ends with the li
 
 
 # --------------------------------------------------------------------- reading
-def load_gearbox(path: str | Path) -> Gearbox:
-    """Read and validate a gearbox model file.
+def read_model_file(path: str | Path) -> dict[str, Any]:
+    """Read and validate a gearbox model file into the fields of a `Gearbox`.
 
     Parameters
     ----------
@@ -91,8 +90,9 @@ def load_gearbox(path: str | Path) -> Gearbox:
 
     Returns
     -------
-    Gearbox
-        The model.
+    dict
+        The keyword arguments of `Gearbox` (``drivetrain_mbs.gearbox.load_gearbox``
+        builds the model from them).
     """
     file = Path(path)
     try:
@@ -106,7 +106,7 @@ def load_gearbox(path: str | Path) -> Gearbox:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ModelError(f"not valid TOML: {exc}", str(file)) from None
-    return gearbox_from_dict(doc, folder=file.parent)
+    return gearbox_fields(doc, folder=file.parent)
 
 
 def _check_sealed(text: str, where: str) -> None:
@@ -121,8 +121,8 @@ def _check_sealed(text: str, where: str) -> None:
                          "be trusted", where)
 
 
-def gearbox_from_dict(doc: Mapping[str, Any], folder: str | Path | None = None) -> Gearbox:
-    """Build a gearbox from the parsed contents of a model file.
+def gearbox_fields(doc: Mapping[str, Any], folder: str | Path | None = None) -> dict[str, Any]:
+    """Validate the parsed contents of a model file into the fields of a `Gearbox`.
 
     Parameters
     ----------
@@ -134,8 +134,9 @@ def gearbox_from_dict(doc: Mapping[str, Any], folder: str | Path | None = None) 
 
     Returns
     -------
-    Gearbox
-        The model.
+    dict
+        The keyword arguments of `Gearbox` (``drivetrain_mbs.gearbox.gearbox_from_dict``
+        builds the model from them).
     """
     doc = _as_table(doc, "")
     _check_keys(doc, "", _TOP_KEYS, {"schema_version", "shafts", "bearings"})
@@ -157,8 +158,8 @@ def gearbox_from_dict(doc: Mapping[str, Any], folder: str | Path | None = None) 
         kwargs["operating"] = _operating(doc["operating"])
     if "housing_mounts" in doc:
         kwargs["housing_mounts"] = _mounts(doc["housing_mounts"])
-    return Gearbox(shafts=shafts, gears=list(gears.values()), meshes=meshes,
-                   bearings=bearings, disks=disks, **kwargs)
+    return dict(shafts=shafts, gears=list(gears.values()), meshes=meshes,
+                bearings=bearings, disks=disks, **kwargs)
 
 
 def _check_schema(value: Any) -> None:
@@ -334,6 +335,7 @@ def _operating(value: Any) -> OperatingPoint:
 
 def _housing_file(reference: Any, folder: Path) -> Any:
     """A relative housing-file path made absolute against the model file's folder."""
+    # local: housing_models imports drivetrain_mbs until drivetrain_base
     from housing_models.catalog import NAMES
     if not isinstance(reference, str) or reference in NAMES or Path(reference).is_absolute():
         return reference
@@ -342,6 +344,7 @@ def _housing_file(reference: Any, folder: Path) -> Any:
 
 def _relative_housing(reference: str, folder: Path) -> str:
     """A housing-file path written relative to the model file's folder where it can be."""
+    # local: housing_models imports drivetrain_mbs until drivetrain_base
     from housing_models.catalog import NAMES
     if reference in NAMES:
         return reference

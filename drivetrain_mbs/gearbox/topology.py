@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
-from .errors import ModelError
+from ..errors import ModelError
 from drivetrain_base.namemap import NameMap
 
 

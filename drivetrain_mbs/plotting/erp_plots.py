@@ -6,6 +6,14 @@ import math
 
 import numpy as np
 
+from .axes import given_or_new
+
+
+def _level(power):
+    """ERP level (dB re 1e-12 W, the reference of `drivetrain_mbs.erp_db`) of positive powers."""
+    level = 10.0 * np.log10(np.asarray(power, dtype=float) / 1e-12)
+    return float(level) if level.ndim == 0 else level
+
 
 def plot_erp_spectrum(spectra, ax=None, db: bool = True):
     """ERP against input speed for one or more cases; the first also per source.
@@ -24,14 +32,10 @@ def plot_erp_spectrum(spectra, ax=None, db: bool = True):
     matplotlib.figure.Figure
         The figure.
     """
-    import matplotlib.pyplot as plt
-
-    from .analyses.nvh import erp_db
-    if ax is None:
-        _, ax = plt.subplots(figsize=(8, 4.2))
+    ax = given_or_new(ax, (8, 4.2))
 
     def scale(p):
-        return erp_db(np.maximum(p, 1e-30)) if db else p
+        return _level(np.maximum(p, 1e-30)) if db else p
 
     for k, spec in enumerate(spectra):
         rpm = spec.speeds * 30 / math.pi
@@ -68,9 +72,7 @@ def plot_erp_history(histories, ax=None, log: bool | None = None):
     matplotlib.figure.Figure
         The figure.
     """
-    import matplotlib.pyplot as plt
-    if ax is None:
-        _, ax = plt.subplots(figsize=(8, 3.8))
+    ax = given_or_new(ax, (8, 3.8))
     means = [max(h.mean, 1e-300) for h in histories]
     if log is None:
         log = max(means) > 30 * min(means)
@@ -117,13 +119,12 @@ def plot_erp_fields(fields, axes=None, vmax: float | None = None, db: bool = Tru
         width = 0.86 / len(fields)
         axes = [fig.add_axes([0.02 + i * width, 0.04, width, 0.84], projection="3d")
                 for i in range(len(fields))]
-    from .analyses.nvh import erp_db
     densities = [f.triangle_density() for f in fields]
     missing = [np.isnan(d) for d in densities]
     top = vmax or max(float(np.nanmax(d)) for d in densities) or 1.0
     if db:
-        densities = [erp_db(np.maximum(np.nan_to_num(d, nan=0.0), 1e-30)) for d in densities]
-        norm = colors.Normalize(erp_db(top) - span, erp_db(top))
+        densities = [_level(np.maximum(np.nan_to_num(d, nan=0.0), 1e-30)) for d in densities]
+        norm = colors.Normalize(_level(top) - span, _level(top))
     else:
         norm = colors.Normalize(0.0, top)
     for ax, f, dens, off in zip(axes, fields, densities, missing):

@@ -1,22 +1,32 @@
-"""The gearbox: a validated assembly of shafts, gears, meshes and bearings."""
+"""The gearbox: a validated assembly of shafts, gears, meshes and bearings.
+
+`Gearbox` is defined here; its topology checks are in `checks` and `topology`,
+the static operating state (speeds, mesh forces) in `operating_state`, the TOML
+model files in `model_file` and the readable summary in `summary`.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
+from typing import Any
 
 from drivetrain_base.validation import check_choice, check_instance, check_name, check_sequence
-from .components.bearings.bearing import Bearing
-from .components.excitation import OperatingPoint
-from .components.gearing.gear import Gear
-from .components.gearing.gear_pair import GearPair
-from .components.mounts import HousingMounts
-from .components.shaft import Disk, Shaft
-from .errors import ModelError
-from .gearbox_checks import check_gearbox
+from ..components.bearings.bearing import Bearing
+from ..components.excitation import OperatingPoint
+from ..components.gearing.gear import Gear
+from ..components.gearing.gear_pair import GearPair
+from ..components.mounts import HousingMounts
+from ..components.shaft import Disk, Shaft
+from ..errors import ModelError
 from drivetrain_base.namemap import NameMap
+from ..plotting import plot_layout
+from .checks import check_gearbox
+from .model_file import gearbox_fields, read_model_file, save_gearbox
 from .operating_state import OperatingState, compute_operating_state
+from .summary import describe
 from .topology import Topology
 
 HOUSING_COUPLINGS = ("rigid", "series", "flexible")
@@ -196,19 +206,18 @@ class Gearbox:
         return tuple(sorted(items, key=lambda c: c.position))
 
     def save(self, path: str | Path) -> None:
-        """Write the model to a TOML file (see `drivetrain_mbs.io`).
+        """Write the model to a TOML file (see `drivetrain_mbs.gearbox.model_file`).
 
         Parameters
         ----------
         path : str or Path
             Target file; parent folders must exist.
         """
-        from .io import save_gearbox
         save_gearbox(self, path)
 
     @classmethod
     def load(cls, path: str | Path) -> "Gearbox":
-        """Read a model from a TOML file (see `drivetrain_mbs.io`).
+        """Read a model from a TOML file (see `drivetrain_mbs.gearbox.model_file`).
 
         Parameters
         ----------
@@ -220,8 +229,7 @@ class Gearbox:
         Gearbox
             The validated model.
         """
-        from .io import load_gearbox
-        return load_gearbox(path)
+        return cls(**read_model_file(path))
 
     def plot(self, axes=None):
         """Draw the layout: end view of the gears, developed side view of the shafts.
@@ -236,7 +244,6 @@ class Gearbox:
         matplotlib.figure.Figure
             The figure.
         """
-        from .plotting import plot_layout
         return plot_layout(self, axes)
 
     def describe(self, operating: OperatingPoint | None = None) -> str:
@@ -252,5 +259,39 @@ class Gearbox:
         str
             Multi-line text with shafts, gears, meshes and bearings.
         """
-        from .report import describe
         return describe(self, operating)
+
+
+def gearbox_from_dict(doc: Mapping[str, Any], folder: str | Path | None = None) -> Gearbox:
+    """Build a gearbox from the parsed contents of a model file.
+
+    Parameters
+    ----------
+    doc : mapping
+        Parsed TOML document (layout in `drivetrain_mbs.gearbox.model_file`).
+    folder : str or Path, optional
+        Folder a relative ``housing_model`` path is relative to (the model
+        file's); by default the working directory.
+
+    Returns
+    -------
+    Gearbox
+        The model.
+    """
+    return Gearbox(**gearbox_fields(doc, folder))
+
+
+def load_gearbox(path: str | Path) -> Gearbox:
+    """Read and validate a gearbox model file.
+
+    Parameters
+    ----------
+    path : str or Path
+        TOML model file.
+
+    Returns
+    -------
+    Gearbox
+        The model.
+    """
+    return Gearbox.load(path)
