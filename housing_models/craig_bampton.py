@@ -21,8 +21,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.sparse as sp
 
-from drivetrain_mbs._validation import check_int
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.validation import check_int
+from drivetrain_base.errors import ModelError
 
 from .solvers import factorize, lowest_modes
 

@@ -2,20 +2,47 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 from .interfaces import Bore
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
-    from .spec import HousingSpec, KeepOut
+    from .spec import HousingSpec
 
 
-def bore_name(bearing) -> str:
+@dataclass(frozen=True)
+class KeepOut:
+    """A cylinder along z kept free of walls and webs (a shaft or gear envelope).
+
+    Parameters
+    ----------
+    name : str
+        What it clears, e.g. ``"gear G4"``.
+    center : (float, float)
+        Axis position (x, y) (m).
+    radius : float
+        Radius (m).
+    z_range : (float, float)
+        Axial extent, clearance included (m).
+    margin : float, optional
+        Axial clearance (m) included at each end of ``z_range``; a boss on the same
+        axis may reach into it (a bearing seat beside its shaft shoulder).
+    """
+
+    name: str
+    center: tuple[float, float]
+    radius: float
+    z_range: tuple[float, float]
+    margin: float = 0.0
+
+
+def bore_name(bearing: Any) -> str:
     """The housing bore a bearing sits in: its ``bore`` field, else its own name.
 
     Parameters
@@ -31,7 +58,7 @@ def bore_name(bearing) -> str:
     return getattr(bearing, "bore", None) or bearing.name
 
 
-def bores_of(box) -> list[Bore]:
+def bores_of(box: Any) -> list[Bore]:
     """One `Bore` per bearing seat: centre on the shaft axis, outer radius, width.
 
     Parameters
@@ -63,7 +90,7 @@ def bores_of(box) -> list[Bore]:
     return list(out.values())
 
 
-def keep_outs_of(box, clearance: float, axial_clearance: float) -> list[KeepOut]:
+def keep_outs_of(box: Any, clearance: float, axial_clearance: float) -> list[KeepOut]:
     """Clearance cylinders around every shaft and every gear's tip circle.
 
     Parameters
@@ -80,7 +107,6 @@ def keep_outs_of(box, clearance: float, axial_clearance: float) -> list[KeepOut]
     list of KeepOut
         Shafts first, then gears.
     """
-    from .spec import KeepOut
     out = []
     for s in box.shafts.values():
         z = sorted([s.origin[2], s.origin[2] + s.axis[2] * s.length])
@@ -95,7 +121,7 @@ def keep_outs_of(box, clearance: float, axial_clearance: float) -> list[KeepOut]
     return out
 
 
-def envelope(box, bores: Sequence[Bore], boss: float, clearance: float,
+def envelope(box: Any, bores: Sequence[Bore], boss: float, clearance: float,
              wall: float) -> tuple[tuple, tuple]:
     """Outer box corners enclosing gear tips, shafts and bosses with clearance.
 

@@ -16,8 +16,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from drivetrain_mbs._validation import check_name, check_real, check_vector
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.validation import check_name, check_real, check_vector
+from drivetrain_base.errors import ModelError
+
+from .surface import surface_triangles
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -242,7 +244,6 @@ def select_interfaces(mesh: HousingMesh, bores: Sequence[Bore], feet: Sequence[F
     dict
         Interface name -> sorted node indices, bores first, in the given order.
     """
-    from .surface import surface_triangles
     nodes = mesh.nodes
     surface = np.unique(surface_triangles(mesh))
     out: dict[str, np.ndarray] = {}

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.sparse as sp
 
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 if TYPE_CHECKING:
     from scipy.sparse import csr_matrix

@@ -21,41 +21,17 @@ diameters); `housing_models.generate` turns it into a Tet10 mesh.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
-from drivetrain_mbs._validation import check_name, check_real
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.validation import check_name, check_real
+from drivetrain_base.errors import ModelError
 
+from .gearbox_geometry import KeepOut, bores_of, envelope, keep_outs_of
 from .interfaces import Bore, Foot
 
 _MM = 1e-3
-
-
-@dataclass(frozen=True)
-class KeepOut:
-    """A cylinder along z kept free of walls and webs (a shaft or gear envelope).
-
-    Parameters
-    ----------
-    name : str
-        What it clears, e.g. ``"gear G4"``.
-    center : (float, float)
-        Axis position (x, y) (m).
-    radius : float
-        Radius (m).
-    z_range : (float, float)
-        Axial extent, clearance included (m).
-    margin : float, optional
-        Axial clearance (m) included at each end of ``z_range``; a boss on the same
-        axis may reach into it (a bearing seat beside its shaft shoulder).
-    """
-
-    name: str
-    center: tuple[float, float]
-    radius: float
-    z_range: tuple[float, float]
-    margin: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -153,7 +129,7 @@ class HousingSpec:
                 for name, lo, hi in self.feet]
 
     @classmethod
-    def for_gearbox(cls, box, *, name: str | None = None, wall: float = 8 * _MM,
+    def for_gearbox(cls, box: Any, *, name: str | None = None, wall: float = 8 * _MM,
                     boss: float = 10 * _MM, clearance: float = 8 * _MM,
                     axial_clearance: float = 3 * _MM,
                     rib_height: float = 10 * _MM, rib_thickness: float = 6 * _MM,
@@ -187,7 +163,6 @@ class HousingSpec:
         HousingSpec
             The housing description.
         """
-        from .gearbox_geometry import bores_of, envelope, keep_outs_of
         bores = bores_of(box)
         keep_outs = keep_outs_of(box, clearance, axial_clearance)
         lo, hi = envelope(box, bores, boss, clearance, wall)

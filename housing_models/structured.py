@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
 
 from .elements import ELEMENTS, HEX20_EDGES, TET10_EDGES
 from .mesh import HousingMesh, mesh_from_arrays

@@ -11,7 +11,7 @@ import drivetrain_mbs as dm
 from drivetrain_mbs import choices
 from drivetrain_mbs.cli import build_parser
 from drivetrain_mbs.exudyn_model import options as build_options
-from drivetrain_mbs.exudyn_model.bearing_transient import BEARING_LAW_MODES
+from drivetrain_mbs.components.bearings.stiffness_law import BEARING_LAW_MODES
 from drivetrain_mbs.gearbox import HOUSING_COUPLINGS
 
 OPTION_FIELDS = {

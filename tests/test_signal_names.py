@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.cli_transient import _headline_signals
+from drivetrain_mbs.cli.transient_command import _headline_signals
 from drivetrain_mbs.signal_names import SignalName, of_kind, parse_signal
 
 NAMES = {

@@ -100,7 +100,7 @@ def test_the_walk_finds_the_public_api():
     names = set()
     for module in _modules():
         names.update(q for q, _ in _own(module))
-    for expected in ("drivetrain_mbs.analyses.harmonic.forced_response",
+    for expected in ("drivetrain_mbs.analyses.forced_response.forced_response",
                      "drivetrain_mbs.analyses.time_response.TimeResponse",
                      "drivetrain_mbs.signal_names.SignalName",
                      "housing_models.reduction.housing_basis"):

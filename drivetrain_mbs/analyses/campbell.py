@@ -13,15 +13,19 @@ from scipy.linalg import eigh
 from scipy.optimize import linear_sum_assignment
 
 from .._threads import single_blas
-from .._validation import check_int, check_sequence
+from drivetrain_base.validation import check_int, check_sequence
+from ..components.excitation import OperatingPoint
 from ..errors import ModelError
+from ..plotting import plot_campbell
+from . import argument_checks as checks
+from .argument_checks import check_box, check_optional_operating
 from .linearization import Linearization, linearize
-from .modal import _complex_modes
+from .modal import _complex_modes, modes_of
+from .mode_energy import _whirl
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
-    from ..components.excitation import OperatingPoint
     from ..exudyn_model import BuildOptions
     from ..gearbox import Gearbox
 
@@ -91,7 +95,6 @@ class CampbellResult:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_campbell
         return plot_campbell(self, ax)
 
 
@@ -132,8 +135,6 @@ def campbell(box: Gearbox, operating: OperatingPoint | None = None, *,
     CampbellResult
         Tracked branches, order lines and crossings.
     """
-    from ..components.excitation import OperatingPoint
-    from .arguments import check_box, check_optional_operating
     check_box(box)
     operating = check_optional_operating(operating, "campbell")
     speeds, torque, n_modes = _checked(speeds, torque, n_modes, harmonics, basis_size)
@@ -143,7 +144,6 @@ def campbell(box: Gearbox, operating: OperatingPoint | None = None, *,
     basis = _basis(lin, basis_size or max(3 * n_modes, 60))
     freqs, shapes, whirl = _sweep(lin, basis, speeds, n_modes)
     freqs, shapes, whirl, mac_min = _track(freqs, shapes, whirl)
-    from .modal import modes_of
     labels = modes_of(lin).labels[:n_modes]
     orders = _order_lines(box, harmonics, op0)
     return CampbellResult(speeds, freqs, labels, whirl, orders,
@@ -152,14 +152,13 @@ def campbell(box: Gearbox, operating: OperatingPoint | None = None, *,
 
 def _checked(speeds, torque, n_modes, harmonics, basis_size):
     """The arguments of `campbell`, checked before any work (see `arguments`)."""
-    from . import arguments as a
-    speeds = a.check_speeds(speeds, at_least=2, ascending=True)
+    speeds = checks.check_speeds(speeds, at_least=2, ascending=True)
     n_modes = check_int(n_modes, "n_modes", minimum=1)
     for i, h in enumerate(check_sequence(harmonics, "harmonics")):
         check_int(h, f"harmonics[{i}]", minimum=1, maximum=20)
     if basis_size is not None:
         check_int(basis_size, "basis_size", minimum=n_modes)
-    return speeds, a.check_torque(torque), n_modes
+    return speeds, checks.check_torque(torque), n_modes
 
 
 def _basis(lin: Linearization, size: int) -> np.ndarray:
@@ -168,7 +167,6 @@ def _basis(lin: Linearization, size: int) -> np.ndarray:
 
 
 def _sweep(lin: Linearization, basis: np.ndarray, speeds: np.ndarray, n_modes: int):
-    from .mode_energy import _whirl
     g_unit = lin.model.gyroscopic(1.0)[np.ix_(lin.free, lin.free)]
     m_r = basis.T @ lin.mass @ basis
     g_r = basis.T @ g_unit @ basis

@@ -7,6 +7,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ..gearbox.summary import table
+from ..plotting.time_plots import plot_signals
+
 if TYPE_CHECKING:
     from collections.abc import Sequence
     from matplotlib.axes import Axes
@@ -49,7 +52,6 @@ class Comparison:
         str
             One row per signal.
         """
-        from ..report import table
         return table(self._header(), self._cells())
 
     def to_markdown(self) -> str:
@@ -92,6 +94,5 @@ class Comparison:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_time import plot_signals
         runs = dict(zip(self.labels, (self.run_a, self.run_b)))
         return plot_signals(runs, list(names), True, axes)

@@ -15,6 +15,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import ModelError
+from ..plotting.erp_plots import plot_erp_fields
+from .erp_power import erp_db
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -85,7 +87,6 @@ class ErpField:
         """
         import meshio
 
-        from .nvh import erp_db
         s = _surface(self.housing)
         dens = self.triangle_density()
         with np.errstate(invalid="ignore"):
@@ -112,7 +113,6 @@ class ErpField:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_nvh import plot_erp_fields
         return plot_erp_fields([self], axes=None if ax is None else [ax], vmax=vmax, db=db)
 
 

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .._validation import check_real, check_vector
+from drivetrain_base.validation import check_real, check_vector
 from ..errors import ModelError
 
 if TYPE_CHECKING:

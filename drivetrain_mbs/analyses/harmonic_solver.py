@@ -15,11 +15,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.linalg import eig, eigh
 
+from ..components.gearing.transmission_error import transmission_error
 from ..errors import ModelError
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
-    from .harmonic import ForcedResponse
+    from .forced_response import ForcedResponse
     from .linearization import Linearization
 
 
@@ -116,7 +117,6 @@ def mesh_sources(lin: Linearization, harmonics: int, points: int = 180) -> list[
     list of Source
         One per mesh and harmonic.
     """
-    from ..components.transmission_error import transmission_error
     model, box = lin.model, lin.model.box
     out = []
     for name in box.meshes:

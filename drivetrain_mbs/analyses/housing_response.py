@@ -23,10 +23,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import ModelError
+from ..exudyn_model.housing import load_housing
+from .argument_checks import check_flag, check_housing, check_result
 
 if TYPE_CHECKING:
     from housing_models.reduced import ReducedHousing
-    from .harmonic import ForcedResponse
+    from .forced_response import ForcedResponse
 
 
 @dataclass(frozen=True)
@@ -78,7 +80,6 @@ def housing_response(response: ForcedResponse, housing: ReducedHousing | None = 
     HousingResponse
         Housing coordinates per speed and source.
     """
-    from .arguments import check_flag, check_housing, check_result
     check_result(response, "response", ("linearization", "bearing_force", "speeds", "sources",
                                         "excitation_frequencies"),
                  "a ForcedResponse", "dm.forced_response")
@@ -87,7 +88,6 @@ def housing_response(response: ForcedResponse, housing: ReducedHousing | None = 
     model = response.linearization.model
     box = model.box
     if housing is None:
-        from ..exudyn_model.housing import load_housing
         housing = load_housing(box, model.options)
     if not response.bearing_force:
         raise ModelError("the forced response has no bearing forces (bearings=False)", "response")

@@ -12,8 +12,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .._validation import check_choice, check_sequence
+from drivetrain_base.validation import check_choice, check_sequence
 from ..choices import DriveRole, values
+from ..exudyn_model import build
+from .argument_checks import check_box, check_optional_operating
 
 if TYPE_CHECKING:
     from ..components.excitation import OperatingPoint
@@ -209,8 +211,6 @@ def linearize(box: Gearbox, operating: OperatingPoint | None = None, *,
     Linearization
         The linear model.
     """
-    from ..exudyn_model import build
-    from .arguments import check_box, check_optional_operating
     operating = check_optional_operating(operating, "linearize")
     model = build(check_box(box), operating, options)
     return linearize_model(model, release=release)

@@ -5,12 +5,13 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
+from ..exudyn_model.housing import surface_normal
 
 from ..signal_names import SignalName
 
 if TYPE_CHECKING:
     from ..exudyn_model.model import BuiltModel
-    from ..exudyn_model.transient import TransientSolution
+    from ..exudyn_model.time_integration import TransientSolution
 
 
 def named_signals(model: BuiltModel, raw: TransientSolution) -> tuple[dict, dict]:
@@ -87,7 +88,6 @@ def _housing_points(model, raw, put) -> None:
     """Measuring-point accelerations of a coupled housing: normal component and x, y, z."""
     if not raw.housing_points:
         return
-    from ..exudyn_model.housing import surface_normal
     housing = model.registry.housing.housing
     for name, acc in raw.housing_points.items():
         normal = surface_normal(housing, housing.measuring_points[name].position)

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import ModelError
+from ..plotting.time_plots import plot_waterfall
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -185,7 +186,6 @@ class Waterfall:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_time import plot_waterfall
         return plot_waterfall(self, ax, orders)
 
 

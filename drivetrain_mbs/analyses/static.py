@@ -7,7 +7,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..namemap import NameMap
+from ..exudyn_model import build
+from ..exudyn_model.housing_mounts import mount_loads
+from ..exudyn_model.laws import BEARING_TO_MODEL
+from drivetrain_base.namemap import NameMap
+from ..plotting import plot_deflections
+from .argument_checks import check_box, check_optional_operating
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -147,7 +152,6 @@ class StaticResult:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_deflections
         return plot_deflections(self, ax)
 
 
@@ -170,8 +174,6 @@ def static(box: Gearbox, operating: OperatingPoint | None = None, *,
         Bearing loads, mesh forces and misalignments, gear displacements,
         shaft deflection lines.
     """
-    from ..exudyn_model import build
-    from .arguments import check_box, check_optional_operating
     operating = check_optional_operating(operating, "static")
     model = build(check_box(box), operating, options)
     return static_result(model, model.solve_static())
@@ -208,7 +210,6 @@ def static_result(model: BuiltModel, solution: StaticSolution) -> StaticResult:
         gears[name] = GearState(frame.to_housing(u[:3]), frame.to_housing(tilt))
     mounts = {}
     if getattr(model.registry.housing, "mounts", None):
-        from ..exudyn_model.housing_mounts import mount_loads
         mounts = {n: MountLoad(v[:3], v[3:]) for n, v in mount_loads(model).items()}
     return StaticResult(model.operating, NameMap(_bearing_loads(model, solution).items()),
                         NameMap(_mesh_loads(model, solution, gears).items()),
@@ -217,7 +218,6 @@ def static_result(model: BuiltModel, solution: StaticSolution) -> StaticResult:
 
 
 def _bearing_loads(model, solution) -> dict:
-    from ..exudyn_model.laws import BEARING_TO_MODEL
     out = {}
     for name, bearing in model.box.bearings.items():
         load = solution.bearing_loads[name]

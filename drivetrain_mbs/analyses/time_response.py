@@ -11,14 +11,16 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import ModelError
+from ..gearbox.summary import table
+from ..plotting.time_plots import plot_signals
 from ..signal_names import of_kind, parse_signal
 from .signals import Spectrum, Waterfall, amplitude_spectrum, order_spectrum, waterfall
+from .time_step import StepConvergence, describe_run
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
-    from .time_step import StepConvergence
 
 SCHEMA_VERSION = 1
 """Version of the time-response file layout."""
@@ -251,7 +253,6 @@ class TimeResponse:
         str
             Plain-text table.
         """
-        from ..report import table
         rows = [[n, self.units.get(n, ""), f"{np.mean(x):.4g}", f"{self.max(n):.4g}",
                  f"{self.rms(n):.4g}", f"{self.peak_to_peak(n):.4g}"]
                 for n, x in self.signals.items()]
@@ -265,7 +266,6 @@ class TimeResponse:
         StepConvergence or None
             Acceleration RMS at the run's step and at half of it; None if not computed.
         """
-        from .time_step import StepConvergence
         data = self.info.get("step_convergence")
         return None if data is None else StepConvergence.from_info(data)
 
@@ -278,7 +278,6 @@ class TimeResponse:
         str
             Plain text, one item per line.
         """
-        from .time_step import describe_run
         return describe_run(self.info, self.step_convergence())
 
     def plot(self, names: Sequence[str] | None = None, spectrum: bool = False,
@@ -299,7 +298,6 @@ class TimeResponse:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_time import plot_signals
         names = names or of_kind(self.signals, "mesh")
         return plot_signals({"": self}, names, spectrum, axes)
 

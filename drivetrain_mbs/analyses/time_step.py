@@ -34,6 +34,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 
 from ..errors import ModelError, ResolutionWarning
+from ..gearbox.summary import table
 from ..signal_names import of_kind
 
 if TYPE_CHECKING:
@@ -342,7 +343,6 @@ class StepConvergence:
         str
             Plain text.
         """
-        from ..report import table
         rows = [[n, f"{a:.4g}", f"{b:.4g}", f"{100 * c:+.2f}", f"{100 * e:+.2f}"]
                 for n, a, b, c, e in zip(self.names, self.rms, self.rms_half, self.change,
                                          self.error)]

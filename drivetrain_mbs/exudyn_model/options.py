@@ -4,10 +4,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .._validation import check_choice, check_int, check_real
-from ..choices import (BearingLawMode, Boundary, DofSet, HousingCoupling, HousingElement,
-                       MeshFunction, MeshModel, SeriesCoupling, ShaftElement, values)
+from drivetrain_base.validation import check_choice, check_int, check_real
+from ..choices import (Boundary, DofSet, HousingCoupling, HousingElement, MeshFunction, MeshModel,
+                       SeriesCoupling, ShaftElement, values)
+from ..components.bearings.stiffness_law import BEARING_LAW_MODES, BearingLawMode
 from ..errors import ModelError
+from .mesh_law import MeshLaw
 
 SHAFT_ELEMENTS = values(ShaftElement)
 """Shaft element kinds: consistent Timoshenko super-elements or Exudyn's beams."""
@@ -146,11 +148,10 @@ class BuildOptions:
         check_choice(self.output_boundary, "options.output_boundary", BOUNDARIES)
         check_choice(self.mesh_model, "options.mesh_model", MESH_MODELS)
         check_choice(self.mesh_function, "options.mesh_function", MESH_FUNCTIONS)
-        check_choice(self.bearing_laws, "options.bearing_laws", values(BearingLawMode))
+        check_choice(self.bearing_laws, "options.bearing_laws", BEARING_LAW_MODES)
         check_choice(self.dofs, "options.dofs", DOF_SETS)
         check_int(self.mesh_harmonics, "options.mesh_harmonics", minimum=0, maximum=50)
         if self.mesh_laws is not None:
-            from .mesh_law import MeshLaw
             if not hasattr(self.mesh_laws, "items"):
                 raise ModelError("must map mesh names to MeshLaw objects", "options.mesh_laws")
             for name, law in self.mesh_laws.items():

@@ -18,13 +18,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .._version import __version__
+from housing_models.catalog import resolve
+
+from drivetrain_base.version import __version__
 from ..errors import ModelError
 from .paths import (ANALYSIS_PREFIX, apply_overrides, digest, file_digest, set_path, split_path,
                     to_plain)
 
 if TYPE_CHECKING:
-    from .registry import AnalysisEntry
+    from .analysis_registry import AnalysisEntry
 
 CASE_DIM = "case"
 """Dimension of the explicit cases in collected results."""
@@ -260,7 +262,6 @@ def inputs_beyond_the_model(doc: Mapping[str, Any]) -> dict:
     out = {"library": __version__}
     reference = doc.get("housing_model")
     if reference is not None:
-        from housing_models.catalog import resolve
         try:
             out["housing_file"] = file_digest(resolve(reference))
         except (ModelError, OSError):

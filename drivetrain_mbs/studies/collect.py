@@ -15,6 +15,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from drivetrain_base.version import __version__
+
 if TYPE_CHECKING:
     import pandas as pd
     import xarray as xr
@@ -60,7 +62,6 @@ def collect(study: Study) -> xr.Dataset:
         ``library_version``.
     """
     import xarray as xr
-    from .._version import __version__
     done = finished(study)
     parts = [arrays.to_dataset().expand_dims({_STACK: [case.index]}) for case, _, arrays in done]
     if parts:

@@ -17,12 +17,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..analyses.erp_spectrum import erp_spectrum
 from .arrays import Arrays
 
 if TYPE_CHECKING:
     from ..analyses.campbell import CampbellResult
     from ..analyses.damping_study import DampingStudy
-    from ..analyses.harmonic import ForcedResponse
+    from ..analyses.forced_response import ForcedResponse
     from ..analyses.modal import ModalResult
     from ..analyses.static import StaticResult
 
@@ -175,7 +176,6 @@ def _resolved_or_grid(result, name: str, grid: np.ndarray) -> np.ndarray:
 
 def _erp_variables(result) -> dict:
     """ERP of a forced response with the flexible housing: per source, summed, in dB."""
-    from ..analyses.nvh import erp_spectrum
     spectrum = erp_spectrum(result, resolve=False)  # the curves only
     return {"erp": (("speed", "source"), spectrum.total, "W"),
             "erp_summed": (("speed",), spectrum.summed, "W"),

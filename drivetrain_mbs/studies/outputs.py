@@ -20,6 +20,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .collect import table_variables
+from .figures import curve_figure, save_figure, trend_figure
+
 if TYPE_CHECKING:
     import xarray as xr
     from .study import Study
@@ -46,7 +49,6 @@ def write_tables(study: Study, ds: xr.Dataset, folder: Path) -> list[Path]:
     list of Path
         Files written.
     """
-    from .collect import table_variables
     out = [folder / "cases.csv"]
     study.table().to_csv(out[0])
     groups: dict[tuple, list[str]] = {}
@@ -81,8 +83,6 @@ def write_figures(study: Study, ds: xr.Dataset, folder: Path) -> list[Path]:
     list of Path
         Files written.
     """
-    from .collect import table_variables
-    from .figures import curve_figure, save_figure, trend_figure
     out = []
     for name in table_variables(study):
         da = ds[name]

@@ -34,6 +34,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..errors import ModelError
+from .. import examples, units
+from .study import Study
 
 if TYPE_CHECKING:
     from .study import Study
@@ -125,7 +127,6 @@ def load_study(source: str | Path, store: str | Path | None = None, grid: Mappin
     Study
         The study.
     """
-    from .study import Study
     path = _resolve(source)
     try:
         doc = tomllib.loads(path.read_text(encoding="utf-8"))
@@ -158,7 +159,6 @@ def _parse(doc: Mapping, folder: Path):
     model = doc.get("model", "ev_two_stage")
     if not isinstance(model, str):
         raise ModelError("must name an example or a model file", "model")
-    from .. import examples
     if model not in examples.BUILDERS:
         model = str((folder / model).resolve())
     grid = doc.get("grid", {})
@@ -232,7 +232,6 @@ def quantity(value: Any, path: str) -> Any:
 
 
 def _unit(name: Any, path: str) -> float:
-    from .. import units
     if name is None:
         return 1.0
     if not isinstance(name, str) or name not in units.__all__:

@@ -6,6 +6,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..analyses.erp_history import erp_history
+from ..analyses.simulate import simulate
+from . import argument_decoders as arguments
+from .analysis_registry import register_analysis
 from .arrays import Arrays
 
 if TYPE_CHECKING:
@@ -37,7 +41,6 @@ def time_response_arrays(run: TimeResponse) -> Arrays:
                        "signal unit")
     data["seconds_per_step"] = ((), np.array(run.info.get("seconds_per_step", np.nan)), "s")
     if run.housing_velocity is not None:
-        from ..analyses.nvh_time import erp_history
         data["erp"] = ((), np.array(erp_history(run).mean), "W")
     coords = {"signal": ("signal", np.array(names, dtype=str), "-"),
               "unit": ("signal", np.array([run.units.get(n, "") for n in names], dtype=str), "-"),
@@ -48,9 +51,6 @@ def time_response_arrays(run: TimeResponse) -> Arrays:
 
 def register_simulate() -> None:
     """Register `simulate` for studies (arguments: duration, step, housing, discard, ...)."""
-    from ..analyses.transient import simulate
-    from . import arguments
-    from .registry import register_analysis
     register_analysis("simulate", simulate, time_response_arrays,
                       {"options": arguments.decode_options, "damping": arguments.decode_damping,
                        "stations": arguments.decode_stations},

@@ -5,9 +5,10 @@
 
 Each ships as ``<name>_mesh.vtu`` (the Tet10 mesh, metres) and ``<name>.npz``
 (the `ReducedHousing`). Both are generated from the example gearboxes by
-`housing_models.catalog.build` (needs gmsh, the ``mesh`` extra)::
+`drivetrain_mbs.examples.housings` (needs gmsh, the ``mesh`` extra; it lives on
+the drivetrain_mbs side because it builds the example gearboxes)::
 
-    python -m housing_models.catalog
+    python -m drivetrain_mbs.examples.housings
 
 `housing_header` reads the names and bore positions of a catalog housing or
 of a housing file without loading its matrices (the `Gearbox` checks use it).
@@ -20,7 +21,11 @@ from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.errors import ModelError
+
+from ..mesh import HousingMesh, read_mesh
+from ..reduced import ReducedHousing
+from ..storage import read_header
 
 if TYPE_CHECKING:
     from ..mesh import HousingMesh
@@ -30,7 +35,14 @@ NAMES = ("ev_two_stage", "vehicle_3axis")
 """Names of the bundled housings (the example gearboxes they belong to)."""
 
 
-def _folder() -> Path:
+def folder() -> Path:
+    """Folder of the bundled housing files.
+
+    Returns
+    -------
+    Path
+        The installed ``housing_models/catalog`` folder.
+    """
     return Path(str(resources.files(__name__)))
 
 
@@ -65,7 +77,7 @@ def path(name: str) -> Path:
     Path
         The ``.npz`` file.
     """
-    return _folder() / f"{_check(name)}.npz"
+    return folder() / f"{_check(name)}.npz"
 
 
 def mesh_path(name: str) -> Path:
@@ -81,7 +93,7 @@ def mesh_path(name: str) -> Path:
     Path
         The ``.vtu`` file.
     """
-    return _folder() / f"{_check(name)}_mesh.vtu"
+    return folder() / f"{_check(name)}_mesh.vtu"
 
 
 def resolve(reference: str | Path) -> Path:
@@ -119,7 +131,6 @@ def load(name: str) -> ReducedHousing:
     ReducedHousing
         The housing.
     """
-    from ..reduced import ReducedHousing
     return ReducedHousing.load(path(name))
 
 
@@ -136,7 +147,6 @@ def load_mesh(name: str) -> HousingMesh:
     HousingMesh
         The Tet10 mesh.
     """
-    from ..mesh import read_mesh
     return read_mesh(mesh_path(name))
 
 
@@ -162,5 +172,4 @@ def housing_header(reference: str | Path) -> dict:
 
 @lru_cache(maxsize=32)
 def _header(file: str, mtime: int) -> dict:
-    from ..storage import read_header
     return read_header(file)
