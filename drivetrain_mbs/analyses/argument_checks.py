@@ -22,6 +22,7 @@ from ..components.excitation import OperatingPoint
 from ..errors import ModelError
 from ..gearbox import Gearbox
 from .damping_spec import DampingSpec, article_cases
+from housing_models import ReducedHousing
 
 MAX_SPEED = 1e5
 """Largest input speed magnitude (rad/s), as `OperatingPoint` (about 955,000 rpm)."""
@@ -458,8 +459,6 @@ def check_housing(housing, path: str = "housing"):
     ReducedHousing or None
         The housing.
     """
-    # local: housing_models imports drivetrain_mbs until drivetrain_base
-    from housing_models import ReducedHousing
     if housing is not None and not isinstance(housing, ReducedHousing):
         raise ModelError(f"must be a ReducedHousing (housing_models.ReducedHousing.load), got "
                          f"{type(housing).__name__}", path)

@@ -21,6 +21,8 @@ from .erp_field import ErpField
 from .erp_power import C_AIR, RHO_AIR, erp_factor
 from .erp_region import Region, patch_mask
 from .erp_spectrum import _mode_mask
+from housing_models import ReducedHousing
+from housing_models.catalog import resolve
 
 
 @dataclass(frozen=True)
@@ -167,9 +169,6 @@ def erp_history(run, housing=None, region: Region | None = None, modes: int | No
 
 
 def _run_housing(run):
-    # local: housing_models imports drivetrain_mbs until drivetrain_base
-    from housing_models import ReducedHousing
-    from housing_models.catalog import resolve  # local: as the line above
     reference = run.info.get("housing_model")
     if reference is None:
         raise ModelError("the run names no housing model: pass housing=...", "housing")

@@ -40,6 +40,7 @@ from ..components.bearings.bearing import BearingStiffness
 from ..components.bearings.compact_bearing import CompactStiffness
 from .laws import BEARING_TO_MODEL, bearing_user_function
 from .registry import Part
+from ..components.bearings.compact_bearing import CompactStiffness
 
 
 def transient_functions(model: BuiltModel, name: str, part: Part, law: BearingStiffness,
@@ -124,7 +125,6 @@ def _form_error(law, native, speed: float) -> float:
 
 def _native_law(law, mode: str, speed: float, u5: np.ndarray):
     """The compact form fitted at the static displacement, or the law linearized there."""
-    from ..components.bearings.compact_bearing import CompactStiffness
     if mode == "tangent":
         k = law.stiffness_matrix(u5, speed)
         force = law.forces(u5, speed)

@@ -14,6 +14,7 @@ import numpy as np
 
 from ..errors import ModelError
 from .topology import Topology
+from housing_models.catalog import housing_header
 
 CENTER_DISTANCE_TOLERANCE = 1e-5
 """Largest accepted difference between shaft distance and center distance (m)."""
@@ -247,8 +248,6 @@ BORE_TOLERANCE = 1e-3
 
 def _check_housing_bores(box) -> None:
     """Every bearing names a bore of the housing model, centred on it and of its size."""
-    # local: housing_models imports drivetrain_mbs until drivetrain_base
-    from housing_models.catalog import housing_header
     header = housing_header(box.housing_model)
     bores = {i["name"]: i for i in header["interfaces"] if i["kind"] == "bore"}
     for b in box.bearings.values():
@@ -271,8 +270,6 @@ def _check_housing_bores(box) -> None:
 def _check_mounts(box) -> None:
     """The mounts name feet of the housing model, hold all its rigid motions, and the
     housing file has the floating-frame inertia (schema 2)."""
-    # local: housing_models imports drivetrain_mbs until drivetrain_base
-    from housing_models.catalog import housing_header
     header = housing_header(box.housing_model)
     if not header.get("floating", False):
         raise ModelError(f"housing {box.housing_model!r} has no rigid-body inertia terms (a "

@@ -66,6 +66,7 @@ from ..components.gearing.microgeometry import PairModifications, ToothModificat
 from ..components.mounts import HousingMounts, Mount
 from ..components.shaft import Disk, Shaft, ShaftSegment
 from ..errors import ModelError
+from housing_models.catalog import NAMES
 
 SCHEMA_VERSION = 1
 """Version of the model-file layout written by this library."""
@@ -335,8 +336,6 @@ def _operating(value: Any) -> OperatingPoint:
 
 def _housing_file(reference: Any, folder: Path) -> Any:
     """A relative housing-file path made absolute against the model file's folder."""
-    # local: housing_models imports drivetrain_mbs until drivetrain_base
-    from housing_models.catalog import NAMES
     if not isinstance(reference, str) or reference in NAMES or Path(reference).is_absolute():
         return reference
     return str((folder / reference).resolve())
@@ -344,8 +343,6 @@ def _housing_file(reference: Any, folder: Path) -> Any:
 
 def _relative_housing(reference: str, folder: Path) -> str:
     """A housing-file path written relative to the model file's folder where it can be."""
-    # local: housing_models imports drivetrain_mbs until drivetrain_base
-    from housing_models.catalog import NAMES
     if reference in NAMES:
         return reference
     try:

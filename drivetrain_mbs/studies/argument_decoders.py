@@ -12,6 +12,11 @@ from collections.abc import Mapping
 from typing import Any
 
 from ..errors import ModelError
+from ..analyses.damping_spec import DampingSpec
+from ..components.bearings.bearing import BearingDamping
+from ..components.gearing.mesh_damping import MeshDamping
+from ..analyses.damping_spec import article_cases
+from ..exudyn_model.options import BuildOptions
 
 
 def _rebuild(cls, value: Any, path: str, exclude=()):
@@ -50,9 +55,6 @@ def decode_damping(value: Any, path: str = "analysis.damping"):
     >>> decode_damping({"shaft": 1e-5, "mesh": 1000.0, "bearing": "D3"}).bearing.translational
     (5.0, 5.0, 5.0)
     """
-    from ..analyses.damping_spec import DampingSpec
-    from ..components.bearings.bearing import BearingDamping
-    from ..components.gearing.mesh_damping import MeshDamping
     if value is None or value == "default":
         return DampingSpec()
     if value == "none":
@@ -90,7 +92,6 @@ def decode_cases(value: Any, path: str = "analysis.cases") -> dict:
     dict
         Case name -> DampingSpec.
     """
-    from ..analyses.damping_spec import article_cases
     if value is None or value == "article":
         return article_cases()
     if not isinstance(value, Mapping) or not value:
@@ -113,7 +114,6 @@ def decode_options(value: Any, path: str = "analysis.options"):
     BuildOptions or None
         The options.
     """
-    from ..exudyn_model.options import BuildOptions
     if value is None:
         return None
     try:

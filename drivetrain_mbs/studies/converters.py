@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from .arrays import Arrays
+from ..analyses.erp_spectrum import erp_spectrum
 
 _AXES = np.array(["x", "y", "z"])
 _DOFS = np.array(["ux", "uy", "uz", "rx", "ry", "rz"])
@@ -167,7 +168,6 @@ def _resolved_or_grid(result, name: str, grid: np.ndarray) -> np.ndarray:
 
 def _erp_variables(result) -> dict:
     """ERP of a forced response with the flexible housing: per source, summed, in dB."""
-    from ..analyses.erp_spectrum import erp_spectrum
     spectrum = erp_spectrum(result, resolve=False)  # the curves only
     return {"erp": (("speed", "source"), spectrum.total, "W"),
             "erp_summed": (("speed",), spectrum.summed, "W"),

@@ -29,6 +29,9 @@ import traceback
 from .._threads import ThreadLimit  # noqa: F401  (re-exported: studies import it from here)
 from drivetrain_base.version import __version__
 from ..errors import ModelError
+from ..gearbox import gearbox_from_dict
+from .analysis_registry import analysis_entry
+from .store import encode_case
 
 # errors of the executor rather than of a case: workers or the connection lost
 _INTERRUPTIONS = (cf.BrokenExecutor, cf.CancelledError, OSError, EOFError)
@@ -102,9 +105,6 @@ def execute_case(task: str) -> tuple[str, str, bytes | str]:
     started, t0, c0 = time.time(), time.perf_counter(), time.thread_time()
     try:
         with ThreadLimit(spec.get("threads", 1)):
-            from ..gearbox import gearbox_from_dict
-            from .analysis_registry import analysis_entry
-            from .store import encode_case
             entry = analysis_entry(spec["analysis"], spec.get("module"))
             box = gearbox_from_dict(spec["model"])
             kwargs, squeeze = entry.decode(case["arguments"])

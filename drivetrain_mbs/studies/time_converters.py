@@ -5,6 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from .arrays import Arrays
+from ..analyses.simulate import simulate
+from . import argument_decoders as arguments
+from .analysis_registry import register_analysis
+from ..analyses.erp_history import erp_history
 
 
 def time_response_arrays(run) -> Arrays:
@@ -32,7 +36,6 @@ def time_response_arrays(run) -> Arrays:
                        "signal unit")
     data["seconds_per_step"] = ((), np.array(run.info.get("seconds_per_step", np.nan)), "s")
     if run.housing_velocity is not None:
-        from ..analyses.erp_history import erp_history
         data["erp"] = ((), np.array(erp_history(run).mean), "W")
     coords = {"signal": ("signal", np.array(names, dtype=str), "-"),
               "unit": ("signal", np.array([run.units.get(n, "") for n in names], dtype=str), "-"),
@@ -43,9 +46,6 @@ def time_response_arrays(run) -> Arrays:
 
 def register_simulate() -> None:
     """Register `simulate` for studies (arguments: duration, step, housing, discard, ...)."""
-    from ..analyses.simulate import simulate
-    from . import argument_decoders as arguments
-    from .analysis_registry import register_analysis
     register_analysis("simulate", simulate, time_response_arrays,
                       {"options": arguments.decode_options, "damping": arguments.decode_damping,
                        "probes": arguments.decode_points},
