@@ -24,12 +24,12 @@ from ..components.excitation import OperatingPoint
 from ..errors import ModelError
 from ..gearbox import Gearbox
 from .damping_spec import DampingSpec, article_cases
+from housing_models import ReducedHousing
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
     from typing import Any
     from numpy.typing import ArrayLike
-    from housing_models.reduced import ReducedHousing
 
 Stations = Sequence[tuple[str, float]]
 """Recorded stations of an analysis: (shaft name, axial position in m) pairs."""
@@ -502,8 +502,6 @@ def check_housing(housing: ReducedHousing | None, path: str = "housing") -> Redu
     ReducedHousing or None
         The housing.
     """
-    # local: housing_models imports drivetrain_mbs until drivetrain_base
-    from housing_models import ReducedHousing
     if housing is not None and not isinstance(housing, ReducedHousing):
         raise ModelError(f"must be a ReducedHousing (housing_models.ReducedHousing.load), got "
                          f"{type(housing).__name__}", path)

@@ -23,12 +23,13 @@ from .erp_field import ErpField
 from .erp_power import C_AIR, RHO_AIR, erp_factor
 from .erp_region import Region, patch_mask
 from .erp_spectrum import _mode_mask
+from housing_models import ReducedHousing
+from housing_models.catalog import resolve
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
-    from housing_models.reduced import ReducedHousing
     from .time_response import TimeResponse
 
 
@@ -178,9 +179,6 @@ def erp_history(run: TimeResponse, housing: ReducedHousing | None = None,
 
 
 def _run_housing(run):
-    # local: housing_models imports drivetrain_mbs until drivetrain_base
-    from housing_models import ReducedHousing
-    from housing_models.catalog import resolve  # local: as the line above
     reference = run.info.get("housing_model")
     if reference is None:
         raise ModelError("the run names no housing model: pass housing=...", "housing")

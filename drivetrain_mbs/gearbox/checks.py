@@ -15,6 +15,7 @@ import numpy as np
 
 from ..errors import ModelError
 from .topology import Topology
+from housing_models.catalog import housing_header
 
 if TYPE_CHECKING:
     from ..components.gearing.gear_pair import GearPair
@@ -252,8 +253,6 @@ BORE_TOLERANCE = 1e-3
 
 def _check_housing_bores(box) -> None:
     """Every bearing names a bore of the housing model, centred on it and of its size."""
-    # local: housing_models imports drivetrain_mbs until drivetrain_base
-    from housing_models.catalog import housing_header
     header = housing_header(box.housing_model)
     bores = {i["name"]: i for i in header["interfaces"] if i["kind"] == "bore"}
     for b in box.bearings.values():
@@ -276,8 +275,6 @@ def _check_housing_bores(box) -> None:
 def _check_mounts(box) -> None:
     """The mounts name feet of the housing model, hold all its rigid motions, and the
     housing file has the floating-frame inertia (schema 2)."""
-    # local: housing_models imports drivetrain_mbs until drivetrain_base
-    from housing_models.catalog import housing_header
     header = housing_header(box.housing_model)
     if not header.get("floating", False):
         raise ModelError(f"housing {box.housing_model!r} has no rigid-body inertia terms (a "
