@@ -30,7 +30,7 @@ from drivetrain_base.validation import check_real
 from ...errors import ModelError, SolverError
 from . import ball_kernel
 from .hertz import ball_raceway_contacts, series_constant
-from .rolling_bearing import (RollingBearing, check_orientation, element_azimuths,
+from .rolling_bearing import (RollingBearing, check_angular_contact, element_azimuths,
                               shared_parameters)
 from .rolling_geometry import BallGeometry, ball_geometry
 
@@ -325,14 +325,6 @@ class AngularContactBallBearing(_BallBearing):
 
     def _build(self) -> _BallModel:
         self._check_optional()
-        angle = 40 * _DEG if self.contact_angle is None else check_real(
-            self.contact_angle, "contact_angle", unit="rad", minimum=5 * _DEG,
-            maximum=60 * _DEG)
-        if self.contact_angle is not None:
-            object.__setattr__(self, "contact_angle", angle)
-        play = check_real(self.axial_clearance, "axial_clearance", unit="m",
-                          plausible=(1e-8, 5e-3))
-        object.__setattr__(self, "axial_clearance", play)
-        object.__setattr__(self, "orientation", check_orientation(self.orientation))
+        angle, play = check_angular_contact(self, 40 * _DEG, 60 * _DEG)
         geometry = self._ball_geometry(angle)
         return self._finish(geometry, (play, 0.5 * self.radial_clearance), self.orientation)

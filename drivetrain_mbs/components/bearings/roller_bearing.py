@@ -24,7 +24,7 @@ from drivetrain_base.validation import check_int, check_real
 from ...errors import ModelError, SolverError
 from . import roller_kernel
 from .hertz import LINE_EXPONENT, line_contact_constant
-from .rolling_bearing import (RollingBearing, check_orientation, element_azimuths,
+from .rolling_bearing import (RollingBearing, check_angular_contact, element_azimuths,
                               shared_parameters)
 from .rolling_geometry import RollerGeometry, roller_geometry
 
@@ -264,15 +264,7 @@ class TaperedRollerBearing(_RollerBearing):
     orientation: int = 1
 
     def _build(self) -> _RollerModel:
-        angle = 15 * _DEG if self.contact_angle is None else check_real(
-            self.contact_angle, "contact_angle", unit="rad", minimum=5 * _DEG,
-            maximum=45 * _DEG)
-        if self.contact_angle is not None:
-            object.__setattr__(self, "contact_angle", angle)
-        play = check_real(self.axial_clearance, "axial_clearance", unit="m",
-                          plausible=(1e-8, 5e-3))
-        object.__setattr__(self, "axial_clearance", play)
-        object.__setattr__(self, "orientation", check_orientation(self.orientation))
+        angle, play = check_angular_contact(self, 15 * _DEG, 45 * _DEG)
         gap = 0.5 * self.radial_clearance * math.cos(angle) + play * math.sin(angle)
         field = "axial_clearance" if abs(play * math.sin(angle)) > abs(
             0.5 * self.radial_clearance * math.cos(angle)) else "radial_clearance"

@@ -352,6 +352,40 @@ def element_azimuths(count: int) -> np.ndarray:
     return 2.0 * math.pi * np.arange(count) / count
 
 
+def check_angular_contact(bearing: RollingBearing, default: float,
+                          maximum: float) -> tuple[float, float]:
+    """Check and store the single-direction fields of an angular-contact bearing.
+
+    Validates ``contact_angle`` (None: `default`), ``axial_clearance`` and
+    ``orientation`` of a frozen ball or roller bearing and writes the checked values
+    back, as the bearings' ``_build`` needs them.
+
+    Parameters
+    ----------
+    bearing : RollingBearing
+        The bearing being built (a frozen dataclass with those three fields).
+    default : float
+        Nominal contact angle used when the bearing gives none (rad).
+    maximum : float
+        Largest contact angle the law accepts (rad).
+
+    Returns
+    -------
+    tuple of float
+        (contact angle (rad), axial clearance (m)).
+    """
+    angle = default if bearing.contact_angle is None else check_real(
+        bearing.contact_angle, "contact_angle", unit="rad", minimum=math.radians(5),
+        maximum=maximum)
+    if bearing.contact_angle is not None:
+        object.__setattr__(bearing, "contact_angle", angle)
+    play = check_real(bearing.axial_clearance, "axial_clearance", unit="m",
+                      plausible=(1e-8, 5e-3))
+    object.__setattr__(bearing, "axial_clearance", play)
+    object.__setattr__(bearing, "orientation", check_orientation(bearing.orientation))
+    return angle, play
+
+
 def check_orientation(value: int) -> int:
     """+1 or -1 (the thrust direction of a single-direction bearing).
 
