@@ -25,7 +25,7 @@ class NameMap(Mapping[str, T], Generic[T]):
 
     __slots__ = ("_data",)
 
-    def __init__(self, items: Iterable[tuple[str, T]] = ()) -> None:
+    def __init__(self, items: Iterable[tuple[str, T]] | Mapping[str, T] = ()) -> None:
         self._data: dict[str, T] = dict(items)
 
     def __getitem__(self, key: str) -> T:

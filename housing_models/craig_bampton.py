@@ -16,6 +16,7 @@ dynamic analyses", AIAA Journal 6 (1968) 1313-1319.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
@@ -24,6 +25,11 @@ from drivetrain_base.validation import check_int
 from drivetrain_base.errors import ModelError
 
 from .solvers import factorize, lowest_modes
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from numpy.typing import ArrayLike
+    from scipy.sparse import spmatrix
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,7 +80,8 @@ def _as_matrix(A, path: str, n: int | None = None):
     return A
 
 
-def craig_bampton(M, K, boundary_dofs, n_modes: int) -> CraigBamptonResult:
+def craig_bampton(M: ArrayLike | spmatrix, K: ArrayLike | spmatrix, boundary_dofs: Sequence[int],
+                  n_modes: int) -> CraigBamptonResult:
     """Craig-Bampton reduction: boundary DOFs kept, interior by constraint + fixed-interface modes.
 
     Parameters

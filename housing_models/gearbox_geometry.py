@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from drivetrain_base.errors import ModelError
 
 from .interfaces import Bore
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from .spec import HousingSpec
 
 
 @dataclass(frozen=True)
@@ -37,7 +42,7 @@ class KeepOut:
     margin: float = 0.0
 
 
-def bore_name(bearing) -> str:
+def bore_name(bearing: Any) -> str:
     """The housing bore a bearing sits in: its ``bore`` field, else its own name.
 
     Parameters
@@ -53,7 +58,7 @@ def bore_name(bearing) -> str:
     return getattr(bearing, "bore", None) or bearing.name
 
 
-def bores_of(box) -> list[Bore]:
+def bores_of(box: Any) -> list[Bore]:
     """One `Bore` per bearing seat: centre on the shaft axis, outer radius, width.
 
     Parameters
@@ -85,7 +90,7 @@ def bores_of(box) -> list[Bore]:
     return list(out.values())
 
 
-def keep_outs_of(box, clearance: float, axial_clearance: float):
+def keep_outs_of(box: Any, clearance: float, axial_clearance: float) -> list[KeepOut]:
     """Clearance cylinders around every shaft and every gear's tip circle.
 
     Parameters
@@ -116,7 +121,8 @@ def keep_outs_of(box, clearance: float, axial_clearance: float):
     return out
 
 
-def envelope(box, bores, boss: float, clearance: float, wall: float):
+def envelope(box: Any, bores: Sequence[Bore], boss: float, clearance: float,
+             wall: float) -> tuple[tuple, tuple]:
     """Outer box corners enclosing gear tips, shafts and bosses with clearance.
 
     Parameters
@@ -153,7 +159,7 @@ def envelope(box, bores, boss: float, clearance: float, wall: float):
                                                           float(z1))
 
 
-def check_clearances(spec) -> None:
+def check_clearances(spec: HousingSpec) -> None:
     """Refuse bosses that cut into another shaft's or gear's clearance, or lose their wall.
 
     Parameters

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import scipy.linalg as la
@@ -32,6 +32,10 @@ from .housing_plots import export_vtu, plot_mode
 from .parts import (HousingDamping, InterfacePoint, MeasuringPoint, SurfacePatches, SurfaceShapes,
                     _array)
 from .storage import housing_arrays, load_housing, save_housing
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 
 def _frequencies(K: np.ndarray, M: np.ndarray, count: int | None) -> np.ndarray:
@@ -346,7 +350,7 @@ class ReducedHousing:
         return R @ np.linalg.solve(A, R.T.astype(complex))
 
     # ------------------------------------------------------------------ output
-    def plot_mode(self, index: int, ax=None, scale: float | None = None):
+    def plot_mode(self, index: int, ax: Axes | None = None, scale: float | None = None) -> Figure:
         """Draw eigenmode ``index`` (0 = lowest) on the housing surface.
 
         Parameters

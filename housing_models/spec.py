@@ -21,6 +21,7 @@ diameters); `housing_models.generate` turns it into a Tet10 mesh.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -128,7 +129,7 @@ class HousingSpec:
                 for name, lo, hi in self.feet]
 
     @classmethod
-    def for_gearbox(cls, box, *, name: str | None = None, wall: float = 8 * _MM,
+    def for_gearbox(cls, box: Any, *, name: str | None = None, wall: float = 8 * _MM,
                     boss: float = 10 * _MM, clearance: float = 8 * _MM,
                     axial_clearance: float = 3 * _MM,
                     rib_height: float = 10 * _MM, rib_thickness: float = 6 * _MM,

@@ -26,7 +26,7 @@ import json
 import zipfile
 import zlib
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -35,6 +35,9 @@ from drivetrain_base.errors import ModelError
 
 from .floating import FloatingTerms
 from .parts import HousingDamping, InterfacePoint, MeasuringPoint, SurfacePatches, SurfaceShapes
+
+if TYPE_CHECKING:
+    from .reduced import ReducedHousing
 
 SCHEMA_VERSION = 2
 """Version of the housing file layout written by this library (2: optional floating-frame
@@ -48,7 +51,7 @@ PHYSICS_RTOL = 1e-8
 _ZIP, _NPY = b"PK\x03\x04", b"\x93NUMPY"
 
 
-def housing_arrays(housing) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+def housing_arrays(housing: ReducedHousing) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """The arrays and the JSON-ready header of a housing (without checksum).
 
     Parameters
@@ -102,7 +105,7 @@ def _checksum(arrays: dict[str, np.ndarray], header: dict[str, Any]) -> str:
     return h.hexdigest()
 
 
-def save_housing(housing, path: str | Path) -> Path:
+def save_housing(housing: ReducedHousing, path: str | Path) -> Path:
     """Write a housing file.
 
     Parameters
@@ -208,7 +211,7 @@ def _check_header(header: Any, where: str) -> None:
                          f"{where}: schema_version")
 
 
-def load_housing(path: str | Path, housing_class: type):
+def load_housing(path: str | Path, housing_class: type[ReducedHousing]) -> ReducedHousing:
     """Read a housing file written by `save_housing`.
 
     Parameters
@@ -273,7 +276,7 @@ def _check_counts(header: dict, arrays: dict, where: str) -> None:
                              f"{where}: {section}")
 
 
-def check_physics(housing, where: str) -> None:
+def check_physics(housing: ReducedHousing, where: str) -> None:
     """Mass positive definite, stiffness positive semi-definite with the implied rigid modes.
 
     Parameters

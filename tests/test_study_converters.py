@@ -55,7 +55,7 @@ def test_modal_arrays(ev):
 
 def test_campbell_arrays(ev):
     speeds = np.linspace(1000, 8000, 4) * rpm
-    result = dm.campbell(ev, speeds, n_modes=6)
+    result = dm.campbell(ev, speeds=speeds, n_modes=6)
     ds = campbell_arrays(result).to_dataset()
     np.testing.assert_array_equal(ds["frequency"].values, result.frequencies)
     assert list(ds["order"].values) == list(result.orders)
@@ -97,11 +97,11 @@ def test_analysis_arguments_decode_to_the_objects(ev):
     kwargs, squeeze = entry.decode({"damping": {"shaft": [1e-5, 0.0, 0.0], "mesh": "model",
                                                 "bearing": {"translational": [1.0, 1.0, 2.0]}},
                                     "options": {"max_element_length": 0.02},
-                                    "points": [["input", 0.1]], "speeds": 300.0})
+                                    "stations": [["input", 0.1]], "speeds": 300.0})
     assert kwargs["damping"] == dm.DampingSpec(shaft=(1e-5, 0.0, 0.0), mesh=None,
                                                bearing=dm.BearingDamping((1.0, 1.0, 2.0)))
     assert kwargs["options"] == dm.BuildOptions(max_element_length=0.02)
-    assert kwargs["points"] == (("input", 0.1),) and kwargs["speeds"] == [300.0]
+    assert kwargs["stations"] == (("input", 0.1),) and kwargs["speeds"] == [300.0]
     assert squeeze == ("speed",)
     with pytest.raises(dm.ModelError, match="analysis.damping.shaft.1.: must be >= 0"):
         entry.decode({"damping": {"shaft": [1e-5, -1.0, 0.0]}})

@@ -13,16 +13,26 @@ from __future__ import annotations
 import difflib
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from drivetrain_base.validation import check_choice, check_int, check_real, check_sequence
+from ..choices import ResponseMethod, values
 from ..components.excitation import OperatingPoint
 from ..errors import ModelError
 from ..gearbox import Gearbox
 from .damping_spec import DampingSpec, article_cases
 from housing_models import ReducedHousing
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+    from typing import Any
+    from numpy.typing import ArrayLike
+
+Stations = Sequence[tuple[str, float]]
+"""Recorded stations of an analysis: (shaft name, axial position in m) pairs."""
 
 MAX_SPEED = 1e5
 """Largest input speed magnitude (rad/s), as `OperatingPoint` (about 955,000 rpm)."""
@@ -45,7 +55,7 @@ it is collected into and the named, housing-frame signals derived from them. Mea
 the bound keeps a margin of about 3."""
 
 
-def check_box(box, path: str = "box"):
+def check_box(box: Gearbox, path: str = "box") -> Gearbox:
     """The gearbox of an analysis.
 
     Parameters
@@ -66,7 +76,7 @@ def check_box(box, path: str = "box"):
     return box
 
 
-def check_operating(operating, path: str = "operating"):
+def check_operating(operating: OperatingPoint, path: str = "operating") -> OperatingPoint:
     """An `OperatingPoint`.
 
     Parameters
@@ -86,7 +96,38 @@ def check_operating(operating, path: str = "operating"):
     return operating
 
 
-def check_speeds(speeds, path: str = "speeds", *, at_least: int = 1,
+def check_optional_operating(operating: object, function: str,
+                             path: str = "operating") -> OperatingPoint | None:
+    """The second argument of an analysis: an `OperatingPoint` or None.
+
+    Every analysis takes ``(box, operating)`` positionally and the rest by keyword; a
+    number or a sequence here is a call in an older argument order, refused with the
+    keywords to use instead.
+
+    Parameters
+    ----------
+    operating : OperatingPoint or None
+        Candidate operating point.
+    function : str
+        The analysis, for the message.
+    path : str, optional
+        Argument name for errors.
+
+    Returns
+    -------
+    OperatingPoint or None
+        ``operating``.
+    """
+    if operating is None:
+        return None
+    if not isinstance(operating, OperatingPoint):
+        raise ModelError(f"must be an OperatingPoint or None, got {type(operating).__name__}: "
+                         f"{function}(box, operating, *, ...) takes speeds, torques and "
+                         "options by keyword only", path)
+    return operating
+
+
+def check_speeds(speeds: Sequence[float], path: str = "speeds", *, at_least: int = 1,
                  ascending: bool = False) -> np.ndarray:
     """Input speeds of a sweep: finite, 0 to `MAX_SPEED` rad/s.
 
@@ -129,7 +170,7 @@ def check_speeds(speeds, path: str = "speeds", *, at_least: int = 1,
     return values
 
 
-def check_torque(torque, path: str = "torque") -> float | None:
+def check_torque(torque: float | None, path: str = "torque") -> float | None:
     """An input torque (N m), or None for the model's operating one.
 
     Parameters
@@ -149,7 +190,8 @@ def check_torque(torque, path: str = "torque") -> float | None:
     return check_real(torque, path, unit="N m", minimum=-MAX_TORQUE, maximum=MAX_TORQUE)
 
 
-def check_torques(torques, path: str = "torques", *, loaded: bool = False) -> np.ndarray:
+def check_torques(torques: Sequence[float], path: str = "torques", *,
+                  loaded: bool = False) -> np.ndarray:
     """Input torques of a study: at least one, each as `check_torque`.
 
     Parameters
@@ -175,7 +217,7 @@ def check_torques(torques, path: str = "torques", *, loaded: bool = False) -> np
     return np.array(values, dtype=float)
 
 
-def check_modes(n_modes, path: str = "n_modes") -> int | None:
+def check_modes(n_modes: int | None, path: str = "n_modes") -> int | None:
     """A number of modes: None (automatic) or at least 1.
 
     Parameters
@@ -193,7 +235,7 @@ def check_modes(n_modes, path: str = "n_modes") -> int | None:
     return None if n_modes is None else check_int(n_modes, path, minimum=1)
 
 
-def check_damping(damping, path: str = "damping"):
+def check_damping(damping: DampingSpec | str | None, path: str = "damping") -> DampingSpec:
     """A `DampingSpec`, or a study-file word: ``"default"`` (or None) or ``"none"``.
 
     Parameters
@@ -218,7 +260,7 @@ def check_damping(damping, path: str = "damping"):
     return damping
 
 
-def check_cases(cases, path: str = "cases") -> dict:
+def check_cases(cases: Mapping[str, Any] | str | None, path: str = "cases") -> dict:
     """Damping-study cases: None or ``"article"`` (`article_cases`), or a table
     case name -> damping (as `check_damping`), the undamped reference first.
 
@@ -249,7 +291,7 @@ def check_cases(cases, path: str = "cases") -> dict:
     return out
 
 
-def check_method(method, path: str = "method") -> str:
+def check_method(method: object, path: str = "method") -> ResponseMethod:
     """Solution method of a forced response: ``"modal"`` or ``"direct"``.
 
     Parameters
@@ -264,17 +306,17 @@ def check_method(method, path: str = "method") -> str:
     str
         The method.
     """
-    return check_choice(method, path, ("modal", "direct"))
+    return check_choice(method, path, values(ResponseMethod))
 
 
-def check_stations(box, points, path: str = "points") -> tuple:
+def check_stations(box: Gearbox, stations: object, path: str = "stations") -> tuple:
     """(shaft, position) stations: a known shaft and a position on it (m).
 
     Parameters
     ----------
     box : Gearbox
         The gearbox.
-    points : sequence of (str, float)
+    stations : sequence of (str, float)
         Candidate stations.
     path : str, optional
         Argument name for errors.
@@ -285,7 +327,7 @@ def check_stations(box, points, path: str = "points") -> tuple:
         The stations.
     """
     out = []
-    for i, item in enumerate(check_sequence(points, path)):
+    for i, item in enumerate(check_sequence(stations, path)):
         where = f"{path}[{i}]"
         if isinstance(item, (str, bytes)) or len(check_sequence(item, where)) != 2:
             raise ModelError(f"must be a (shaft, position (m)) pair, got {item!r}", where)
@@ -297,7 +339,8 @@ def check_stations(box, points, path: str = "points") -> tuple:
     return tuple(out)
 
 
-def check_unbalance(box, unbalance, path: str = "unbalance") -> dict:
+def check_unbalance(box: Gearbox, unbalance: Mapping[str, float] | None,
+                    path: str = "unbalance") -> dict:
     """Unbalances U = m e (kg m) of named gears or disks: finite, >= 0.
 
     Parameters
@@ -325,7 +368,7 @@ def check_unbalance(box, unbalance, path: str = "unbalance") -> dict:
             for name, u in unbalance.items()}
 
 
-def known_name(name, names, path: str, what: str) -> str:
+def known_name(name: Any, names: Iterable[str], path: str, what: str) -> str:
     """A name among ``names``, with the closest ones suggested otherwise.
 
     Parameters
@@ -354,7 +397,7 @@ def known_name(name, names, path: str, what: str) -> str:
     raise ModelError(f"unknown {what} {name!r} (known: {', '.join(known)}){hint}", path)
 
 
-def check_engine_orders(operating, mean_torque: float | None = None,
+def check_engine_orders(operating: OperatingPoint | None, mean_torque: float | None = None,
                         path: str = "operating.excitation") -> None:
     """Engine-order amplitudes plausible against the mean input torque.
 
@@ -385,7 +428,7 @@ def check_engine_orders(operating, mean_torque: float | None = None,
                              f"{path}.amplitudes[{i}]")
 
 
-def check_array(value, path: str, *, complex_values: bool = False) -> np.ndarray:
+def check_array(value: ArrayLike, path: str, *, complex_values: bool = False) -> np.ndarray:
     """A numeric array of finite values (real, or complex when allowed).
 
     Parameters
@@ -414,7 +457,7 @@ def check_array(value, path: str, *, complex_values: bool = False) -> np.ndarray
     return out
 
 
-def check_result(value, path: str, needs: tuple[str, ...], what: str, make: str):
+def check_result(value: Any, path: str, needs: tuple[str, ...], what: str, make: str) -> Any:
     """An analysis result passed on to another analysis (e.g. a `ForcedResponse`).
 
     Duck-typed: any object with the attributes the analysis reads will do.
@@ -444,7 +487,7 @@ def check_result(value, path: str, needs: tuple[str, ...], what: str, make: str)
     return value
 
 
-def check_housing(housing, path: str = "housing"):
+def check_housing(housing: ReducedHousing | None, path: str = "housing") -> ReducedHousing | None:
     """A `ReducedHousing`, or None for the model's own.
 
     Parameters
@@ -465,7 +508,7 @@ def check_housing(housing, path: str = "housing"):
     return housing
 
 
-def check_flag(value, path: str) -> bool:
+def check_flag(value: Any, path: str) -> bool:
     """A true/false switch (numbers and text are refused).
 
     Parameters
@@ -485,8 +528,9 @@ def check_flag(value, path: str) -> bool:
     return bool(value)
 
 
-def check_run(box, duration, probes=(), discard=0.0, ramp_to=None, spectral_radius=0.9,
-              progress=None) -> tuple[float, tuple]:
+def check_run(box: Gearbox, duration: object, stations: object = (), discard: object = 0.0,
+              ramp_to: object = None, spectral_radius: object = 0.9,
+              progress: object = None) -> tuple[float, tuple]:
     """Arguments of a time-domain run other than the step (`check_step`, `check_step_count`).
 
     Parameters
@@ -495,7 +539,7 @@ def check_run(box, duration, probes=(), discard=0.0, ramp_to=None, spectral_radi
         The gearbox.
     duration : float
         Simulated time (s), 1e-4 to 1e3 s plausible.
-    probes : sequence of (str, float), optional
+    stations : sequence of (str, float), optional
         Stations to record (`check_stations`).
     discard : float or "auto", optional
         Start-up time removed, less than the duration (s).
@@ -509,7 +553,7 @@ def check_run(box, duration, probes=(), discard=0.0, ramp_to=None, spectral_radi
     Returns
     -------
     tuple
-        The duration (s) and the probes.
+        The duration (s) and the stations.
     """
     duration = check_real(duration, "duration", unit="s", minimum=0.0, strict_minimum=True,
                           plausible=(1e-4, 1e3))
@@ -521,10 +565,10 @@ def check_run(box, duration, probes=(), discard=0.0, ramp_to=None, spectral_radi
     check_real(spectral_radius, "spectral_radius", unit="-", minimum=0.0, maximum=1.0)
     if progress is not None:
         check_flag(progress, "progress")
-    return duration, check_stations(box, probes, "probes")
+    return duration, check_stations(box, stations)
 
 
-def check_step(step, duration: float, path: str = "step") -> float:
+def check_step(step: float, duration: float, path: str = "step") -> float:
     """A time step: > 0 and at most the duration (s).
 
     Parameters
@@ -579,25 +623,25 @@ def check_step_count(duration: float, step: float, values_per_step: int = 200,
     return steps
 
 
-def stored_values(box, probes=(), housing_coordinates: int = 0) -> int:
+def stored_values(box: Gearbox, stations: Stations = (), housing_coordinates: int = 0) -> int:
     """Values a time-domain run stores per step (estimate for `check_step_count`).
 
     Parameters
     ----------
     box : Gearbox
         The gearbox.
-    probes : sequence, optional
-        Probed stations.
+    stations : sequence, optional
+        Recorded stations.
     housing_coordinates : int, optional
         Coordinates of a flexible housing (its velocities are stored) (-).
 
     Returns
     -------
     int
-        Time plus 6 per bearing, 6 per gear, 6 per mesh, 6 per probe and the
+        Time plus 6 per bearing, 6 per gear, 6 per mesh, 6 per station and the
         housing coordinates (-).
     """
-    return 1 + 6 * (len(box.bearings) + len(box.gears) + len(box.meshes) + len(probes)) + (
+    return 1 + 6 * (len(box.bearings) + len(box.gears) + len(box.meshes) + len(stations)) + (
         housing_coordinates)
 
 

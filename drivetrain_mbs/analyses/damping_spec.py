@@ -22,6 +22,7 @@ damped response analysis (Figures 11-13) takes bearing case D3 instead: that is
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -29,6 +30,9 @@ from drivetrain_base.validation import check_instance, check_real
 from ..components.bearings.bearing import BearingDamping
 from ..components.gearing.mesh_damping import MeshDamping, mesh_damping
 from ..errors import ModelError
+
+if TYPE_CHECKING:
+    from .linearization import Linearization
 
 
 @dataclass(frozen=True)
@@ -101,7 +105,7 @@ class DampingSpec:
         return cls(shaft=0.0, mesh=0.0, bearing=BearingDamping((0.0,) * 3, (0.0,) * 3),
                    housing=False)
 
-    def matrix(self, lin) -> np.ndarray:
+    def matrix(self, lin: Linearization) -> np.ndarray:
         """The viscous damping matrix of this specification on a linearization.
 
         Parameters

@@ -20,9 +20,12 @@ import csv
 import math
 import time
 from dataclasses import dataclass
+from collections.abc import Callable, Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._threads import single_blas
 from drivetrain_base.validation import check_int
@@ -34,6 +37,13 @@ from .forced_response import response_of
 from .harmonic_solver import ModalSolver, mesh_sources, zero_sources
 from .linearization import linearize
 from .peaks import TOLERANCE
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from ..exudyn_model import BuildOptions
+    from ..gearbox import Gearbox
 
 ARTICLE_SPEEDS = np.linspace(100.0, 10_000.0, 200) * math.pi / 30
 """The damping article's speed grid, 200 speeds from 100 to 10,000 rpm (rad/s): where the
@@ -226,7 +236,7 @@ class DampingStudy:
                              "reduction_percent"])
             writer.writerows(self.table_rows(torque))
 
-    def plot_measure(self, group: str, axes=None):
+    def plot_measure(self, group: str, axes: Sequence[Axes] | None = None) -> Figure:
         """Damping measure against torque for the cases of a group (Figures 8-10 style).
 
         Parameters
@@ -243,7 +253,7 @@ class DampingStudy:
         """
         return plot_damping_measure(self, [c for c in self.cases if _group(c) == group], axes)
 
-    def plot_cases(self, torque: float, group: str, axes=None):
+    def plot_cases(self, torque: float, group: str, axes: Sequence[Axes] | None = None) -> Figure:
         """Dynamic factor against speed for the undamped and a group's cases (Figures 5-7).
 
         Parameters
@@ -266,10 +276,15 @@ class DampingStudy:
 
 
 @single_blas
-def damping_study(box, torques=None, speeds=None, cases: dict | None = None, harmonics: int = 2,
-                  options=None, n_modes: int | None = None, progress=None,
+def damping_study(box: Gearbox, *, torques: ArrayLike | None = None,
+                  speeds: ArrayLike | None = None, cases: Mapping | str | None = None,
+                  harmonics: int = 2, options: BuildOptions | None = None,
+                  n_modes: int | None = None, progress: Callable[[int, int], object] | None = None,
                   tolerance: float = TOLERANCE) -> DampingStudy:
     """Resolved maximum dynamic factors of every damping case over torques and speeds.
+
+    A sweep over the input torque: it takes no operating point, and every argument
+    after ``box`` by keyword.
 
     Parameters
     ----------
@@ -326,7 +341,7 @@ def damping_study(box, torques=None, speeds=None, cases: dict | None = None, har
 
 def _one_torque(box, torque, speeds, cases, harmonics, options, n_modes, tolerance) -> dict:
     """Every case at one torque: grid curves, resolved maxima, the baseline."""
-    lin = linearize(box, OperatingPoint(speeds[0], torque), options)
+    lin = linearize(box, OperatingPoint(speeds[0], torque), options=options)
     sources = mesh_sources(lin, harmonics)
     top = max(float(np.max(np.abs(speeds))), float(ARTICLE_SPEEDS[-1]))
     max_f = max(s.factor for s in sources) * top / (2 * math.pi)

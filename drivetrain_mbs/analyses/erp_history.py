@@ -10,10 +10,12 @@ applies eq. 3 literally to v(t) (half of it), as some FE solvers report ERP(t).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from drivetrain_base.validation import check_choice
+from ..choices import ErpConvention, values
 from ..errors import ModelError
 from ..plotting.erp_plots import plot_erp_history
 from .argument_checks import check_housing, check_result
@@ -23,6 +25,12 @@ from .erp_region import Region, patch_mask
 from .erp_spectrum import _mode_mask
 from housing_models import ReducedHousing
 from housing_models.catalog import resolve
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from .time_response import TimeResponse
 
 
 @dataclass(frozen=True)
@@ -75,7 +83,7 @@ class ErpHistory:
         i = int(np.argmax(total))
         return float(self.time[i]), float(total[i])
 
-    def field_at(self, time: float | None = None):
+    def field_at(self, time: float | None = None) -> ErpField:
         """ERP per patch at an instant (default T_max).
 
         Parameters
@@ -96,7 +104,8 @@ class ErpHistory:
         return ErpField(self.housing, values, self.patches,
                         f"{self.label} t = {self.time[i]:.4f} s".strip())
 
-    def plot(self, ax=None, others=(), log: bool | None = None):
+    def plot(self, ax: Axes | None = None, others: Sequence[ErpHistory] = (),
+             log: bool | None = None) -> Figure:
         """ERP(t), with T_max marked (and other cases overlaid).
 
         Parameters
@@ -116,9 +125,10 @@ class ErpHistory:
         return plot_erp_history([self, *others], ax, log)
 
 
-def erp_history(run, housing=None, region: Region | None = None, modes: int | None = None,
-                rho: float = RHO_AIR, c: float = C_AIR, loss_factor: float = 1.0,
-                convention: str = "power", label: str = "") -> ErpHistory:
+def erp_history(run: TimeResponse, housing: ReducedHousing | None = None,
+                region: Region | None = None, modes: int | None = None, rho: float = RHO_AIR,
+                c: float = C_AIR, loss_factor: float = 1.0, convention: ErpConvention = "power",
+                label: str = "") -> ErpHistory:
     """ERP(t) from a `TimeResponse` with a flexible housing.
 
     Parameters
@@ -156,7 +166,7 @@ def erp_history(run, housing=None, region: Region | None = None, modes: int | No
     if run.housing_velocity is None:
         raise ModelError("the run has no flexible housing: simulate with housing='flexible'",
                          "run")
-    check_choice(convention, "convention", ("power", "eq3"))
+    check_choice(convention, "convention", values(ErpConvention))
     housing = _run_housing(run) if housing is None else housing
     if housing.n_coordinates != run.housing_velocity.shape[1]:
         raise ModelError(f"the housing has {housing.n_coordinates} coordinates, the run "

@@ -15,6 +15,7 @@ wave). Powers of different frequencies add. Defaults: air at 20 degC and
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from drivetrain_base.validation import check_real
 from ..errors import ModelError
@@ -28,8 +29,8 @@ ERP_REFERENCE = 1e-12
 """Reference power of ERP levels (W)."""
 
 
-def erp(areas, normal_velocity, rho: float = RHO_AIR, c: float = C_AIR,
-        loss_factor: float = 1.0):
+def erp(areas: ArrayLike, normal_velocity: ArrayLike, rho: float = RHO_AIR, c: float = C_AIR,
+        loss_factor: float = 1.0) -> float | np.ndarray:
     """Equivalent radiated power of patches vibrating with given normal velocity amplitudes.
 
     Parameters
@@ -89,8 +90,8 @@ def erp_factor(rho: float = RHO_AIR, c: float = C_AIR, loss_factor: float = 1.0)
         loss_factor, "loss_factor", unit="-", minimum=0.0)
 
 
-def surface_erp(areas, normals, velocity, rho: float = RHO_AIR, c: float = C_AIR,
-                loss_factor: float = 1.0) -> np.ndarray:
+def surface_erp(areas: ArrayLike, normals: ArrayLike, velocity: ArrayLike, rho: float = RHO_AIR,
+                c: float = C_AIR, loss_factor: float = 1.0) -> np.ndarray:
     """ERP of each patch from the velocity vectors of its centroid.
 
     Parameters
@@ -125,7 +126,7 @@ def surface_erp(areas, normals, velocity, rho: float = RHO_AIR, c: float = C_AIR
     return erp_factor(rho, c, loss_factor) * np.abs(v_n) ** 2 * a
 
 
-def erp_db(power, reference: float = ERP_REFERENCE):
+def erp_db(power: float | ArrayLike, reference: float = ERP_REFERENCE) -> float | np.ndarray:
     """ERP level in decibels: 10 log10(ERP / reference).
 
     Parameters

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -26,6 +27,12 @@ from .forced_response import ForcedResponse, critical_speeds, response_of
 from .modal import modes_of
 from .peaks import (TOLERANCE, Refinement, ResolvedPeak, grid_line, labelled_peak, local_maxima,
                     refine_maxima)
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from .housing_response import HousingResponse
 
 
 @dataclass(frozen=True)
@@ -211,7 +218,7 @@ class ErpSpectrum:
                          f"(last change {p.tolerance:.1e})")
         return "\n".join(lines)
 
-    def field_at(self, speed: float):
+    def field_at(self, speed: float) -> ErpField:
         """ERP per patch at the sweep speed nearest to ``speed``, summed over sources.
 
         Parameters
@@ -230,7 +237,8 @@ class ErpSpectrum:
         return ErpField(self.housing, values, self.patches,
                         f"{self.label} {self.speeds[i] * 30 / math.pi:.0f} rpm".strip())
 
-    def plot(self, ax=None, db: bool = True, others=()):
+    def plot(self, ax: Axes | None = None, db: bool = True,
+             others: Sequence[ErpSpectrum] = ()) -> Figure:
         """ERP against input speed: summed and per source (and other cases overlaid).
 
         Parameters
@@ -251,10 +259,11 @@ class ErpSpectrum:
 
 
 @single_blas
-def erp_spectrum(response, region: Region | None = None, modes: int | None = None,
-                 rho: float = RHO_AIR, c: float = C_AIR, loss_factor: float = 1.0,
-                 label: str = "", *, resolve: bool = True, tolerance: float = TOLERANCE,
-                 speeds=None) -> ErpSpectrum:
+def erp_spectrum(response: ForcedResponse | HousingResponse, region: Region | None = None,
+                 modes: int | None = None, rho: float = RHO_AIR, c: float = C_AIR,
+                 loss_factor: float = 1.0, label: str = "", *, resolve: bool = True,
+                 tolerance: float = TOLERANCE,
+                 speeds: Sequence[float] | None = None) -> ErpSpectrum:
     """ERP per speed and source from a forced response with a flexible housing.
 
     Parameters

@@ -18,12 +18,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import ModelError
 from ..exudyn_model.housing import load_housing
 from .argument_checks import check_flag, check_housing, check_result
+
+if TYPE_CHECKING:
+    from housing_models.reduced import ReducedHousing
+    from .forced_response import ForcedResponse
 
 
 @dataclass(frozen=True)
@@ -56,7 +61,8 @@ class HousingResponse:
         return np.outer(np.abs(self.speeds), self.factors) / (2 * math.pi)
 
 
-def housing_response(response, housing=None, damping: bool = True) -> HousingResponse:
+def housing_response(response: ForcedResponse, housing: ReducedHousing | None = None,
+                     damping: bool = True) -> HousingResponse:
     """Apply a forced response's bearing forces to the reduced housing alone.
 
     Parameters

@@ -8,16 +8,20 @@ map them back to named outputs (mesh compression, station motion).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from drivetrain_base.validation import check_choice, check_sequence
+from ..choices import DriveRole, values
 from ..exudyn_model import build
-from .argument_checks import check_box
+from .argument_checks import check_box, check_optional_operating
 
-DriveRole = Literal["input", "output"]
-"""A drive station of the model: ``"input"`` or ``"output"``."""
+if TYPE_CHECKING:
+    from ..components.excitation import OperatingPoint
+    from ..exudyn_model import BuildOptions
+    from ..exudyn_model.model import BuiltModel
+    from ..gearbox import Gearbox
 
 
 @dataclass(frozen=True)
@@ -180,7 +184,8 @@ class Linearization:
         return scale * self.gyroscopic
 
 
-def linearize(box, operating=None, options=None, *,
+def linearize(box: Gearbox, operating: OperatingPoint | None = None, *,
+              options: BuildOptions | None = None,
               release: tuple[DriveRole, ...] = ()) -> Linearization:
     """Build the model, solve the static state and linearize there.
 
@@ -206,11 +211,12 @@ def linearize(box, operating=None, options=None, *,
     Linearization
         The linear model.
     """
+    operating = check_optional_operating(operating, "linearize")
     model = build(check_box(box), operating, options)
     return linearize_model(model, release=release)
 
 
-def linearize_model(model, *, release: tuple[DriveRole, ...] = ()) -> Linearization:
+def linearize_model(model: BuiltModel, *, release: tuple[DriveRole, ...] = ()) -> Linearization:
     """Static solve and linearization of an already built model.
 
     Parameters
@@ -225,7 +231,7 @@ def linearize_model(model, *, release: tuple[DriveRole, ...] = ()) -> Linearizat
     Linearization
         The linear model at the static state.
     """
-    roles = tuple(check_choice(r, f"release[{i}]", ("input", "output"))
+    roles = tuple(check_choice(r, f"release[{i}]", values(DriveRole))
                   for i, r in enumerate(check_sequence(release, "release")))
     static = model.solve_static()
     m, k, d = model.linearize()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.linalg import eig, eigh
@@ -16,6 +17,14 @@ from ..plotting import plot_mode
 from .argument_checks import check_flag
 from .linearization import Linearization, linearize
 from .mode_energy import classify
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from ..components.excitation import OperatingPoint
+    from ..exudyn_model import BuildOptions
+    from ..gearbox import Gearbox
 
 RIGID_BODY_LIMIT = 0.5
 """Modes below this frequency are reported as rigid-body modes (Hz)."""
@@ -116,7 +125,7 @@ class ModalResult:
             rows.append([i + 1, f"{f:.1f}", f"{n:.1f}", label, f"{100 * share:.1f}"])
         return table(["mode", "frequency Hz", "speed rpm", "description", "mesh energy %"], rows)
 
-    def plot_mode(self, index: int, axes=None):
+    def plot_mode(self, index: int, axes: Sequence[Axes] | None = None) -> Figure:
         """Draw one mode shape along the shafts.
 
         Parameters
@@ -135,7 +144,8 @@ class ModalResult:
 
 
 @single_blas
-def modal(box, operating=None, options=None, max_frequency: float = 10_000.0,
+def modal(box: Gearbox, operating: OperatingPoint | None = None, *,
+          options: BuildOptions | None = None, max_frequency: float = 10_000.0,
           gyroscopic: bool = True) -> ModalResult:
     """Eigenfrequencies and labelled mode shapes at an operating point.
 
@@ -159,7 +169,7 @@ def modal(box, operating=None, options=None, max_frequency: float = 10_000.0,
     """
     check_real(max_frequency, "max_frequency", unit="Hz", minimum=0.0, strict_minimum=True)
     check_flag(gyroscopic, "gyroscopic")
-    return modes_of(linearize(box, operating, options), max_frequency, gyroscopic)
+    return modes_of(linearize(box, operating, options=options), max_frequency, gyroscopic)
 
 
 def modes_of(lin: Linearization, max_frequency: float = 10_000.0,

@@ -3,11 +3,17 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import ModelError
 from ..plotting.time_plots import plot_waterfall
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -165,7 +171,7 @@ class Waterfall:
     frequency: np.ndarray
     amplitude: np.ndarray
 
-    def plot(self, ax=None, orders=()):
+    def plot(self, ax: Axes | None = None, orders: Sequence[tuple[str, float]] = ()) -> Figure:
         """Colour map of the slice spectra against input speed, with order lines.
 
         Parameters

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -11,7 +12,15 @@ from ..exudyn_model.housing_mounts import mount_loads
 from ..exudyn_model.laws import BEARING_TO_MODEL
 from drivetrain_base.namemap import NameMap
 from ..plotting import plot_deflections
-from .argument_checks import check_box
+from .argument_checks import check_box, check_optional_operating
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from ..components.excitation import OperatingPoint
+    from ..exudyn_model import BuildOptions
+    from ..exudyn_model.model import BuiltModel, StaticSolution
+    from ..gearbox import Gearbox
 
 
 @dataclass(frozen=True)
@@ -130,7 +139,7 @@ class StaticResult:
     deflections: NameMap[np.ndarray]
     mounts: NameMap[MountLoad] = field(default_factory=NameMap)
 
-    def plot(self, ax=None):
+    def plot(self, ax: Axes | None = None) -> Figure:
         """Deflection lines of the shafts (radial translation vs position).
 
         Parameters
@@ -146,7 +155,8 @@ class StaticResult:
         return plot_deflections(self, ax)
 
 
-def static(box, operating=None, options=None) -> StaticResult:
+def static(box: Gearbox, operating: OperatingPoint | None = None, *,
+           options: BuildOptions | None = None) -> StaticResult:
     """Static equilibrium under the operating torque, the output torsion held.
 
     Parameters
@@ -164,11 +174,12 @@ def static(box, operating=None, options=None) -> StaticResult:
         Bearing loads, mesh forces and misalignments, gear displacements,
         shaft deflection lines.
     """
+    operating = check_optional_operating(operating, "static")
     model = build(check_box(box), operating, options)
     return static_result(model, model.solve_static())
 
 
-def static_result(model, solution) -> StaticResult:
+def static_result(model: BuiltModel, solution: StaticSolution) -> StaticResult:
     """Named static results from a built model and its static solution.
 
     Parameters

@@ -6,14 +6,21 @@ import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import SimpleNamespace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import ModelError
 from ..gearbox.summary import table
 from ..plotting.time_plots import plot_signals
+from ..signal_names import of_kind, parse_signal
 from .signals import Spectrum, Waterfall, amplitude_spectrum, order_spectrum, waterfall
 from .time_step import StepConvergence, describe_run
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 SCHEMA_VERSION = 1
 """Version of the time-response file layout."""
@@ -78,18 +85,17 @@ class TimeResponse:
             E.g. ``run["G1"].acceleration`` (n, 3), ``run["B3"].force`` (n, 3),
             ``run["G1-G2"].force`` (n,).
         """
-        prefix = component + "."
-        names = [n for n in self.signals if n.startswith(prefix)]
+        parts = {n: parse_signal(n) for n in self.signals}
+        names = [n for n, p in parts.items() if p is not None and p.owner == component]
         if not names:
             raise KeyError(f"no signals of {component!r}")
         out = {}
         for name in names:
-            rest = name[len(prefix):]
-            base, _, axis = rest.rpartition(".")
-            if axis in ("x", "y", "z") and base:
-                out.setdefault(base, {})[axis] = self.signals[name]
+            part = parts[name]
+            if part.axis in ("x", "y", "z"):
+                out.setdefault(part.quantity, {})[part.axis] = self.signals[name]
             else:
-                out[rest] = self.signals[name]
+                out[part.field] = self.signals[name]
         for key, value in list(out.items()):
             if isinstance(value, dict):
                 out[key] = np.column_stack([value["x"], value["y"], value["z"]])
@@ -252,7 +258,7 @@ class TimeResponse:
                 for n, x in self.signals.items()]
         return table(["signal", "unit", "mean", "max |x|", "RMS (dynamic)", "p2p"], rows)
 
-    def step_convergence(self):
+    def step_convergence(self) -> StepConvergence | None:
         """The step-convergence estimate of the run (``simulate(check_step=True)``).
 
         Returns
@@ -274,7 +280,8 @@ class TimeResponse:
         """
         return describe_run(self.info, self.step_convergence())
 
-    def plot(self, names=None, spectrum: bool = False, axes=None):
+    def plot(self, names: Sequence[str] | None = None, spectrum: bool = False,
+             axes: Sequence[Axes] | None = None) -> Figure:
         """Time histories (or spectra) of some signals, one panel each.
 
         Parameters
@@ -291,7 +298,7 @@ class TimeResponse:
         matplotlib.figure.Figure
             The figure.
         """
-        names = names or [n for n in self.signals if n.endswith(".force") and "-" in n]
+        names = names or of_kind(self.signals, "mesh")
         return plot_signals({"": self}, names, spectrum, axes)
 
     def save(self, path: str | Path) -> None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ..analyses import (DampingSpec, Region, erp_db, erp_history, erp_spectrum, forced_response,
                         simulate)
 from ..analyses.simulate import default_options
@@ -11,8 +13,11 @@ from ..gearbox.summary import table
 from ..plotting.erp_plots import plot_erp_fields
 from .shared import RPM, prepare, save_figure, speed_range, write_csv
 
+if TYPE_CHECKING:
+    import argparse
 
-def add_erp_arguments(p) -> None:
+
+def add_erp_arguments(p: argparse.ArgumentParser) -> None:
     """Options of ``run erp``.
 
     Parameters
@@ -35,7 +40,7 @@ def add_erp_arguments(p) -> None:
                    help="time step in s (default chosen from the mesh harmonics)")
 
 
-def run_erp(args) -> int:
+def run_erp(args: argparse.Namespace) -> int:
     """Run ``run erp``: ERP against speed (damped and undamped), its maxima, contours, files.
 
     The maxima are printed on the grid and resolved between the grid speeds

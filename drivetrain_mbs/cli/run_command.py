@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -12,8 +13,11 @@ from .erp_command import add_erp_arguments, run_erp
 from .shared import RPM, prepare, save_figure, speed_range, write_csv
 from .transient_command import add_transient_arguments, run_transient
 
+if TYPE_CHECKING:
+    import argparse
 
-def add_run_parser(sub) -> None:
+
+def add_run_parser(sub: argparse._SubParsersAction) -> None:
     """Register the ``run`` sub-command and its analyses.
 
     Parameters
@@ -92,7 +96,7 @@ def _modal(args) -> int:
 
 def _campbell(args) -> int:
     box, op = prepare(args)
-    result = campbell(box, speed_range(args), torque=op.input_torque if op else None)
+    result = campbell(box, speeds=speed_range(args), torque=op.input_torque if op else None)
     rows = [[c.order, c.mode + 1, f"{c.speed / RPM:.1f}", f"{c.frequency:.1f}"]
             for c in result.crossings]
     print(table(["order", "branch", "speed rpm", "frequency Hz"], rows))

@@ -7,13 +7,18 @@ import csv
 import math
 import warnings
 from argparse import Namespace
+from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .. import examples
 from ..components.excitation import OperatingPoint
 from ..gearbox import Gearbox
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 RPM = math.pi / 30.0
 """One revolution per minute (rad/s): the command line takes speeds in rpm."""
@@ -82,7 +87,7 @@ def prepare(args: Namespace) -> tuple[Gearbox, OperatingPoint | None]:
     return box, operating_point(box, args)
 
 
-def write_csv(path: Path, header: list[str], rows) -> None:
+def write_csv(path: Path, header: list[str], rows: Iterable[Sequence[object]]) -> None:
     """Write a table as CSV and say so.
 
     Parameters
@@ -101,7 +106,7 @@ def write_csv(path: Path, header: list[str], rows) -> None:
     print(f"wrote {path}")
 
 
-def save_figure(fig, path: Path) -> None:
+def save_figure(fig: Figure, path: Path) -> None:
     """Lay out and write a matplotlib figure (120 dpi) and say so.
 
     Parameters

@@ -5,12 +5,17 @@ from __future__ import annotations
 import signal
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
+
 from ..errors import ModelError
 from ..studies import StudyInterrupted, bundled_studies, load_study
 from ..studies.study_file import study_name
 
+if TYPE_CHECKING:
+    import argparse
 
-def add_study_parser(sub) -> None:
+
+def add_study_parser(sub: argparse._SubParsersAction) -> None:
     """Register the ``study`` sub-command.
 
     Parameters
@@ -53,7 +58,7 @@ def _terminate(signum, frame):  # noqa: ARG001  (signal handler signature)
     raise _Terminated(signal.Signals(signum).name)
 
 
-def run_study_command(args) -> int:
+def run_study_command(args: argparse.Namespace) -> int:
     """Run the ``study`` sub-command.
 
     Parameters

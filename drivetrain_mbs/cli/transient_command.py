@@ -5,16 +5,22 @@ from __future__ import annotations
 import re
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..analyses import compare, simulate
 from ..analyses.simulate import default_options
+from ..choices import HousingCoupling, SeriesCoupling, values
+from ..signal_names import SignalName, of_kind, parse_signal
 from .shared import RPM, prepare, save_figure
 
-COUPLING_CHOICES = ("rigid", "series", "flexible")
+if TYPE_CHECKING:
+    import argparse
+
+COUPLING_CHOICES = values(HousingCoupling)
 """Housing couplings offered on the command line."""
 
 
-def add_transient_arguments(p) -> None:
+def add_transient_arguments(p: argparse.ArgumentParser) -> None:
     """Options of ``run transient``.
 
     Parameters
@@ -39,9 +45,9 @@ def add_transient_arguments(p) -> None:
                    help="start-up time removed, in s, or 'auto' (detected steady state)")
     p.add_argument("--ramp-to", type=float, default=None, help="run-up end speed in rpm")
     p.add_argument("--modes", type=int, default=None, help="housing modes kept (flexible)")
-    p.add_argument("--series", choices=("coupled", "per_bore"), default="coupled",
+    p.add_argument("--series", choices=values(SeriesCoupling), default="coupled",
                    help="series coupling: static housing with bore coupling, or each bore alone")
-    p.add_argument("--compare-series", choices=("coupled", "per_bore"), default=None,
+    p.add_argument("--compare-series", choices=values(SeriesCoupling), default=None,
                    help="series coupling of the baseline (default --series): with --housing "
                         "series --compare series, compares the two series couplings")
     p.add_argument("--save-runs", action="store_true",
@@ -49,7 +55,7 @@ def add_transient_arguments(p) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def run_transient(args) -> int:
+def run_transient(args: argparse.Namespace) -> int:
     """Run ``run transient``: summary table, files and figures under ``--out``.
 
     Parameters
@@ -122,8 +128,8 @@ def _write_waterfalls(out: Path, runs: dict, names, save) -> None:
     """Run-ups: order waterfalls of the mesh forces (mesh orders drawn) per run."""
     for label, run in runs.items():
         start = run.info["input_speed_start"]
-        for name in [n for n in names if n.endswith(".force") and "-" in n]:
-            mesh = name[:-len(".force")]
+        for name in of_kind(names, "mesh"):
+            mesh = SignalName.parse(name).component
             orders = [(f"{mesh} x{h}", h * run.info["mesh_frequencies"][mesh] / start)
                       for h in (1, 2)]
             save(run.waterfall(name).plot(orders=orders),
@@ -132,14 +138,16 @@ def _write_waterfalls(out: Path, runs: dict, names, save) -> None:
 
 def _headline_signals(run) -> list[str]:
     """Signals of the comparison: bending, torsion, mesh and bearing forces, housing points."""
-    keep = []
-    for name in run.signals:
-        last = name.rsplit(".", 1)[-1]
-        if name.endswith((".bending_acceleration", ".speed_fluctuation", ".radial")) or (
-                last == "force" and "-" in name) or (
-                name.startswith("housing:") and name.count(".") == 1):
-            keep.append(name)
-    return keep
+    return [name for name in run.signals if _headline(parse_signal(name))]
+
+
+def _headline(name: SignalName | None) -> bool:
+    """Whether a signal is one of the comparison's headline signals."""
+    if name is None:
+        return False
+    return (name.kind == "gear" and name.axis is None) or name.kind == "mesh" or (
+        name.kind == "bearing" and name.axis == "radial") or (
+        name.kind == "housing" and name.axis is None)
 
 
 def _write_computation(out: Path, runs: dict) -> None:
@@ -166,7 +174,7 @@ def _write_outputs(out: Path, runs: dict, names, save, save_runs: bool) -> None:
         run.save(out / name)
         print(f"wrote {out / name}.npz/.json")
     first = next(iter(runs.values()))
-    meshes = [n for n in names if n.endswith(".force") and "-" in n]
+    meshes = of_kind(names, "mesh")
     if len(runs) == 1:
         save(first.plot(meshes), out / "mesh_forces.png")
         save(first.plot(meshes, spectrum=True), out / "mesh_force_spectra.png")
@@ -175,9 +183,9 @@ def _write_outputs(out: Path, runs: dict, names, save, save_runs: bool) -> None:
     table.to_csv(out / "comparison.csv")
     (out / "comparison.md").write_text(table.to_markdown(), encoding="utf-8")
     print(f"wrote {out / 'comparison.md'}")
-    groups = {"bending": [n for n in names if n.endswith("bending_acceleration")],
-              "torsion": [n for n in names if n.endswith("speed_fluctuation")],
-              "bearings": [n for n in names if n.endswith(".radial")][:4], "meshes": meshes}
+    groups = {"bending": of_kind(names, "gear", "bending_acceleration"),
+              "torsion": of_kind(names, "gear", "speed_fluctuation"),
+              "bearings": of_kind(names, "bearing", "force", "radial")[:4], "meshes": meshes}
     for group, signals in groups.items():
         if signals:
             save(table.plot_spectra(signals), out / f"spectra_{group}.png")

@@ -40,7 +40,6 @@ from ..components.bearings.bearing import BearingStiffness
 from ..components.bearings.compact_bearing import CompactStiffness
 from .laws import BEARING_TO_MODEL, bearing_user_function
 from .registry import Part
-from ..components.bearings.compact_bearing import CompactStiffness
 
 
 def transient_functions(model: BuiltModel, name: str, part: Part, law: BearingStiffness,

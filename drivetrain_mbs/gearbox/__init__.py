@@ -11,9 +11,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+from drivetrain_base.namemap import NameMap
 from drivetrain_base.validation import check_choice, check_instance, check_name, check_sequence
+from ..choices import HousingCoupling, values
 from ..components.bearings.bearing import Bearing
 from ..components.excitation import OperatingPoint
 from ..components.gearing.gear import Gear
@@ -21,7 +23,6 @@ from ..components.gearing.gear_pair import GearPair
 from ..components.mounts import HousingMounts
 from ..components.shaft import Disk, Shaft
 from ..errors import ModelError
-from drivetrain_base.namemap import NameMap
 from ..plotting import plot_layout
 from .checks import check_gearbox
 from .model_file import gearbox_fields, read_model_file, save_gearbox
@@ -29,9 +30,13 @@ from .operating_state import OperatingState, compute_operating_state
 from .summary import describe
 from .topology import Topology
 
-HOUSING_COUPLINGS = ("rigid", "series", "flexible")
-"""Housing couplings available in this version (``series`` and ``flexible``
-arrive with the reduced housing models)."""
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+HOUSING_COUPLINGS = values(HousingCoupling)
+"""Housing couplings (`drivetrain_mbs.choices.HousingCoupling`)."""
 
 
 def _name_map(items, section: str, cls: type) -> NameMap:
@@ -119,7 +124,7 @@ class Gearbox:
     disks: NameMap[Disk] = ()
     input_shaft: str | None = None
     output_shaft: str | None = None
-    housing: str = "rigid"
+    housing: HousingCoupling = "rigid"
     name: str = "gearbox"
     description: str = ""
     operating: OperatingPoint | None = None
@@ -231,7 +236,7 @@ class Gearbox:
         """
         return cls(**read_model_file(path))
 
-    def plot(self, axes=None):
+    def plot(self, axes: Sequence[Axes] | None = None) -> Figure:
         """Draw the layout: end view of the gears, developed side view of the shafts.
 
         Parameters

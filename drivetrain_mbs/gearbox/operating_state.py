@@ -9,11 +9,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from drivetrain_base.namemap import NameMap
 from .checks import mesh_frame
+
+if TYPE_CHECKING:
+    from ..components.excitation import OperatingPoint
+    from . import Gearbox
 
 
 @dataclass(frozen=True)
@@ -86,7 +91,7 @@ class OperatingState:
     output_torque: float
 
 
-def compute_operating_state(box, op) -> OperatingState:
+def compute_operating_state(box: Gearbox, op: OperatingPoint) -> OperatingState:
     """Derive shaft speeds and torques and mesh loads.
 
     Parameters

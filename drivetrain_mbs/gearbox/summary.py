@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..components.excitation import OperatingPoint
+    from . import Gearbox
 
 _MM = 1e-3
 _RPM = math.pi / 30.0
@@ -91,7 +96,7 @@ def _bearings(box) -> str:
                   "k_r / k_a N/m", "damping"], rows)
 
 
-def describe(box, operating=None) -> str:
+def describe(box: Gearbox, operating: OperatingPoint | None = None) -> str:
     """Summary of a gearbox: shafts, gears, meshes, bearings, operating state.
 
     Parameters

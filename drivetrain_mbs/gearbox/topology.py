@@ -4,9 +4,13 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from ..errors import ModelError
 from drivetrain_base.namemap import NameMap
+
+if TYPE_CHECKING:
+    from . import Gearbox
 
 
 @dataclass(frozen=True)
@@ -32,7 +36,7 @@ class Topology:
     upstream_gear: NameMap[str]
 
     @classmethod
-    def of(cls, box) -> "Topology":
+    def of(cls, box: Gearbox) -> "Topology":
         """Analyse the shaft graph of a gearbox.
 
         Parameters

@@ -2,8 +2,15 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
 
-def given_or_new(ax, figsize: tuple[float, float], **subplot_kw):
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from matplotlib.axes import Axes
+
+
+def given_or_new(ax: Axes | None, figsize: tuple[float, float], **subplot_kw: Any) -> Axes:
     """The given Axes, or the Axes of a new figure.
 
     Parameters
@@ -26,7 +33,8 @@ def given_or_new(ax, figsize: tuple[float, float], **subplot_kw):
     return plt.subplots(figsize=figsize, subplot_kw=subplot_kw or None)[1]
 
 
-def given_or_grid(axes, rows: int, columns: int, figsize: tuple[float, float]):
+def given_or_grid(axes: Sequence[Axes] | None, rows: int, columns: int,
+                  figsize: tuple[float, float]) -> Sequence[Axes]:
     """The given Axes, or the ``rows x columns`` Axes of a new figure, flat in row order.
 
     Parameters

@@ -2,9 +2,16 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .axes import given_or_new
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from ..components.bearings.bearing_results import LoadDistribution, StiffnessCurve
 
 _RPM = 30.0 / np.pi
 _UNITS = {"radial": ("radial load F_x [N]", "k_xx [N/um]", 1e-6),
@@ -12,7 +19,7 @@ _UNITS = {"radial": ("radial load F_x [N]", "k_xx [N/um]", 1e-6),
           "tilting": ("moment M_y [N m]", "k_ryry [N m/mrad]", 1e-3)}
 
 
-def plot_stiffness_curve(curve, ax=None):
+def plot_stiffness_curve(curve: StiffnessCurve, ax: Axes | None = None) -> Figure:
     """Tangent stiffness versus load, one line per speed, log-log.
 
     Parameters
@@ -41,7 +48,7 @@ def plot_stiffness_curve(curve, ax=None):
     return fig
 
 
-def plot_load_distribution(dist, ax=None):
+def plot_load_distribution(dist: LoadDistribution, ax: Axes | None = None) -> Figure:
     """Element loads around the bearing as a polar bar plot.
 
     Parameters

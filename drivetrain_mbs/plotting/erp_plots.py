@@ -3,10 +3,19 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .axes import given_or_new
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from ..analyses.erp_field import ErpField
+    from ..analyses.erp_history import ErpHistory
+    from ..analyses.erp_spectrum import ErpSpectrum
 
 
 def _level(power):
@@ -15,7 +24,8 @@ def _level(power):
     return float(level) if level.ndim == 0 else level
 
 
-def plot_erp_spectrum(spectra, ax=None, db: bool = True):
+def plot_erp_spectrum(spectra: Sequence[ErpSpectrum], ax: Axes | None = None,
+                      db: bool = True) -> Figure:
     """ERP against input speed for one or more cases; the first also per source.
 
     Parameters
@@ -54,7 +64,8 @@ def plot_erp_spectrum(spectra, ax=None, db: bool = True):
     return ax.figure
 
 
-def plot_erp_history(histories, ax=None, log: bool | None = None):
+def plot_erp_history(histories: Sequence[ErpHistory], ax: Axes | None = None,
+                     log: bool | None = None) -> Figure:
     """ERP(t) of one or more time-domain cases (the damping article's Figure 15 style).
 
     Parameters
@@ -90,8 +101,8 @@ def plot_erp_history(histories, ax=None, log: bool | None = None):
     return ax.figure
 
 
-def plot_erp_fields(fields, axes=None, vmax: float | None = None, db: bool = True,
-                    span: float = 60.0):
+def plot_erp_fields(fields: Sequence[ErpField], axes: Sequence[Axes] | None = None,
+                    vmax: float | None = None, db: bool = True, span: float = 60.0) -> Figure:
     """ERP density contours on the housing surface, side by side on one colour scale.
 
     Parameters

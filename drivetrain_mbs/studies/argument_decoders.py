@@ -11,11 +11,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from ..errors import ModelError
-from ..analyses.damping_spec import DampingSpec
+from ..analyses.damping_spec import DampingSpec, article_cases
 from ..components.bearings.bearing import BearingDamping
 from ..components.gearing.mesh_damping import MeshDamping
-from ..analyses.damping_spec import article_cases
+from ..errors import ModelError
 from ..exudyn_model.options import BuildOptions
 
 
@@ -31,7 +30,7 @@ def _rebuild(cls, value: Any, path: str, exclude=()):
         raise ModelError(f"not {cls.__name__} fields: {exc}", path) from None
 
 
-def decode_damping(value: Any, path: str = "analysis.damping"):
+def decode_damping(value: Any, path: str = "analysis.damping") -> DampingSpec:
     """A `DampingSpec` from plain data.
 
     Parameters
@@ -99,7 +98,7 @@ def decode_cases(value: Any, path: str = "analysis.cases") -> dict:
     return {str(name): decode_damping(spec, f"{path}.{name}") for name, spec in value.items()}
 
 
-def decode_options(value: Any, path: str = "analysis.options"):
+def decode_options(value: Any, path: str = "analysis.options") -> BuildOptions | None:
     """`BuildOptions` from a table of its fields (``mesh_laws`` excluded).
 
     Parameters
@@ -122,8 +121,8 @@ def decode_options(value: Any, path: str = "analysis.options"):
         raise _reroot(exc, "options", path) from None
 
 
-def decode_points(value: Any, path: str = "analysis.points") -> tuple:
-    """Response points from plain data: a list of [shaft, position (m)] pairs.
+def decode_stations(value: Any, path: str = "analysis.stations") -> tuple:
+    """Recorded stations from plain data: a list of [shaft, position (m)] pairs.
 
     Parameters
     ----------
@@ -135,7 +134,7 @@ def decode_points(value: Any, path: str = "analysis.points") -> tuple:
     Returns
     -------
     tuple of (str, float)
-        The points.
+        The stations.
     """
     if not isinstance(value, (list, tuple)):
         raise ModelError("must be a list of [shaft, position] pairs", path)

@@ -19,15 +19,15 @@ from .time_converters import register_simulate
 def register_builtins() -> None:
     """Register the built-in analyses (done once, when `drivetrain_mbs.studies` is imported)."""
     damping = {"damping": arguments.decode_damping, "options": arguments.decode_options,
-               "points": arguments.decode_points}
+               "stations": arguments.decode_stations}
     options = {"options": arguments.decode_options}
     register_analysis("static", static, converters.static_arrays, options,
                       excluded=("operating",))
     register_analysis("modal", modal, converters.modal_arrays, options, excluded=("operating",))
     register_analysis("campbell", campbell, converters.campbell_arrays, options,
-                      sweeps={"speeds": "speed"})
+                      sweeps={"speeds": "speed"}, excluded=("operating",))
     register_analysis("forced_response", forced_response, converters.forced_response_arrays,
-                      damping, sweeps={"speeds": "speed"}, excluded=("linearization",))
+                      damping, sweeps={"speeds": "speed"}, excluded=("operating", "linearization"))
     register_analysis("damping_study", damping_study, converters.damping_study_arrays,
                       dict(options, cases=arguments.decode_cases),
                       sweeps={"torques": "torque", "speeds": "speed"}, excluded=("progress",),

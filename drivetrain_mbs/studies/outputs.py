@@ -16,14 +16,19 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .collect import table_variables
 from .figures import curve_figure, save_figure, trend_figure
 
+if TYPE_CHECKING:
+    import xarray as xr
+    from .study import Study
 
-def write_tables(study, ds, folder: Path) -> list[Path]:
+
+def write_tables(study: Study, ds: xr.Dataset, folder: Path) -> list[Path]:
     """Write ``cases.csv`` and the long-form CSV tables of the table variables.
 
     Variables over the same dimensions share one table, named after those
@@ -61,7 +66,7 @@ def write_tables(study, ds, folder: Path) -> list[Path]:
     return out
 
 
-def write_figures(study, ds, folder: Path) -> list[Path]:
+def write_figures(study: Study, ds: xr.Dataset, folder: Path) -> list[Path]:
     """Write the generic figures of the table variables.
 
     Parameters
@@ -90,7 +95,7 @@ def write_figures(study, ds, folder: Path) -> list[Path]:
     return out
 
 
-def write_outputs(study, folder: Path) -> list[Path]:
+def write_outputs(study: Study, folder: Path) -> list[Path]:
     """Tables, figures and the analysis's own report of a study.
 
     Parameters

@@ -9,16 +9,21 @@ its cases (grid ``analysis.torques``) is put back together as one
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..analyses.damping_study import DampingStudy
 from .figures import save_figure as _save
 
+if TYPE_CHECKING:
+    import xarray as xr
+    from .study import Study
+
 _OWN = ("damping", "mesh", "speed")
 
 
-def damping_study_of(ds, seconds: float = 0.0):
+def damping_study_of(ds: xr.Dataset, seconds: float = 0.0) -> DampingStudy | None:
     """The `DampingStudy` of collected damping-study results over one torque dimension.
 
     Parameters
@@ -61,7 +66,7 @@ def damping_study_of(ds, seconds: float = 0.0):
                         tuple(zero), float(values("tolerance")[0]))
 
 
-def damping_report(study, ds, folder: Path) -> list[Path]:
+def damping_report(study: Study, ds: xr.Dataset, folder: Path) -> list[Path]:
     """Table 6 analogue (CSV, Markdown) and the article's figures of a damping study.
 
     Parameters

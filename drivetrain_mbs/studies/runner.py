@@ -25,6 +25,7 @@ import sys
 import threading
 import time
 import traceback
+from typing import TYPE_CHECKING
 
 from .._threads import ThreadLimit  # noqa: F401  (re-exported: studies import it from here)
 from drivetrain_base.version import __version__
@@ -32,6 +33,24 @@ from ..errors import ModelError
 from ..gearbox import gearbox_from_dict
 from .analysis_registry import analysis_entry
 from .store import encode_case
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+    from concurrent.futures import Executor
+    from typing import Any, Literal, Protocol
+
+    from .study import RunReport
+
+    class ProgressBar(Protocol):
+        """What `run_tasks` needs of a progress bar (tqdm or the quiet stand-in)."""
+
+        def update(self, n: int = 1) -> object:
+            """Count finished cases."""
+
+    from distributed import Client
+
+    ExecutorChoice = Literal["serial", "processes"] | int | Executor | Client | None
+    """What a study runs on: a word, a process count, an executor or a dask Client."""
 
 # errors of the executor rather than of a case: workers or the connection lost
 _INTERRUPTIONS = (cf.BrokenExecutor, cf.CancelledError, OSError, EOFError)
@@ -81,7 +100,7 @@ class StudyInterrupted(RuntimeError):
         Counts of the run up to the interruption.
     """
 
-    def __init__(self, message: str, report) -> None:
+    def __init__(self, message: str, report: RunReport) -> None:
         super().__init__(message)
         self.report = report
 
@@ -176,7 +195,7 @@ def worker_count(workers: int | None) -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def open_executor(executor, workers: int | None, n_tasks: int):
+def open_executor(executor: ExecutorChoice, workers: int | None, n_tasks: int) -> tuple:
     """The executor to use: (executor or None for serial, owned by this run, description).
 
     Parameters
@@ -211,7 +230,8 @@ def open_executor(executor, workers: int | None, n_tasks: int):
                      f"concurrent.futures executor or a Dask Client, got {executor!r}", "executor")
 
 
-def run_tasks(tasks: list[tuple[str, str]], executor, owned: bool, handle, bar) -> bool:
+def run_tasks(tasks: list[tuple[str, str]], executor: Executor | None, owned: bool,
+              handle: Callable[..., Any], bar: ProgressBar) -> bool:
     """Run tasks, handing each result to ``handle`` as it arrives.
 
     Parameters

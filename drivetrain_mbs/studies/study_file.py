@@ -29,13 +29,16 @@ import tomllib
 from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import ModelError
 from .. import examples, units
 from .study import Study
+
+if TYPE_CHECKING:
+    from .study import Study
 
 STUDY_SCHEMA = 1
 """Version of the study-file layout read by this library."""
@@ -104,7 +107,8 @@ def _resolve(source: str | Path) -> Path:
     return path
 
 
-def load_study(source: str | Path, store=None, grid=None, **overrides):
+def load_study(source: str | Path, store: str | Path | None = None, grid: Mapping[str,
+               Any] | None = None, **overrides: Any) -> Study:
     """Read a study file (or a bundled study by name) into a `Study`.
 
     Parameters

@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from .arrays import Arrays
+from ..analyses.erp_history import erp_history
 from ..analyses.simulate import simulate
 from . import argument_decoders as arguments
 from .analysis_registry import register_analysis
-from ..analyses.erp_history import erp_history
+from .arrays import Arrays
+
+if TYPE_CHECKING:
+    from ..analyses.time_response import TimeResponse
 
 
-def time_response_arrays(run) -> Arrays:
+def time_response_arrays(run: TimeResponse) -> Arrays:
     """Statistics of every signal of a run, their histories, and the run's figures.
 
     Parameters
@@ -48,5 +53,5 @@ def register_simulate() -> None:
     """Register `simulate` for studies (arguments: duration, step, housing, discard, ...)."""
     register_analysis("simulate", simulate, time_response_arrays,
                       {"options": arguments.decode_options, "damping": arguments.decode_damping,
-                       "probes": arguments.decode_points},
+                       "stations": arguments.decode_stations},
                       excluded=("operating", "progress"))

@@ -19,12 +19,17 @@ from __future__ import annotations
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from drivetrain_base.errors import ModelError
 
 from ..mesh import HousingMesh, read_mesh
 from ..reduced import ReducedHousing
 from ..storage import read_header
+
+if TYPE_CHECKING:
+    from ..mesh import HousingMesh
+    from ..reduced import ReducedHousing
 
 NAMES = ("ev_two_stage", "vehicle_3axis")
 """Names of the bundled housings (the example gearboxes they belong to)."""

@@ -17,24 +17,20 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, ClassVar, Literal, get_args
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ...choices import BearingLawMode, values
 from ...errors import ModelError, SolverError
 
-
-BearingLawMode = Literal["auto", "compact", "exact", "tangent"]
-"""How a non-constant bearing law acts in time integration (`BuildOptions.bearing_laws`).
-
-``"compact"``: its closed form `BearingStiffness.compact`; ``"exact"``: `forces`
-itself; ``"tangent"``: linearized at the static displacement; ``"auto"``: per
-bearing the better of compact and tangent by `BearingStiffness.compact_error`.
-"""
-
-BEARING_LAW_MODES: tuple[str, ...] = get_args(BearingLawMode)
-"""The values of `BearingLawMode`, for `check_choice`."""
+BEARING_LAW_MODES: tuple[str, ...] = values(BearingLawMode)
+"""The values of `drivetrain_mbs.choices.BearingLawMode` (how a non-constant bearing law acts
+in time integration, `BuildOptions.bearing_laws`), for `check_choice`: ``"compact"``: its
+closed form `BearingStiffness.compact`; ``"exact"``: `forces` itself; ``"tangent"``:
+linearized at the static displacement; ``"auto"``: per bearing the better of compact and
+tangent by `BearingStiffness.compact_error`."""
 
 
 class BearingStiffness:

@@ -23,6 +23,7 @@ from typing import ClassVar
 import numpy as np
 
 from drivetrain_base.validation import check_choice, check_int, check_real, check_sequence
+from ...choices import MeshDampingModel, values
 from ...errors import ModelError
 
 
@@ -147,7 +148,7 @@ class TableStiffness(MeshStiffnessModel):
         return phi, k
 
 
-DAMPING_MODELS = ("constant", "proportional", "time_varying")
+DAMPING_MODELS = values(MeshDampingModel)
 """Mesh damping models (the damping article's three)."""
 
 
@@ -176,7 +177,7 @@ class MeshDamping:
     1000.0
     """
 
-    model: str = "constant"
+    model: MeshDampingModel = "constant"
     coefficient: float = 0.0
     damping_ratio: float = 0.0
     inertia_a: float | None = None
