@@ -101,6 +101,36 @@ def _axes_per_shaft(names, axes, height=2.2):
     return list(axes)
 
 
+def plot_frequencies(result, ax=None):
+    """Eigenfrequency of every mode, one marker per mode, coloured by mode kind.
+
+    Parameters
+    ----------
+    result : ModalResult
+        Modal analysis result.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 3.5))
+    numbers = np.arange(1, len(result.frequencies) + 1)
+    kinds = np.array(result.kinds, dtype=str)
+    for kind in dict.fromkeys(kinds):
+        chosen = kinds == kind
+        ax.plot(numbers[chosen], np.asarray(result.frequencies)[chosen], "o", label=f"{kind} mode")
+    ax.set(xlabel="mode number", ylabel="eigenfrequency (Hz)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return ax.figure
+
+
 def plot_mode(result, index: int, axes=None):
     """Mode shape along each shaft: both lateral directions, axial and torsion.
 
@@ -133,7 +163,7 @@ def plot_mode(result, index: int, axes=None):
         for col, label in ((1, "bending XY (u_y)"), (2, "bending YZ (u_z)"), (0, "axial (u_x)")):
             ax.plot(pos, u[:, col] / scale_u, label=label)
         ax.plot(pos, u[:, 3] / scale_t, "k--", lw=1, label="torsion (theta_x, own scale)")
-        ax.set(ylabel=name, ylim=(-1.1, 1.1))
+        ax.set(ylabel=f"{name}: normalised shape", ylim=(-1.1, 1.1))
         ax.axhline(0.0, color="0.6", lw=0.5)
     axes[0].set_title(f"mode {index + 1}: {result.frequencies[index]:.1f} Hz, "
                       f"{result.labels[index]}")

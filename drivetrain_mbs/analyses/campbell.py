@@ -14,6 +14,8 @@ from .._validation import check_int, check_sequence
 from ..errors import ModelError
 from .linearization import Linearization, linearize
 from .modal import _complex_modes
+from ..results import Arrays, name_labels, speed_coords
+from ..results import Tabulated
 
 
 @dataclass(frozen=True)
@@ -39,7 +41,7 @@ class Crossing:
 
 
 @dataclass(frozen=True)
-class CampbellResult:
+class CampbellResult(Tabulated):
     """Eigenfrequencies of tracked modes against input speed.
 
     Attributes
@@ -83,6 +85,42 @@ class CampbellResult:
         """
         from ..plotting import plot_campbell
         return plot_campbell(self, ax)
+
+    def to_arrays(self) -> Arrays:
+        """Tracked eigenfrequencies against speed, order lines and their crossings.
+
+        Returns
+        -------
+        Arrays
+            Variables over ``speed``, ``branch`` (numbered from 1), ``order`` and
+            ``crossing``.
+        """
+        freqs = np.asarray(self.frequencies, dtype=float)
+        crossings = self.crossings
+        data = {
+            "frequency": (("speed", "branch"), freqs, "Hz"),
+            "label": (("branch",), np.array(self.labels, dtype=str), "-"),
+            "whirl": (("speed", "branch"), np.array(self.whirl, dtype=str).reshape(freqs.shape), "-"),
+            "order_slope": (("order",), np.array(list(self.orders.values()), dtype=float),
+                            "Hz/(rad/s)"),
+            "crossing_order": (("crossing",), np.array([c.order for c in crossings], dtype=str), "-"),
+            "crossing_branch": (("crossing",), np.array([c.mode + 1 for c in crossings], dtype=int),
+                                "-"),
+            "crossing_speed": (("crossing",), np.array([c.speed for c in crossings], dtype=float),
+                               "rad/s"),
+            "crossing_frequency": (("crossing",), np.array([c.frequency for c in crossings],
+                                                           dtype=float), "Hz"),
+            "mac_min": ((), np.array(self.mac_min), "-"),
+        }
+        coords = dict(speed_coords(self.speeds),
+                      branch=("branch", np.arange(1, freqs.shape[1] + 1), "-"),
+                      order=("order", name_labels(self.orders), "-"),
+                      crossing=("crossing", np.arange(len(crossings)), "-"))
+        table = ("frequency", "label", "crossing_order", "crossing_branch", "crossing_speed",
+                 "crossing_frequency", "mac_min")
+        return Arrays(data, coords, table)
+
+
 
 
 @single_blas

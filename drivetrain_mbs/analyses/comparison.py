@@ -6,6 +6,10 @@ import csv
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
+from ..results import Arrays
+
 
 @dataclass(frozen=True)
 class Comparison:
@@ -89,3 +93,41 @@ class Comparison:
         from ..plotting_time import plot_signals
         runs = dict(zip(self.labels, (self.run_a, self.run_b)))
         return plot_signals(runs, list(names), True, axes)
+
+    def plot(self, names=None, axes=None):
+        """Spectra of both runs overlaid (see `plot_spectra`).
+
+        Parameters
+        ----------
+        names : sequence of str, optional
+            Signals; default those of the table.
+        axes : sequence of matplotlib Axes, optional
+            One per signal; new figure when omitted.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        return self.plot_spectra(names or [r[0] for r in self.rows], axes)
+
+    def to_arrays(self) -> Arrays:
+        """Maxima, RMS and their changes per signal and run.
+
+        Returns
+        -------
+        Arrays
+            ``max``, ``rms`` over ``signal`` x ``run`` (the signal's unit, the
+            ``unit`` coordinate), ``max_change``, ``rms_change`` over ``signal`` (%).
+        """
+        rows = self.rows
+        data = {"max": (("signal", "run"), np.array([[r[2], r[3]] for r in rows]).reshape(-1, 2),
+                        "signal unit"),
+                "max_change": (("signal",), np.array([r[4] for r in rows], dtype=float), "%"),
+                "rms": (("signal", "run"), np.array([[r[5], r[6]] for r in rows]).reshape(-1, 2),
+                        "signal unit"),
+                "rms_change": (("signal",), np.array([r[7] for r in rows], dtype=float), "%")}
+        coords = {"signal": ("signal", np.array([r[0] for r in rows], dtype=str), "-"),
+                  "unit": ("signal", np.array([r[1] for r in rows], dtype=str), "-"),
+                  "run": ("run", np.array(self.labels, dtype=str), "-")}
+        return Arrays(data, coords, tuple(data))

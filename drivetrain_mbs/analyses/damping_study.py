@@ -30,6 +30,8 @@ from ..components.bearing import BearingDamping
 from ..errors import ModelError
 from .damping_spec import DampingSpec
 from .peaks import TOLERANCE
+from ..results import Arrays, speed_coords
+from ..report import table as _text_table
 
 _ZERO_BEARING = BearingDamping((0.0,) * 3, (0.0,) * 3)
 
@@ -288,6 +290,86 @@ class DampingStudy:
         i = int(np.argmin(np.abs(self.torques - torque)))
         names = [self.cases[0]] + [c for c in self.cases[1:] if _group(c) == group]
         return plot_study_cases(self, i, names, axes)
+
+    def to_arrays(self) -> Arrays:
+        """Dynamic factors of every damping case, their resolved maxima and damping measures.
+
+        Returns
+        -------
+        Arrays
+            Variables over ``torque``, ``damping`` (the case names, undamped
+            first), ``mesh`` and ``speed``: ``max_dynamic_factor`` is the maximum
+            resolved between the grid speeds (inf undamped), ``max_dynamic_factor_grid``
+            the grid's own, ``undamped_baseline`` the undamped maximum on the
+            article's grid, ``damping_measure`` baseline - resolved maximum.
+        """
+        measure = np.stack([self.measure(case) for case in self.cases], axis=1)
+        n = len(self.torques)
+        dims = ("torque", "damping", "mesh")
+        data = {
+            "dynamic_factor": (dims + ("speed",), self.dynamic_factor, "-"),
+            "max_dynamic_factor": (dims, self.maximum, "-"),
+            "max_dynamic_factor_grid": (dims, self.maximum_grid, "-"),
+            "peak_speed": (dims, self.peak_speed, "rad/s"),
+            "peak_converged": (dims, self.converged.astype(float), "-"),
+            "undamped_baseline": (("torque", "mesh"), self.baseline, "-"),
+            "damping_measure": (dims, measure, "-"),
+            "refinement_evaluations": (("torque", "damping"), self.evaluations.astype(float), "-"),
+            "n_modes": (("torque",), self.n_modes.astype(float), "-"),
+            "input_boundary": (("torque",), np.array([self.input_boundary] * n), "-"),
+            "zero_sources": (("torque",), np.array(["; ".join(self.zero_sources)] * n), "-"),
+            "tolerance": (("torque",), np.full(n, self.tolerance), "-"),
+        }
+        coords = dict(speed_coords(self.speeds), torque=("torque", self.torques, "N m"),
+                      damping=("damping", np.array(self.cases, dtype=str), "-"),
+                      mesh=("mesh", np.array(self.meshes, dtype=str), "-"))
+        table = ("max_dynamic_factor", "max_dynamic_factor_grid", "peak_speed",
+                 "undamped_baseline", "damping_measure")
+        return Arrays(data, coords, table)
+
+    def plot(self, group: str | None = None, torque: float | None = None, axes=None):
+        """Damping measure against torque (Figures 8-10), or one torque's cases (Figures 5-7).
+
+        Parameters
+        ----------
+        group : {"shaft", "mesh", "bearing", "combined"}, optional
+            Damping source; default every damped case.
+        torque : float, optional
+            With it, the dynamic factor against speed at this torque (N m)
+            (see `plot_cases`); default the damping measure (see `plot_measure`).
+        axes : sequence of matplotlib Axes, optional
+            One per mesh; new figure when omitted.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        from ..plotting import plot_damping_measure, plot_study_cases
+        cases = [c for c in self.cases[1:] if group is None or _group(c) == group]
+        if torque is None:
+            return plot_damping_measure(self, cases, axes)
+        i = int(np.argmin(np.abs(self.torques - torque)))
+        return plot_study_cases(self, i, [self.cases[0]] + cases, axes)
+
+    def table(self, torque: float | None = None) -> str:
+        """Plain-text form of `table_rows` (the article's Table 6 layout).
+
+        Parameters
+        ----------
+        torque : float, optional
+            One torque (N m); default every torque.
+
+        Returns
+        -------
+        str
+            One row per case and mesh.
+        """
+        headers = ["case", "mesh", "undamped (article grid)", "damped (resolved)", "damped (grid)",
+                   "peak speed (rpm)", "reduction", "reduction (%)"]
+        rows = [[c if isinstance(c, str) else f"{c:.4g}" for c in r]
+                for r in self.table_rows(torque)]
+        return _text_table(headers, rows)
 
 
 @single_blas

@@ -16,6 +16,8 @@ from .harmonic_solver import (ModalSolver, Source, direct_solve, engine_sources,
                               unbalance_sources, zero_sources)
 from .peaks import (TOLERANCE, Refinement, ResolvedPeak, grid_line, labelled_peak,
                     local_maxima, refine_maxima)
+from ..results import AXES, DOFS, Arrays, name_labels, speed_coords
+from ..results import Tabulated
 
 
 @dataclass(frozen=True)
@@ -50,7 +52,7 @@ class Peak:
 
 
 @dataclass(frozen=True)
-class ForcedResponse:
+class ForcedResponse(Tabulated):
     """Harmonic response of a gearbox over a speed sweep.
 
     Attributes
@@ -311,6 +313,74 @@ class ForcedResponse:
         """
         from ..plotting import plot_bearing_p2p
         return plot_bearing_p2p(self, ax)
+
+    def to_arrays(self) -> Arrays:
+        """Dynamic factors, complex mesh and bearing forces, peak-to-peak bearing forces.
+
+        Returns
+        -------
+        Arrays
+            Variables over ``mesh``, ``bearing``, ``speed``, ``source``, ``axis``
+            and (with response points) ``point`` x ``dof``; the maxima are resolved
+            between the grid speeds (inf undamped), ``*_grid`` the grid's own; with a flexible housing
+            (``options.housing = "flexible"``) also its ERP per speed and source
+            (`erp_spectrum` defaults: air, radiation loss factor 1), summed, and in dB.
+        """
+        meshes, bearings = list(self.mesh_force), list(self.bearing_force)
+        ns, nq = len(self.speeds), len(self.sources)
+        df = np.array([self.dynamic_factor[m] for m in meshes]).reshape(len(meshes), ns)
+        p2p = np.array([self.bearing_force_p2p[b] for b in bearings]).reshape(len(bearings), ns)
+        data = {
+            "dynamic_factor": (("mesh", "speed"), df, "-"),
+            "max_dynamic_factor": (("mesh",), _resolved_or_grid(self, "maximum", df), "-"),
+            "max_dynamic_factor_grid": (("mesh",), df.max(axis=1), "-"),
+            "static_force": (("mesh",), np.array([self.static_force[m] for m in meshes]), "N"),
+            "mesh_force": (("mesh", "speed", "source"),
+                           np.array([self.mesh_force[m] for m in meshes]).reshape(-1, ns, nq), "N"),
+            "bearing_force_p2p": (("bearing", "speed"), p2p, "N"),
+            "max_bearing_force_p2p": (("bearing",),
+                                      _resolved_or_grid(self, "bearing_maximum", p2p),
+                                      "N"),
+            "max_bearing_force_p2p_grid": (("bearing",), p2p.max(axis=1), "N"),
+            "bearing_force": (("bearing", "speed", "source", "axis"),
+                              np.array([self.bearing_force[b] for b in bearings]).reshape(
+                                  -1, ns, nq, 3), "N"),
+            "source_frequency": (("speed", "source"), self.excitation_frequencies(), "Hz"),
+        }
+        coords = dict(speed_coords(self.speeds), mesh=("mesh", name_labels(meshes), "-"),
+                      bearing=("bearing", name_labels(bearings), "-"), axis=("axis", AXES, "-"),
+                      source=("source", np.array([s.name for s in self.sources], dtype=str), "-"))
+        if self.point_response:
+            keys = list(self.point_response)
+            data["point_response"] = (("point", "speed", "source", "dof"),
+                                      np.array([self.point_response[k] for k in keys]), "m or rad")
+            coords["point"] = ("point", np.array([f"{s}@{p:g}" for s, p in keys]), "-")
+            coords["dof"] = ("dof", DOFS, "m or rad")
+        table = ("dynamic_factor", "max_dynamic_factor", "max_dynamic_factor_grid", "static_force",
+                 "bearing_force_p2p", "max_bearing_force_p2p", "max_bearing_force_p2p_grid")
+        if getattr(self, "housing_response", None) is not None:
+            data.update(_erp_variables(self))
+            table = table + ("erp_summed", "erp_db")
+        return Arrays(data, coords, table)
+
+
+
+
+def _resolved_or_grid(result, name: str, grid: np.ndarray) -> np.ndarray:
+    """Resolved maxima (inf undamped); the grid's when computed with ``resolve=False``."""
+    if not result.bounded or result.refinement is not None:
+        return np.array(list(getattr(result, name).values()), dtype=float).reshape(len(grid))
+    return grid.max(axis=1)
+
+
+def _erp_variables(result) -> dict:
+    """ERP of a forced response with the flexible housing: per source, summed, in dB."""
+    from .nvh import erp_spectrum  # local: nvh imports this module (its ERP builds on ForcedResponse)
+    spectrum = erp_spectrum(result, resolve=False)  # the curves only
+    return {"erp": (("speed", "source"), spectrum.total, "W"),
+            "erp_summed": (("speed",), spectrum.summed, "W"),
+            "erp_db": (("speed",), spectrum.db(), "dB re 1e-12 W")}
+
 
 
 @single_blas

@@ -12,6 +12,7 @@ from .._threads import single_blas
 from ..errors import ModelError, SolverError
 from .linearization import Linearization, linearize
 from .mode_energy import classify
+from ..results import Arrays, name_labels
 
 RIGID_BODY_LIMIT = 0.5
 """Modes below this frequency are reported as rigid-body modes (Hz)."""
@@ -130,6 +131,50 @@ class ModalResult:
         """
         from ..plotting import plot_mode
         return plot_mode(self, index, axes)
+
+    def to_arrays(self) -> Arrays:
+        """Eigenfrequencies, mode descriptions, mesh energy shares and critical speeds.
+
+        Returns
+        -------
+        Arrays
+            Variables over ``mode`` (numbered from 1) and ``mesh``.
+        """
+        n = len(self.frequencies)
+        box = self.linearization.model.box
+        meshes = list(box.meshes)
+        energy = np.array([[me.get(name, 0.0) for name in meshes] for me in self.mesh_energy])
+        critical = (np.column_stack([self.critical_speeds(name, 1) for name in meshes])
+                    if meshes else np.zeros((n, 0)))
+        data = {
+            "frequency": (("mode",), np.asarray(self.frequencies, dtype=float), "Hz"),
+            "label": (("mode",), np.array(self.labels, dtype=str), "-"),
+            "kind": (("mode",), np.array(self.kinds, dtype=str), "-"),
+            "shaft": (("mode",), np.array(self.shafts, dtype=str), "-"),
+            "whirl": (("mode",), np.array(self.whirl, dtype=str), "-"),
+            "mesh_energy": (("mode", "mesh"), energy.reshape(n, len(meshes)), "-"),
+            "critical_speed": (("mode", "mesh"), critical.reshape(n, len(meshes)), "rad/s"),
+        }
+        coords = {"mode": ("mode", np.arange(1, n + 1), "-"), "mesh": ("mesh", name_labels(meshes), "-")}
+        return Arrays(data, coords, tuple(data))
+
+    def plot(self, index: int | None = None, axes=None):
+        """Eigenfrequencies of the modes, or the shape of one mode.
+
+        Parameters
+        ----------
+        index : int, optional
+            Mode to draw (see `plot_mode`); default a chart of all eigenfrequencies.
+        axes : matplotlib Axes or sequence of Axes, optional
+            Where to draw; a new figure when omitted.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        from ..plotting import plot_frequencies
+        return plot_frequencies(self, axes) if index is None else self.plot_mode(index, axes)
 
 
 @single_blas

@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..namemap import NameMap
+from ..results import AXES, DOFS, Arrays, name_labels
+from ..results import Tabulated
 
 
 @dataclass(frozen=True)
@@ -97,7 +99,7 @@ class MountLoad:
 
 
 @dataclass(frozen=True)
-class StaticResult:
+class StaticResult(Tabulated):
     """Static equilibrium of a gearbox at an operating point.
 
     Attributes
@@ -140,6 +142,42 @@ class StaticResult:
         """
         from ..plotting import plot_deflections
         return plot_deflections(self, ax)
+
+    def to_arrays(self) -> Arrays:
+        """Bearing loads, mesh loads, gear displacements and shaft deflection lines.
+
+        Returns
+        -------
+        Arrays
+            Variables over ``bearing``, ``mesh``, ``gear``, ``axis`` and, per
+            shaft, ``<shaft>_station`` x ``dof``.
+        """
+        b, m, g = self.bearings, self.meshes, self.gears
+        data = {
+            "bearing_force": (("bearing", "axis"), np.array([x.force for x in b.values()]), "N"),
+            "bearing_moment": (("bearing", "axis"), np.array([x.moment for x in b.values()]), "N m"),
+            "bearing_radial": (("bearing",), np.array([x.radial for x in b.values()]), "N"),
+            "bearing_axial": (("bearing",), np.array([x.axial for x in b.values()]), "N"),
+            "bearing_tilting": (("bearing",), np.array([x.tilting for x in b.values()]), "N m"),
+            "mesh_force": (("mesh",), np.array([x.force for x in m.values()]), "N"),
+            "mesh_nominal_force": (("mesh",), np.array([x.nominal_force for x in m.values()]), "N"),
+            "mesh_stiffness": (("mesh",), np.array([x.stiffness for x in m.values()]), "N/m"),
+            "mesh_deflection": (("mesh",), np.array([x.deflection for x in m.values()]), "m"),
+            "mesh_misalignment": (("mesh",), np.array([x.misalignment for x in m.values()]), "m"),
+            "gear_displacement": (("gear", "axis"), np.array([x.displacement for x in g.values()]), "m"),
+            "gear_tilt": (("gear", "axis"), np.array([x.tilt for x in g.values()]), "rad"),
+        }
+        coords = {"bearing": ("bearing", name_labels(b), "-"), "mesh": ("mesh", name_labels(m), "-"),
+                  "gear": ("gear", name_labels(g), "-"), "axis": ("axis", AXES, "-"),
+                  "dof": ("dof", DOFS, "m or rad")}
+        for shaft, line in self.deflections.items():
+            dim = f"{shaft}_station"
+            data[f"deflection_{shaft}"] = ((dim, "dof"), line[:, 1:], "m or rad")
+            coords[f"{shaft}_position"] = (dim, line[:, 0], "m")
+        table = tuple(k for k in data if not k.startswith("deflection_"))
+        return Arrays(data, coords, table)
+
+
 
 
 def static(box, operating=None, options=None) -> StaticResult:

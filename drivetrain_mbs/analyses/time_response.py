@@ -10,14 +10,17 @@ from types import SimpleNamespace
 import numpy as np
 
 from ..errors import ModelError
+from ..results import Arrays
+from .nvh_time import erp_history
 from .signals import Spectrum, Waterfall, amplitude_spectrum, order_spectrum, waterfall
+from ..results import Tabulated
 
 SCHEMA_VERSION = 1
 """Version of the time-response file layout."""
 
 
 @dataclass(frozen=True)
-class TimeResponse:
+class TimeResponse(Tabulated):
     """Named signals of a time-domain run.
 
     Signal names: ``<gear>.acceleration.x|y|z`` (m/s^2, housing frame),
@@ -340,3 +343,33 @@ class TimeResponse:
         velocity = arrays["housing_velocity"] if "housing_velocity" in arrays.files else None
         return cls(arrays["time"], signals, meta["units"], arrays["input_speed"],
                    arrays["input_angle"], meta["info"], velocity)
+
+    def to_arrays(self) -> Arrays:
+        """Statistics of every signal of the run, their histories, and the run's figures.
+
+        Returns
+        -------
+        Arrays
+            ``rms``, ``max``, ``mean``, ``peak_to_peak`` over ``signal`` (each in the
+            signal's own unit, the ``unit`` coordinate), ``history`` over ``signal`` x
+            ``time``, ``seconds_per_step`` (s); with a flexible housing also ``erp``
+            (the mean ERP of the exterior surface, W).
+        """
+        names = list(self.signals)
+        stats = {key: np.array([getattr(self, fn)(n) for n in names])
+                 for key, fn in (("rms", "rms"), ("max", "max"), ("mean", "mean"),
+                                 ("peak_to_peak", "peak_to_peak"))}
+        data = {key: (("signal",), values, "signal unit") for key, values in stats.items()}
+        data["history"] = (("signal", "time"), np.array([self.signals[n] for n in names]),
+                           "signal unit")
+        data["seconds_per_step"] = ((), np.array(self.info.get("seconds_per_step", np.nan)), "s")
+        if self.housing_velocity is not None:
+            data["erp"] = ((), np.array(erp_history(self).mean), "W")
+        coords = {"signal": ("signal", np.array(names, dtype=str), "-"),
+                  "unit": ("signal", np.array([self.units.get(n, "") for n in names], dtype=str),
+                           "-"),
+                  "time": ("time", np.asarray(self.time, dtype=float), "s")}
+        table = ("rms", "max", "peak_to_peak") + (("erp",) if "erp" in data else ())
+        return Arrays(data, coords, table)
+
+

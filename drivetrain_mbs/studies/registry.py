@@ -4,11 +4,12 @@ Built in: ``static``, ``modal``, ``campbell``, ``forced_response``,
 ``damping_study`` and ``simulate`` (time domain). A new analysis plugs in with
 one call, as ``simulate`` does (`time_converters.register_simulate`)::
 
-    register_analysis("simulate", simulate, time_response_arrays,
+    register_analysis("simulate", simulate, None,
                       {"options": decode_options}, excluded=("operating", "progress"))
 
-(or without ``to_arrays`` when its result has a ``to_arrays()`` method
-returning `Arrays`). Worker processes find an analysis by name: they import
+(``None``: the result's own ``to_arrays()`` method, the result protocol of
+`drivetrain_mbs.results`; pass a converter ``result -> Arrays`` for a result
+without one). Worker processes find an analysis by name: they import
 the module that defines its function, so that module must register it at
 import (the built-ins are registered by importing `drivetrain_mbs.studies`).
 """
@@ -22,7 +23,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import ModelError
-from . import arguments, converters
+from . import arguments
 from .arrays import Arrays
 
 
@@ -217,14 +218,14 @@ def _register_builtins() -> None:
     damping = {"damping": arguments.decode_damping, "options": arguments.decode_options,
                "points": arguments.decode_points}
     options = {"options": arguments.decode_options}
-    register_analysis("static", static, converters.static_arrays, options,
+    register_analysis("static", static, None, options,
                       excluded=("operating",))
-    register_analysis("modal", modal, converters.modal_arrays, options, excluded=("operating",))
-    register_analysis("campbell", campbell, converters.campbell_arrays, options,
+    register_analysis("modal", modal, None, options, excluded=("operating",))
+    register_analysis("campbell", campbell, None, options,
                       sweeps={"speeds": "speed"})
-    register_analysis("forced_response", forced_response, converters.forced_response_arrays,
+    register_analysis("forced_response", forced_response, None,
                       damping, sweeps={"speeds": "speed"}, excluded=("linearization",))
-    register_analysis("damping_study", damping_study, converters.damping_study_arrays,
+    register_analysis("damping_study", damping_study, None,
                       dict(options, cases=arguments.decode_cases),
                       sweeps={"torques": "torque", "speeds": "speed"}, excluded=("progress",),
                       report=damping_report)

@@ -1,44 +1,15 @@
-"""Study arrays of time-domain runs (`simulate`) and the registration of the analysis."""
+"""Registration of the time-domain analysis (`simulate`) for studies.
+
+A run's arrays are its own ``TimeResponse.to_arrays()`` (the result
+protocol); `time_response_arrays` is that method, for code that converts a
+run outside a study.
+"""
 
 from __future__ import annotations
 
-import numpy as np
+from ..analyses.time_response import TimeResponse
 
-from .arrays import Arrays
-
-
-def time_response_arrays(run) -> Arrays:
-    """Statistics of every signal of a run, their histories, and the run's figures.
-
-    Parameters
-    ----------
-    run : TimeResponse
-        A run of `simulate`.
-
-    Returns
-    -------
-    Arrays
-        ``rms``, ``max``, ``mean``, ``peak_to_peak`` over ``signal`` (each in the
-        signal's own unit, the ``unit`` coordinate), ``history`` over ``signal`` x
-        ``time``, ``seconds_per_step`` (s); with a flexible housing also ``erp``
-        (the mean ERP of the exterior surface, W).
-    """
-    names = list(run.signals)
-    stats = {key: np.array([getattr(run, fn)(n) for n in names])
-             for key, fn in (("rms", "rms"), ("max", "max"), ("mean", "mean"),
-                             ("peak_to_peak", "peak_to_peak"))}
-    data = {key: (("signal",), values, "signal unit") for key, values in stats.items()}
-    data["history"] = (("signal", "time"), np.array([run.signals[n] for n in names]),
-                       "signal unit")
-    data["seconds_per_step"] = ((), np.array(run.info.get("seconds_per_step", np.nan)), "s")
-    if run.housing_velocity is not None:
-        from ..analyses.nvh_time import erp_history
-        data["erp"] = ((), np.array(erp_history(run).mean), "W")
-    coords = {"signal": ("signal", np.array(names, dtype=str), "-"),
-              "unit": ("signal", np.array([run.units.get(n, "") for n in names], dtype=str), "-"),
-              "time": ("time", np.asarray(run.time, dtype=float), "s")}
-    table = ("rms", "max", "peak_to_peak") + (("erp",) if "erp" in data else ())
-    return Arrays(data, coords, table)
+time_response_arrays = TimeResponse.to_arrays
 
 
 def register_simulate() -> None:
@@ -46,7 +17,7 @@ def register_simulate() -> None:
     from ..analyses.transient import simulate
     from . import arguments
     from .registry import register_analysis
-    register_analysis("simulate", simulate, time_response_arrays,
+    register_analysis("simulate", simulate, None,
                       {"options": arguments.decode_options, "damping": arguments.decode_damping,
                        "probes": arguments.decode_points},
                       excluded=("operating", "progress"))
