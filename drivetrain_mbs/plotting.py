@@ -56,7 +56,8 @@ def plot_layout(box, axes=None):
         end.plot(c.dot(e_x) / _MM, c.dot(e_y) / _MM, "k+", ms=10)
     end.set_aspect("equal")
     end.autoscale_view()
-    end.set(title="End view (tip and reference circles)", xlabel="mm", ylabel="mm")
+    end.set(title="End view (tip and reference circles)", xlabel="transverse position x (mm)",
+            ylabel="transverse position y (mm)")
     _side_view(box, side, e_x, e_y, e_z, origin, Rectangle)
     return end.figure
 
@@ -163,7 +164,7 @@ def plot_mode(result, index: int, axes=None):
         for col, label in ((1, "bending XY (u_y)"), (2, "bending YZ (u_z)"), (0, "axial (u_x)")):
             ax.plot(pos, u[:, col] / scale_u, label=label)
         ax.plot(pos, u[:, 3] / scale_t, "k--", lw=1, label="torsion (theta_x, own scale)")
-        ax.set(ylabel=f"{name}: normalised shape", ylim=(-1.1, 1.1))
+        ax.set(ylabel=f"{name}: shape (normalised)", ylim=(-1.1, 1.1))
         ax.axhline(0.0, color="0.6", lw=0.5)
     axes[0].set_title(f"mode {index + 1}: {result.frequencies[index]:.1f} Hz, "
                       f"{result.labels[index]}")
@@ -193,7 +194,7 @@ def plot_deflections(result, ax=None):
     for name, rows in result.deflections.items():
         radial = np.linalg.norm(rows[:, 1:4], axis=1)
         ax.plot(rows[:, 0] / _MM, radial / 1e-6, marker=".", label=name)
-    ax.set(xlabel="position along the shaft (mm)", ylabel="deflection (um)",
+    ax.set(xlabel="position along the shaft (mm)", ylabel="radial deflection (um)",
            title="Static shaft deflection")
     ax.legend()
     return ax.figure
@@ -265,6 +266,36 @@ def plot_periodic_curve(curve, ax=None):
     return ax
 
 
+def plot_iso6336(result, ax=None):
+    """Single stiffness c' and mesh stiffness c_gamma_alpha of ISO 6336-1, per face width.
+
+    Parameters
+    ----------
+    result : ISO6336Result
+        Tooth stiffness values of a gear pair.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(5, 3.5))
+    names = ["single c' (theoretical)", "single c'", "mesh c_gamma_alpha", "c_gamma_beta"]
+    values = np.array([result.theoretical_single, result.single, result.mesh,
+                       result.c_gamma_beta]) * 1e-9  # N/m^2 -> N/(mm um)
+    ax.bar(np.arange(4), values)
+    ax.set_xticks(np.arange(4), names, rotation=20, ha="right", fontsize=8)
+    ax.set(xlabel="stiffness value (ISO 6336-1 method B)",
+           ylabel="stiffness per face width (N/(mm um))")
+    ax.figure.tight_layout()
+    return ax.figure
+
+
 def plot_dynamic_factor(responses: dict, axes=None):
     """Dynamic factor against input speed, one panel per mesh, one curve per response.
 
@@ -298,7 +329,7 @@ def plot_dynamic_factor(responses: dict, axes=None):
                 peak = response.resolved_peaks(mesh, count=1)[0]
                 marks.append((peak.speed * 30 / np.pi, peak.value, line.get_color()))
         _mark_peaks(ax, marks)
-        ax.set(title=f"Dynamic factor {mesh}", xlabel="input speed (rpm)", ylabel="dynamic factor (-)")
+        ax.set(title=f"Dynamic factor {mesh}", xlabel="input speed (rpm)", ylabel="dynamic factor")
         ax.grid(True, alpha=0.3)
         if any(responses):
             ax.legend(fontsize=8)
@@ -346,7 +377,7 @@ def plot_bearing_p2p(response, ax=None):
     rpm = response.speeds * 30 / np.pi
     for name, p2p in response.bearing_force_p2p.items():
         ax.plot(rpm, p2p, lw=1, label=name)
-    ax.set(title="Peak-to-peak bearing forces", xlabel="input speed (rpm)", ylabel="force (N)")
+    ax.set(title="Peak-to-peak bearing forces", xlabel="input speed (rpm)", ylabel="peak-to-peak bearing force (N)")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, ncol=2)
     return ax.figure
@@ -378,7 +409,7 @@ def plot_damping_measure(study, cases, axes=None):
         for case in cases:
             ax.plot(study.torques, study.measure(case)[:, m], marker="o", label=case)
         ax.set(title=f"Damping measure {mesh}", xlabel="input torque (N m)",
-               ylabel="undamped baseline - resolved max DF (-)")
+               ylabel="damping measure: reduction of the peak dynamic factor")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     return axes[0].figure
@@ -421,7 +452,7 @@ def plot_study_cases(study, torque_index: int, cases, axes=None):
                           study.maximum[torque_index, j, m], line.get_color()))
         _mark_peaks(ax, marks)
         ax.set(title=f"{mesh} at {study.torques[torque_index]:g} N m", xlabel="input speed (rpm)",
-               ylabel="dynamic factor (-)")
+               ylabel="dynamic factor")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     return axes[0].figure

@@ -159,3 +159,32 @@ def _view(field) -> tuple[float, float]:
     elev = float(np.clip(np.degrees(np.arcsin(plotted[2])), -10.0, 60.0)) or 20.0
     azim = float(np.degrees(np.arctan2(plotted[1], plotted[0])))
     return elev, azim
+
+
+def plot_housing_response(response, ax=None):
+    """Norm of the housing coordinates against input speed, one line per source.
+
+    Parameters
+    ----------
+    response : HousingResponse
+        Harmonic response of the housing.
+    ax : matplotlib Axes, optional
+        Where to draw; new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    import matplotlib.pyplot as plt
+    if ax is None:
+        _, ax = plt.subplots(figsize=(8, 4.0))
+    rpm = np.asarray(response.speeds) * 30 / math.pi
+    norm = np.linalg.norm(np.asarray(response.housing_response), axis=2)
+    for j, source in enumerate(response.sources):
+        ax.semilogy(rpm, norm[:, j], lw=1.0, label=f"excitation {source.name}")
+    ax.set(xlabel="input speed (rpm)",
+           ylabel="housing coordinate amplitude, 2-norm (m, rad or -)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return ax.figure

@@ -87,3 +87,60 @@ def plot_waterfall(result, ax=None, orders=()):
     ax.set(xlabel="input speed (rpm)", ylabel="frequency (Hz)", title="Waterfall",
            ylim=(0, result.frequency[-1]))
     return ax.figure
+
+
+def plot_spectrum(spectrum, ax=None, order: bool = False, unit: str = "signal unit"):
+    """Amplitude against frequency (or order) of one spectrum.
+
+    Parameters
+    ----------
+    spectrum : Spectrum
+        An amplitude or order spectrum.
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure when omitted.
+    order : bool, optional
+        The x axis is in orders of the input speed (else Hz).
+    unit : str, optional
+        Unit of the amplitude, for the axis label.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    import matplotlib.pyplot as plt
+    if ax is None:
+        _, ax = plt.subplots(figsize=(8, 3.5))
+    ax.plot(spectrum.frequency, spectrum.amplitude, lw=0.8)
+    ax.set(xlabel="order of the input speed (-)" if order else "frequency (Hz)",
+           ylabel=f"amplitude ({unit})")
+    ax.grid(True, alpha=0.3)
+    return ax.figure
+
+
+def plot_step_convergence(convergence, ax=None):
+    """RMS of every compared signal at the run's step and at half of it.
+
+    Parameters
+    ----------
+    convergence : StepConvergence
+        The step check of a run.
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    import matplotlib.pyplot as plt
+    if ax is None:
+        _, ax = plt.subplots(figsize=(8, 3.5))
+    x = np.arange(len(convergence.names))
+    ax.bar(x - 0.2, convergence.rms, 0.4, label=f"step {convergence.step:.3g} s")
+    ax.bar(x + 0.2, convergence.rms_half, 0.4, label=f"half step {convergence.step / 2:.3g} s")
+    ax.set_xticks(x, convergence.names, rotation=30, ha="right", fontsize=7)
+    ax.set(xlabel="signal", ylabel="acceleration RMS (m/s^2)")
+    ax.legend(fontsize=8)
+    ax.figure.tight_layout()
+    return ax.figure

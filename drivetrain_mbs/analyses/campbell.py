@@ -12,10 +12,9 @@ from scipy.optimize import linear_sum_assignment
 from .._threads import single_blas
 from .._validation import check_int, check_sequence
 from ..errors import ModelError
+from ..results import Arrays, Tabulated, name_labels, speed_coords
 from .linearization import Linearization, linearize
 from .modal import _complex_modes
-from ..results import Arrays, name_labels, speed_coords
-from ..results import Tabulated
 
 
 @dataclass(frozen=True)

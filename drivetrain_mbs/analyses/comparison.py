@@ -11,6 +11,7 @@ import numpy as np
 from ..results import Arrays
 
 
+
 @dataclass(frozen=True)
 class Comparison:
     """Maximum and RMS of signals in two runs, with percent changes.

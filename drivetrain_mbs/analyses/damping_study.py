@@ -28,10 +28,10 @@ from .._threads import single_blas
 from .._validation import check_int
 from ..components.bearing import BearingDamping
 from ..errors import ModelError
+from ..report import table as _text_table
 from .damping_spec import DampingSpec
 from .peaks import TOLERANCE
 from ..results import Arrays, speed_coords
-from ..report import table as _text_table
 
 _ZERO_BEARING = BearingDamping((0.0,) * 3, (0.0,) * 3)
 

@@ -14,10 +14,11 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ModelError
+from ..results import Arrays, Tabulated
 
 
 @dataclass(frozen=True)
-class ErpField:
+class ErpField(Tabulated):
     """ERP of every surface patch at one operating state.
 
     Attributes
@@ -107,6 +108,24 @@ class ErpField:
         """
         from ..plotting_nvh import plot_erp_fields
         return plot_erp_fields([self], axes=None if ax is None else [ax], vmax=vmax, db=db)
+
+    def to_arrays(self) -> Arrays:
+        """ERP and ERP density of every patch, and the selection's total.
+
+        Returns
+        -------
+        Arrays
+            ``erp`` (W) and ``erp_density`` (W/m^2) over ``patch``, ``selected``
+            (1 for the selected patches, -), the scalar ``total_erp`` (W).
+        """
+        n = len(self.values)
+        selected = np.zeros(n)
+        selected[np.asarray(self.patches, dtype=int)] = 1.0
+        data = {"erp": (("patch",), np.asarray(self.values, dtype=float), "W"),
+                "erp_density": (("patch",), self.density, "W/m^2"),
+                "selected": (("patch",), selected, "-"),
+                "total_erp": ((), np.array(self.total), "W")}
+        return Arrays(data, {"patch": ("patch", np.arange(n), "-")}, ("total_erp",))
 
 
 def _surface(housing):

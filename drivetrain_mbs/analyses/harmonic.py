@@ -11,13 +11,12 @@ from .._threads import single_blas
 from .._validation import check_instance, check_int, check_sequence
 from ..errors import ModelError
 from ..namemap import NameMap
+from ..results import AXES, DOFS, Arrays, Tabulated, name_labels, speed_coords
 from .damping_spec import DampingSpec, _mesh_coefficient
 from .harmonic_solver import (ModalSolver, Source, direct_solve, engine_sources, mesh_sources,
                               unbalance_sources, zero_sources)
 from .peaks import (TOLERANCE, Refinement, ResolvedPeak, grid_line, labelled_peak,
                     local_maxima, refine_maxima)
-from ..results import AXES, DOFS, Arrays, name_labels, speed_coords
-from ..results import Tabulated
 
 
 @dataclass(frozen=True)

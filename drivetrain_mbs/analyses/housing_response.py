@@ -22,10 +22,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
+from ..results import Arrays, Tabulated, speed_coords
 
 
 @dataclass(frozen=True)
-class HousingResponse:
+class HousingResponse(Tabulated):
     """Harmonic response of the housing alone, per input speed and source.
 
     Attributes
@@ -52,6 +53,42 @@ class HousingResponse:
     def excitation_frequencies(self) -> np.ndarray:
         """Frequency of every source at every speed, (n_speeds, n_sources) (Hz)."""
         return np.outer(np.abs(self.speeds), self.factors) / (2 * math.pi)
+
+    def to_arrays(self) -> Arrays:
+        """Complex housing coordinates per speed and source, their norm, the frequencies.
+
+        Returns
+        -------
+        Arrays
+            ``housing_response`` over ``speed`` x ``source`` x ``coordinate``
+            (m, rad or -, complex), ``amplitude_norm`` over ``speed`` x ``source``
+            (2-norm of the coordinates, mixed units), ``excitation_frequency`` (Hz).
+        """
+        response = np.asarray(self.housing_response)
+        data = {"housing_response": (("speed", "source", "coordinate"), response, "m, rad or -"),
+                "amplitude_norm": (("speed", "source"), np.linalg.norm(response, axis=2),
+                                   "m, rad or -"),
+                "excitation_frequency": (("speed", "source"), self.excitation_frequencies(), "Hz")}
+        coords = dict(speed_coords(self.speeds),
+                      source=("source", np.array([s.name for s in self.sources], dtype=str), "-"),
+                      coordinate=("coordinate", np.arange(response.shape[2]), "-"))
+        return Arrays(data, coords, ("amplitude_norm",))
+
+    def plot(self, ax=None):
+        """Norm of the housing coordinates against input speed, one line per source.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure when omitted.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        from ..plotting_nvh import plot_housing_response
+        return plot_housing_response(self, ax)
 
 
 def housing_response(response, housing=None, damping: bool = True) -> HousingResponse:

@@ -10,9 +10,9 @@ from scipy.linalg import eig, eigh
 
 from .._threads import single_blas
 from ..errors import ModelError, SolverError
+from ..results import Arrays, name_labels
 from .linearization import Linearization, linearize
 from .mode_energy import classify
-from ..results import Arrays, name_labels
 
 RIGID_BODY_LIMIT = 0.5
 """Modes below this frequency are reported as rigid-body modes (Hz)."""

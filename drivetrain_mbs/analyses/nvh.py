@@ -25,6 +25,7 @@ import numpy as np
 from .._threads import single_blas
 from .._validation import check_int, check_real
 from ..errors import ModelError
+from ..results import Arrays, Tabulated, name_labels, speed_coords
 from .arguments import check_array
 from .erp_region import Region, patch_mask
 from .harmonic import ForcedResponse, critical_speeds, response_of
@@ -171,7 +172,7 @@ def _positive(value, path: str, unit: str) -> float:
 
 
 @dataclass(frozen=True)
-class ErpSpectrum:
+class ErpSpectrum(Tabulated):
     """ERP of the housing surface per input speed and excitation (frequency domain).
 
     Attributes
@@ -393,6 +394,26 @@ class ErpSpectrum:
         """
         from ..plotting_nvh import plot_erp_spectrum
         return plot_erp_spectrum([self, *others], ax, db)
+
+    def to_arrays(self) -> Arrays:
+        """ERP per speed and source, summed, in dB, and its maxima.
+
+        Returns
+        -------
+        Arrays
+            ``erp`` over ``speed`` x ``source`` (W), ``erp_summed`` (W) and
+            ``erp_db`` (dB re 1e-12 W) over ``speed``, ``excitation_frequency``
+            (Hz), the grid's maximum ``max_erp_grid`` (W) and the resolved one
+            ``max_erp`` (W; inf undamped).
+        """
+        data = {"erp": (("speed", "source"), self.total, "W"),
+                "erp_summed": (("speed",), self.summed, "W"),
+                "erp_db": (("speed",), self.db(), "dB re 1e-12 W"),
+                "excitation_frequency": (("speed", "source"), self.frequencies, "Hz"),
+                "max_erp_grid": ((), np.array(self.maximum_grid), "W"),
+                "max_erp": ((), np.array(self.maximum), "W")}
+        coords = dict(speed_coords(self.speeds), source=("source", name_labels(self.labels), "-"))
+        return Arrays(data, coords, ("erp_db", "max_erp_grid", "max_erp"))
 
 
 @single_blas

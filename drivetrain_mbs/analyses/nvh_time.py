@@ -15,12 +15,13 @@ import numpy as np
 
 from .._validation import check_choice
 from ..errors import ModelError
+from ..results import Arrays, Tabulated
 from .erp_region import Region, patch_mask
 from .nvh import C_AIR, RHO_AIR, _mode_mask, erp_factor
 
 
 @dataclass(frozen=True)
-class ErpHistory:
+class ErpHistory(Tabulated):
     """ERP of the housing surface over time.
 
     Attributes
@@ -110,6 +111,18 @@ class ErpHistory:
         """
         from ..plotting_nvh import plot_erp_history
         return plot_erp_history([self, *others], ax, log)
+
+    def to_arrays(self) -> Arrays:
+        """ERP over time and its mean.
+
+        Returns
+        -------
+        Arrays
+            ``erp`` over ``time`` (W) and the scalar ``mean_erp`` (W).
+        """
+        data = {"erp": (("time",), self.total, "W"), "mean_erp": ((), np.array(self.mean), "W")}
+        coords = {"time": ("time", np.asarray(self.time, dtype=float), "s")}
+        return Arrays(data, coords, ("mean_erp",))
 
 
 def erp_history(run, housing=None, region: Region | None = None, modes: int | None = None,

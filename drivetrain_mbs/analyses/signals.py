@@ -7,10 +7,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
+from ..results import Arrays, FieldsFile, Tabulated, speed_coords
 
 
 @dataclass(frozen=True)
-class Spectrum:
+class Spectrum(Tabulated, FieldsFile):
     """Single-sided amplitude spectrum.
 
     Attributes
@@ -48,6 +49,40 @@ class Spectrum:
             raise ModelError(f"no spectral line within {width:g} of {near:g}", "near")
         i = np.flatnonzero(band)[np.argmax(self.amplitude[band])]
         return float(self.frequency[i]), float(self.amplitude[i])
+
+    def to_arrays(self) -> Arrays:
+        """Amplitude per line.
+
+        Returns
+        -------
+        Arrays
+            ``amplitude`` over ``line`` (the signal's unit) and the ``frequency``
+            coordinate (Hz, or orders for an order spectrum), ``resolution``.
+        """
+        data = {"amplitude": (("line",), np.asarray(self.amplitude), "signal unit"),
+                "resolution": ((), np.array(self.resolution), "Hz or order")}
+        coords = {"frequency": ("line", np.asarray(self.frequency, dtype=float), "Hz or order")}
+        return Arrays(data, coords, ("resolution",))
+
+    def plot(self, ax=None, order: bool = False, unit: str = "signal unit"):
+        """Amplitude against frequency (or order).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure when omitted.
+        order : bool, optional
+            The spectrum is an order spectrum (x axis in orders).
+        unit : str, optional
+            Unit of the amplitude, for the axis label.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        from ..plotting_time import plot_spectrum
+        return plot_spectrum(self, ax, order, unit)
 
 
 def amplitude_spectrum(time: np.ndarray, values: np.ndarray, window: str = "hann") -> Spectrum:
@@ -147,7 +182,7 @@ def steady_state_time(time: np.ndarray, values: np.ndarray, windows: int = 10,
 
 
 @dataclass(frozen=True)
-class Waterfall:
+class Waterfall(Tabulated, FieldsFile):
     """Spectra of consecutive slices of a run-up.
 
     Attributes
@@ -181,6 +216,19 @@ class Waterfall:
         """
         from ..plotting_time import plot_waterfall
         return plot_waterfall(self, ax, orders)
+
+    def to_arrays(self) -> Arrays:
+        """Slice spectra over speed and frequency.
+
+        Returns
+        -------
+        Arrays
+            ``amplitude`` over ``speed`` x ``frequency`` (the signal's unit).
+        """
+        coords = dict(speed_coords(self.speed),
+                      frequency=("frequency", np.asarray(self.frequency, dtype=float), "Hz"))
+        return Arrays({"amplitude": (("speed", "frequency"), np.asarray(self.amplitude),
+                                     "signal unit")}, coords)
 
 
 def waterfall(time: np.ndarray, values: np.ndarray, speed: np.ndarray,

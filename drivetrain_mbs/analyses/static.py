@@ -7,8 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..namemap import NameMap
-from ..results import AXES, DOFS, Arrays, name_labels
-from ..results import Tabulated
+from ..results import AXES, DOFS, Arrays, Tabulated, name_labels
 
 
 @dataclass(frozen=True)

@@ -10,10 +10,9 @@ from types import SimpleNamespace
 import numpy as np
 
 from ..errors import ModelError
-from ..results import Arrays
+from ..results import Arrays, Tabulated
 from .nvh_time import erp_history
 from .signals import Spectrum, Waterfall, amplitude_spectrum, order_spectrum, waterfall
-from ..results import Tabulated
 
 SCHEMA_VERSION = 1
 """Version of the time-response file layout."""

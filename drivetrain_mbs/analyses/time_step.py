@@ -34,6 +34,7 @@ from typing import Literal
 import numpy as np
 
 from ..errors import ModelError, ResolutionWarning
+from ..results import Arrays, FieldsFile, Tabulated
 
 PERIOD_ERROR = 0.005
 """Frequency (period) error of the integrator at the highest resolved frequency, auto step."""
@@ -278,7 +279,7 @@ ratios of 2.7-5.2 per halving on vehicle_3axis, docs/housing_coupling.md)."""
 
 
 @dataclass(frozen=True)
-class StepConvergence:
+class StepConvergence(Tabulated, FieldsFile):
     """Step convergence of a run: acceleration RMS at its step and at half of it.
 
     Both runs start from the static state and cover ``[0, window]``; RMS about
@@ -372,6 +373,39 @@ class StepConvergence:
         """
         return cls(float(info["step"]), float(info["window"]), tuple(info["names"]),
                    tuple(info["rms"]), tuple(info["rms_half"]))
+
+    def to_arrays(self) -> Arrays:
+        """RMS at the step and at half of it, their change and the error estimate.
+
+        Returns
+        -------
+        Arrays
+            ``rms``, ``rms_half`` (m/s^2), ``change`` and ``error`` (-) over
+            ``signal``; scalars ``step`` and ``window`` (s).
+        """
+        data = {"rms": (("signal",), np.asarray(self.rms, dtype=float), "m/s^2"),
+                "rms_half": (("signal",), np.asarray(self.rms_half, dtype=float), "m/s^2"),
+                "change": (("signal",), self.change, "-"),
+                "error": (("signal",), self.error, "-"),
+                "step": ((), np.array(self.step), "s"), "window": ((), np.array(self.window), "s")}
+        coords = {"signal": ("signal", np.array(self.names, dtype=str), "-")}
+        return Arrays(data, coords, ("rms", "rms_half", "error"))
+
+    def plot(self, ax=None):
+        """RMS of every compared signal at the step and at half of it.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure when omitted.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        from ..plotting_time import plot_step_convergence
+        return plot_step_convergence(self, ax)
 
 
 def acceleration_signals(run) -> list[str]:

@@ -73,3 +73,33 @@ def plot_load_distribution(dist, ax=None):
                  f"{dist.loaded_elements} loaded, {dist.speed * _RPM:,.0f} rpm", fontsize=9)
     ax.legend(loc="lower left", bbox_to_anchor=(-0.1, -0.12), fontsize=8)
     return fig
+
+
+def plot_compact_error(error, ax=None):
+    """Force, displacement and stiffness error of a compact law per load case.
+
+    Parameters
+    ----------
+    error : CompactError
+        Errors of a compact law against its full law.
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    import matplotlib.pyplot as plt
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7.0, 3.5))
+    x = np.arange(len(error.labels))
+    for k, (name, values) in enumerate((("force error", error.force_error),
+                                        ("displacement error", error.displacement_error),
+                                        ("stiffness error", error.stiffness_error))):
+        ax.bar(x + (k - 1) * 0.27, 100.0 * np.asarray(values), 0.27, label=name)
+    ax.set_xticks(x, error.labels, rotation=30, ha="right", fontsize=7)
+    ax.set(xlabel="load case", ylabel="relative error of the compact law (%)")
+    ax.legend(fontsize=8)
+    ax.figure.tight_layout()
+    return ax.figure

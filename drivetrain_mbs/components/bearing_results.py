@@ -11,12 +11,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import check_choice
+from ..results import Arrays, FieldsFile, Tabulated, speed_coords
 
 _DIRECTIONS = {"radial": (0, 1.0), "axial": (2, 1.0), "tilting": (4, 1.0)}
 
 
 @dataclass(frozen=True)
-class LoadDistribution:
+class LoadDistribution(Tabulated, FieldsFile):
     """Contact loads of the rolling elements around a bearing.
 
     Attributes
@@ -108,9 +109,31 @@ class LoadDistribution:
         from .bearing_plots import plot_load_distribution
         return plot_load_distribution(self, ax)
 
+    def to_arrays(self) -> Arrays:
+        """Element loads and contact angles, ring displacement and reaction.
+
+        Returns
+        -------
+        Arrays
+            ``inner_load``, ``outer_load`` (N), ``inner_angle``, ``outer_angle``
+            (rad) over ``element`` (with its ``azimuth``, rad); ``displacement``
+            (m, rad) and ``forces`` (N, N m) over ``component``; ``speed`` (rad/s).
+        """
+        data = {"inner_load": (("element",), self.inner_load, "N"),
+                "outer_load": (("element",), self.outer_load, "N"),
+                "inner_angle": (("element",), self.inner_angle, "rad"),
+                "outer_angle": (("element",), self.outer_angle, "rad"),
+                "displacement": (("component",), self.displacement, "m, rad"),
+                "forces": (("component",), self.forces, "N, N m"),
+                "speed": ((), np.array(self.speed), "rad/s")}
+        coords = {"element": ("element", np.arange(1, len(self.azimuth) + 1), "-"),
+                  "azimuth": ("element", np.asarray(self.azimuth, dtype=float), "rad"),
+                  "component": ("component", np.array(["x", "y", "z", "rx", "ry"]), "-")}
+        return Arrays(data, coords, ("inner_load", "outer_load", "inner_angle"))
+
 
 @dataclass(frozen=True)
-class StiffnessCurve:
+class StiffnessCurve(Tabulated, FieldsFile):
     """Tangent stiffness versus load at several speeds.
 
     Attributes
@@ -205,3 +228,17 @@ class StiffnessCurve:
         """
         from .bearing_plots import plot_stiffness_curve
         return plot_stiffness_curve(self, ax)
+
+    def to_arrays(self) -> Arrays:
+        """Tangent stiffness over speed and load.
+
+        Returns
+        -------
+        Arrays
+            ``stiffness`` over ``speed`` x ``load`` (N/m, or N m/rad tilting).
+        """
+        tilting = self.direction == "tilting"
+        coords = dict(speed_coords(self.speeds),
+                      load=("load", np.asarray(self.loads, dtype=float), "N m" if tilting else "N"))
+        return Arrays({"stiffness": (("speed", "load"), self.stiffness,
+                                     "N m/rad" if tilting else "N/m")}, coords, ("stiffness",))

@@ -21,6 +21,7 @@ import numpy as np
 from scipy.optimize import brentq, least_squares
 
 from ..errors import ModelError, SolverError
+from ..results import Arrays, FieldsFile, Tabulated
 from .compact_bearing import CompactStiffness, PowerLaw
 
 _SAMPLES = 40
@@ -159,7 +160,7 @@ def fit_compact(law, speed: float, load, max_load: float, displacement=None) -> 
 
 
 @dataclass(frozen=True)
-class CompactError:
+class CompactError(Tabulated, FieldsFile):
     """Error of a compact law against the full law over load cases.
 
     Attributes
@@ -218,6 +219,39 @@ class CompactError:
         if not np.all(np.isfinite(self.displacement_error)):
             lines.append("no equil.: the compact law finds no equilibrium under that load")
         return "\n".join(lines)
+
+    def to_arrays(self) -> Arrays:
+        """Errors of the compact law per load case.
+
+        Returns
+        -------
+        Arrays
+            ``force_error``, ``displacement_error``, ``stiffness_error`` (-) over
+            ``case``; ``load`` over ``case`` x ``component`` (N, N m).
+        """
+        data = {"force_error": (("case",), self.force_error, "-"),
+                "displacement_error": (("case",), self.displacement_error, "-"),
+                "stiffness_error": (("case",), self.stiffness_error, "-"),
+                "load": (("case", "component"), self.loads, "N, N m")}
+        coords = {"case": ("case", np.array(self.labels, dtype=str), "-"),
+                  "component": ("component", np.array(["Fx", "Fy", "Fz", "Mx", "My"]), "-")}
+        return Arrays(data, coords, ("force_error", "displacement_error", "stiffness_error"))
+
+    def plot(self, ax=None):
+        """Bar chart of the three errors per load case.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure when omitted.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        from .bearing_plots import plot_compact_error
+        return plot_compact_error(self, ax)
 
 
 def reference_cases(law, compact, speed: float) -> list[tuple[str, np.ndarray]]:

@@ -22,7 +22,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from .._validation import check_instance, check_real
+from ..results import Arrays, FieldsFile, Tabulated
 
 N_PER_MM_UM = 1e9
 """1 N/(mm um) in SI units (N/m per m of face width)."""
@@ -126,7 +129,7 @@ def basic_rack_factor(dedendum_coefficient: float, pressure_angle: float) -> flo
 
 
 @dataclass(frozen=True)
-class ISO6336Result:
+class ISO6336Result(Tabulated, FieldsFile):
     """Tooth stiffness values of a gear pair after ISO 6336-1 method B.
 
     All stiffnesses are per unit face width, SI (N/m per m; 1 N/(mm um) = 1e9).
@@ -196,6 +199,43 @@ class ISO6336Result:
     def single_stiffness(self) -> float:
         """Single stiffness of the whole face, c' b (N/m)."""
         return self.single * self.face_width
+
+    def to_arrays(self) -> Arrays:
+        """The stiffness values and factors of the method.
+
+        Returns
+        -------
+        Arrays
+            Scalars: ``single``, ``mesh``, ``c_gamma_beta``, ``theoretical_single``
+            (N/m^2), ``single_stiffness``, ``mesh_stiffness`` (N/m), the factors
+            ``c_m``, ``c_r``, ``c_b``, ``cos_beta``, ``material_factor``,
+            ``load_correction`` and ``transverse_contact_ratio`` (-), ``face_width`` (m).
+        """
+        per_width = ("single", "mesh", "c_gamma_beta", "theoretical_single")
+        factors = ("c_m", "c_r", "c_b", "cos_beta", "material_factor", "load_correction",
+                   "transverse_contact_ratio")
+        data = {n: ((), np.array(getattr(self, n)), "N/m^2") for n in per_width}
+        data.update({n: ((), np.array(getattr(self, n)), "N/m")
+                     for n in ("single_stiffness", "mesh_stiffness")})
+        data.update({n: ((), np.array(getattr(self, n)), "-") for n in factors})
+        data["face_width"] = ((), np.array(self.face_width), "m")
+        return Arrays(data, {}, tuple(data))
+
+    def plot(self, ax=None):
+        """Bar chart of the single and mesh stiffness per face width (ISO 6336-1 c', c_gamma).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure when omitted.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        from ..plotting import plot_iso6336
+        return plot_iso6336(self, ax)
 
 
 def iso6336_stiffness(pair, torque: float | None = None, application_factor: float = 1.0,

@@ -22,9 +22,10 @@ import numpy as np
 
 from .._validation import check_int
 from ..errors import ModelError
+from ..results import Arrays, FieldsFile, Tabulated
 
 
-class PeriodicCurve:
+class PeriodicCurve(Tabulated, FieldsFile):
     """Mixin of results sampled over one mesh period.
 
     Subclasses are dataclasses with ``angle`` (rad), ``teeth`` (z_A) and
@@ -132,6 +133,22 @@ class PeriodicCurve:
         """
         from ..plotting import plot_periodic_curve
         return plot_periodic_curve(self, ax)
+
+    def to_arrays(self) -> Arrays:
+        """The sampled quantity over one mesh period, with its mean and extremes.
+
+        Returns
+        -------
+        Arrays
+            The quantity (its unit) over ``angle`` (rad, rotation of gear A);
+            scalars ``mean``, ``max``, ``min``.
+        """
+        unit = self._unit
+        data = {self._quantity: (("angle",), np.asarray(self.samples, dtype=float), unit),
+                "mean": ((), np.array(self.mean), unit), "max": ((), np.array(self.max), unit),
+                "min": ((), np.array(self.min), unit)}
+        coords = {"angle": ("angle", np.asarray(self.angle, dtype=float), "rad")}
+        return Arrays(data, coords, ("mean", "max", "min"))
 
 
 def fourier_amplitudes(samples, n: int) -> np.ndarray:
