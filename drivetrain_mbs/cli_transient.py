@@ -127,7 +127,7 @@ def _write_waterfalls(out: Path, runs: dict, names, save) -> None:
             mesh = name[:-len(".force")]
             orders = [(f"{mesh} x{h}", h * run.info["mesh_frequencies"][mesh] / start)
                       for h in (1, 2)]
-            save(run.waterfall(name).plot(orders=orders),
+            save(run.waterfall(name).plot(orders=orders, unit=run.units.get(name, "")),
                  out / f"waterfall_{_tag(label)}_{mesh}.png")
 
 

@@ -5,6 +5,23 @@ from __future__ import annotations
 import numpy as np
 
 
+def signal_label(name: str) -> str:
+    """Readable words of a signal name: ``"G1.bending_acceleration"`` -> ``"G1 bending acceleration"``.
+
+    Parameters
+    ----------
+    name : str
+        A signal of a `TimeResponse` (``<item>.<quantity>[.<part>]``).
+
+    Returns
+    -------
+    str
+        The item and the quantity in words.
+    """
+    item, _, rest = name.partition(".")
+    return f"{item} {rest.replace('.', ' ').replace('_', ' ')}".strip()
+
+
 def plot_signals(runs: dict, names, spectrum: bool = False, axes=None,
                  max_frequency: float | None = None):
     """Time histories or amplitude spectra of signals of one or more runs.
@@ -40,7 +57,7 @@ def plot_signals(runs: dict, names, spectrum: bool = False, axes=None,
             if spectrum:
                 spec = run.spectrum(name)
                 ax.plot(spec.frequency, spec.amplitude, lw=0.8, label=label or None)
-                ax.set(xlabel="frequency (Hz)", ylabel=f"amplitude ({unit})")
+                ax.set(xlabel="frequency (Hz)", ylabel=f"{signal_label(name)} amplitude ({unit})")
                 mesh = max(run.info.get("mesh_frequencies", {}).values(), default=None)
                 top = max_frequency or (4.3 * mesh if mesh else float(spec.frequency[-1]))
                 ax.set_xlim(0.0, min(top, float(spec.frequency[-1])))
@@ -49,16 +66,16 @@ def plot_signals(runs: dict, names, spectrum: bool = False, axes=None,
                 ax.set_ylim(1e-4 * peak, 2.0 * peak)
             else:
                 ax.plot(run.time, run._signal(name), lw=0.6, label=label or None)
-                ax.set(xlabel="time (s)", ylabel=unit)
+                ax.set(xlabel="time (s)", ylabel=f"{signal_label(name)} ({unit})")
         ax.set_title(name, fontsize=9)
         ax.grid(True, alpha=0.3)
         if any(runs):
-            ax.legend(fontsize=8)
+            ax.legend(fontsize=8, title="run")
     axes[0].figure.tight_layout()
     return axes[0].figure
 
 
-def plot_waterfall(result, ax=None, orders=()):
+def plot_waterfall(result, ax=None, orders=(), unit: str = "signal unit"):
     """Colour map of slice spectra against input speed, with order lines.
 
     Parameters
@@ -69,6 +86,8 @@ def plot_waterfall(result, ax=None, orders=()):
         Where to draw; a new figure when omitted.
     orders : sequence of (str, float), optional
         (label, Hz per rad/s of input speed) lines.
+    unit : str, optional
+        Unit of the amplitude, for the colour bar's label.
 
     Returns
     -------
@@ -80,7 +99,7 @@ def plot_waterfall(result, ax=None, orders=()):
         _, ax = plt.subplots(figsize=(8, 5))
     rpm = result.speed * 30 / np.pi
     mesh = ax.pcolormesh(rpm, result.frequency, result.amplitude.T, shading="nearest", cmap="viridis")
-    ax.figure.colorbar(mesh, ax=ax, label="amplitude")
+    ax.figure.colorbar(mesh, ax=ax, label=f"amplitude ({unit})")
     for label, per_speed in orders:
         ax.plot(rpm, per_speed * result.speed, "w--", lw=0.8)
         ax.annotate(label, (rpm[-1], per_speed * result.speed[-1]), color="w", fontsize=7)

@@ -12,20 +12,29 @@ UNITLESS = frozenset({
     "dynamic factor", "mode number",
     "damping measure: reduction of the peak dynamic factor", "load case", "signal", "damping case",
     "stiffness value (ISO 6336-1 method B)", "case", "mesh", "bearing",
+    # the dimensionless study variables (drivetrain_mbs.studies.figures.QUANTITY_NAMES)
+    "maximum dynamic factor (resolved)", "maximum dynamic factor on the grid",
+    "undamped maximum dynamic factor (article grid)", "mesh energy share",
+    "peak converged (1 = yes)", "evaluations of the peak refinement",
+    "modes of the modal basis", "refinement tolerance",
 })
 """Axis labels of quantities without a unit (counts, names, ratios)."""
 
 _INTERNAL = (re.compile(r"[A-Za-z]\.[A-Za-z]"), re.compile(r"[a-z]{2,}_[a-z]{2,}"))
 
 
-def label_problem(label: str) -> str | None:
-    """Why an axis label is not readable, or None when it is."""
+def label_problem(label: str, categorical: bool = False) -> str | None:
+    """Why an axis label is not readable, or None when it is.
+
+    A categorical axis (text tick labels: cases, signals, couplings) needs a
+    name but no unit.
+    """
     text = label.strip()
     if not text:
         return "no label"
     if any(p.search(re.sub(r"\([^()]*\)$", "", text)) for p in _INTERNAL):
         return f"internal name in {text!r}"
-    if text in UNITLESS:
+    if text in UNITLESS or categorical:
         return None
     if not re.search(r"\((?:[^()]|\([^()]*\))+\)$", text):
         return f"no unit in parentheses at the end of {text!r}"
@@ -45,7 +54,7 @@ def figure_problems(fig, where: str = "") -> list[str]:
     axes = [ax for ax in fig.axes if ax.get_visible() and ax.axison]
     for ax in axes:
         name = f"{where} axes {ax.get_title() or fig.axes.index(ax)}"
-        y = label_problem(ax.get_ylabel())
+        y = label_problem(ax.get_ylabel(), _categorical(ax.yaxis))
         if y:
             problems.append(f"{name}: y: {y}")
         x = ax.get_xlabel()
@@ -53,7 +62,7 @@ def figure_problems(fig, where: str = "") -> list[str]:
             continue
         if not x.strip():
             x = next((o.get_xlabel() for o in axes if o is not ax and _below(o, ax)), "")
-        problem = label_problem(x)
+        problem = label_problem(x, _categorical(ax.xaxis))
         if problem:
             problems.append(f"{name}: x: {problem}")
         if hasattr(ax, "get_zlabel"):
@@ -70,6 +79,13 @@ def _below(other, ax) -> bool:
         return False
     return (a.colspan == b.colspan and b.rowspan.start > a.rowspan.start
             and bool(other.get_xlabel().strip()))
+
+
+def _categorical(axis) -> bool:
+    """Text tick labels (names, not numbers) on this axis."""
+    texts = [t.get_text().replace("\u2212", "-") for t in axis.get_ticklabels()]
+    texts = [t for t in texts if t]
+    return bool(texts) and not all(re.fullmatch(r"[-+0-9.,eE\s$^{}\\mathrtx]*", t) for t in texts)
 
 
 def _colourbar(ax) -> bool:

@@ -199,7 +199,7 @@ class Waterfall(Tabulated, FieldsFile):
     frequency: np.ndarray
     amplitude: np.ndarray
 
-    def plot(self, ax=None, orders=()):
+    def plot(self, ax=None, orders=(), unit: str = "signal unit"):
         """Colour map of the slice spectra against input speed, with order lines.
 
         Parameters
@@ -208,6 +208,8 @@ class Waterfall(Tabulated, FieldsFile):
             Where to draw; new figure when omitted.
         orders : sequence of (str, float), optional
             (label, frequency per unit input speed in Hz per rad/s) lines.
+        unit : str, optional
+            Unit of the amplitude, for the colour bar's label.
 
         Returns
         -------
@@ -215,7 +217,7 @@ class Waterfall(Tabulated, FieldsFile):
             The figure.
         """
         from ..plotting_time import plot_waterfall
-        return plot_waterfall(self, ax, orders)
+        return plot_waterfall(self, ax, orders, unit)
 
     def to_arrays(self) -> Arrays:
         """Slice spectra over speed and frequency.

@@ -24,6 +24,88 @@ MAX_LINES = 16
 
 _PANEL_DIMS = ("mesh", "bearing", "gear")
 
+QUANTITY_NAMES = {
+    "dynamic_factor": "dynamic factor",
+    "max_dynamic_factor": "maximum dynamic factor (resolved)",
+    "max_dynamic_factor_grid": "maximum dynamic factor on the grid",
+    "undamped_baseline": "undamped maximum dynamic factor (article grid)",
+    "damping_measure": "damping measure: reduction of the peak dynamic factor",
+    "peak_converged": "peak converged (1 = yes)",
+    "refinement_evaluations": "evaluations of the peak refinement",
+    "n_modes": "modes of the modal basis",
+    "tolerance": "refinement tolerance",
+    "peak_speed": "speed of the resolved peak",
+    "static_force": "static mesh force",
+    "mesh_force": "mesh force amplitude",
+    "bearing_force_p2p": "peak-to-peak bearing force",
+    "max_bearing_force_p2p": "maximum peak-to-peak bearing force (resolved)",
+    "max_bearing_force_p2p_grid": "maximum peak-to-peak bearing force on the grid",
+    "source_frequency": "excitation frequency",
+    "frequency": "eigenfrequency",
+    "critical_speed": "critical speed",
+    "mesh_energy": "mesh energy share",
+    "erp": "equivalent radiated power",
+    "erp_summed": "equivalent radiated power, summed over sources",
+    "erp_db": "ERP level",
+    "rms": "RMS",
+    "peak_to_peak": "peak-to-peak value",
+    "seconds_per_step": "computing time per step",
+}
+"""Readable names of the study variables (the arrays of the built-in results)."""
+
+_PATH_QUANTITIES = {
+    "input_torque": ("input torque", "N m"), "torque": ("input torque", "N m"),
+    "torques": ("input torque", "N m"), "speed": ("input speed", "rad/s"),
+    "speeds": ("input speed", "rad/s"), "input_speed": ("input speed", "rad/s"),
+    "radial": ("radial stiffness", "N/m"), "axial": ("axial stiffness", "N/m"),
+    "tilting": ("tilting stiffness", "N m/rad"),
+    "outer_diameter": ("outer diameter", "m"), "inner_diameter": ("inner diameter", "m"),
+    "face_width": ("face width", "m"), "profile_shift": ("profile shift coefficient", ""),
+    "housing": ("housing coupling", ""), "duration": ("simulated time", "s"),
+    "step": ("time step", "s"), "harmonics": ("mesh harmonics", ""),
+}
+
+
+def quantity_label(name: str, unit: str) -> str:
+    """Axis label of a study variable: its readable name and unit.
+
+    Parameters
+    ----------
+    name : str
+        Variable name (e.g. ``"max_dynamic_factor"``).
+    unit : str
+        Its unit; ``"-"`` or empty for a dimensionless quantity.
+
+    Returns
+    -------
+    str
+        E.g. ``"peak-to-peak bearing force (N)"``, ``"dynamic factor"``.
+    """
+    words = QUANTITY_NAMES.get(name, name.replace("_", " "))
+    return words if unit in ("", "-") else f"{words} ({unit})"
+
+
+def path_label(path: str) -> str:
+    """Axis label of a study dimension (a model or analysis path), in SI.
+
+    Parameters
+    ----------
+    path : str
+        E.g. ``"operating.input_torque"``, ``"analysis.speeds"``,
+        ``"bearings.B1.stiffness.radial"``.
+
+    Returns
+    -------
+    str
+        E.g. ``"input torque (N m)"``, ``"B1 radial stiffness (N/m)"``.
+    """
+    keys = path.replace("[", ".").replace("]", "").split(".")
+    words, unit = _PATH_QUANTITIES.get(keys[-1], (keys[-1].replace("_", " "), None))
+    if len(keys) > 2 and keys[0] in ("bearings", "gears", "shafts", "meshes", "mounts"):
+        owner = "every " + keys[0][:-1] if keys[1] == "*" else keys[1]
+        words = f"{owner} {words}"
+    return words if not unit else f"{words} ({unit})"
+
 
 def save_figure(fig, path):
     """Save a figure as PNG (tight layout) and close it.
@@ -61,7 +143,7 @@ def _limit_lines(da, line_dims: list, study_dims: tuple):
         label = da[dim].values[-1]
         da = da.sel({dim: label})
         line_dims = [d for d in line_dims if d != dim]
-        held.append(f"{dim} = {label}")
+        held.append(f"{path_label(dim) if '.' in dim else dim} = {label}")
     for dim in [d for d in line_dims if d not in study_dims]:  # modes, sources: the first ones
         if _count(da, line_dims) > MAX_LINES:
             keep = max(1, MAX_LINES // max(1, _count(da, [x for x in line_dims if x != dim])))
@@ -97,7 +179,8 @@ def _legend(fig, axes, line_dims) -> None:
     fig.set_figwidth(width + extra)
     right = width / (width + extra)
     fig.tight_layout(rect=(0.0, 0.0, right, 1.0))
-    fig.legend(handles, labels, fontsize=7, ncol=ncol, title=", ".join(line_dims),
+    fig.legend(handles, labels, fontsize=7, ncol=ncol,
+               title=", ".join(path_label(d) if "." in d else d for d in line_dims),
                title_fontsize=7, loc="center left", bbox_to_anchor=(right, 0.5), frameon=False)
 
 
@@ -145,10 +228,11 @@ def curve_figure(da, study_dims: tuple, x_dim: str = "speed"):
             else sub[x_dim].values
         for name, line in _lines(sub, line_dims):
             ax.plot(x, line.transpose(x_dim).values, lw=1, label=name or None)
-        title = f"{da.name} {label}" if label is not None else str(da.name)
+        name = QUANTITY_NAMES.get(str(da.name), str(da.name))
+        title = f"{name} {label}" if label is not None else name
         ax.set(title=title + (f" ({'; '.join(held)})" if held else ""),
-               xlabel="input speed (rpm)" if x_dim == "speed" else x_dim,
-               ylabel=f"{da.name} ({unit})")
+               xlabel="input speed (rpm)" if x_dim == "speed" else path_label(x_dim),
+               ylabel=quantity_label(str(da.name), unit))
     _legend(fig, axes, line_dims)
     return fig
 
@@ -186,8 +270,9 @@ def trend_figure(da, study_dims: tuple):
         if not numeric:
             ax.set_xticks(x, [str(v) for v in da[x_dim].values], rotation=30, ha="right",
                           fontsize=7)
-        title = f"{da.name} {label}" if label is not None else str(da.name)
-        ax.set(title=title + (f" ({'; '.join(held)})" if held else ""), xlabel=x_dim,
-               ylabel=f"{da.name} ({da.attrs.get('units', '')})")
+        name = QUANTITY_NAMES.get(str(da.name), str(da.name))
+        title = f"{name} {label}" if label is not None else name
+        ax.set(title=title + (f" ({'; '.join(held)})" if held else ""), xlabel=path_label(x_dim),
+               ylabel=quantity_label(str(da.name), da.attrs.get("units", "")))
     _legend(fig, axes, line_dims)
     return fig
