@@ -136,7 +136,7 @@ def plot_erp_fields(fields, axes=None, vmax: float | None = None, db: bool = Tru
         poly.set_facecolor(face)
         ax.set_box_aspect(np.ptp(x[:, [0, 2, 1]], axis=0))
         ax.view_init(*_view(f))
-        ax.set(xlabel="x (m)", ylabel="z (m)", zlabel="y (m)")
+        ax.set(xlabel="housing x (m)", ylabel="housing z (m)", zlabel="housing y (m)")
         ax.set_title(f"{f.title}\nERP {f.total:.3g} W", fontsize=9)
     fig = axes[0].figure
     cax = fig.add_axes([0.91, 0.2, 0.015, 0.6])

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import io
 import json
+import zipfile
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
@@ -435,7 +436,7 @@ class FieldsFile:
             with np.load(source, allow_pickle=False) as npz:
                 meta = json.loads(str(npz["meta"]))
                 arrays = {k.split("/", 1)[1]: npz[k] for k in npz.files if k != "meta"}
-        except (OSError, ValueError, KeyError) as exc:
+        except (OSError, ValueError, KeyError, zipfile.BadZipFile) as exc:
             raise ModelError(f"cannot read the result file: {exc}", str(source)) from None
         if meta.get("schema_version") != FIELDS_SCHEMA or meta.get("class") != cls.__name__:
             raise ModelError(f"a {meta.get('class')!r} file of schema "

@@ -59,12 +59,12 @@ def plot_mode(housing, index: int, ax=None, scale: float | None = None):
     poly.set_facecolor(cm.viridis(norm(face)))
     ax.set_box_aspect(np.ptp(x[:, [0, 2, 1]], axis=0))
     ax.view_init(elev=25, azim=-60)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("z (m)")
-    ax.set_zlabel("y (m)")
+    ax.set_xlabel("housing x (m)")
+    ax.set_ylabel("housing z (m)")
+    ax.set_zlabel("housing y (m)")
     ax.set_title(f"{housing.name}: mode {k + 1}, {s.frequencies[k]:.1f} Hz")
     fig.colorbar(cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax, shrink=0.6,
-                 label="|u| (largest = 1)")
+                 label="displacement magnitude (normalised, largest = 1)")
     return fig
 
 

@@ -404,14 +404,15 @@ class ErpSpectrum(Tabulated):
             ``erp`` over ``speed`` x ``source`` (W), ``erp_summed`` (W) and
             ``erp_db`` (dB re 1e-12 W) over ``speed``, ``excitation_frequency``
             (Hz), the grid's maximum ``max_erp_grid`` (W) and the resolved one
-            ``max_erp`` (W; inf undamped).
+            ``max_erp`` (W; inf undamped; the grid's with ``resolve=False``).
         """
         data = {"erp": (("speed", "source"), self.total, "W"),
                 "erp_summed": (("speed",), self.summed, "W"),
                 "erp_db": (("speed",), self.db(), "dB re 1e-12 W"),
                 "excitation_frequency": (("speed", "source"), self.frequencies, "Hz"),
                 "max_erp_grid": ((), np.array(self.maximum_grid), "W"),
-                "max_erp": ((), np.array(self.maximum), "W")}
+                "max_erp": ((), np.array(self.maximum if self.refinement is not None
+                                      or not self.bounded else self.maximum_grid), "W")}
         coords = dict(speed_coords(self.speeds), source=("source", name_labels(self.labels), "-"))
         return Arrays(data, coords, ("erp_db", "max_erp_grid", "max_erp"))
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 _RPM = 30.0 / np.pi
-_UNITS = {"radial": ("radial load F_x [N]", "k_xx [N/um]", 1e-6),
-          "axial": ("axial load F_z [N]", "k_zz [N/um]", 1e-6),
-          "tilting": ("moment M_y [N m]", "k_ryry [N m/mrad]", 1e-3)}
+_UNITS = {"radial": ("radial load F_x (N)", "radial stiffness k_xx (N/um)", 1e-6),
+          "axial": ("axial load F_z (N)", "axial stiffness k_zz (N/um)", 1e-6),
+          "tilting": ("tilting moment M_y (N m)", "tilting stiffness k_ryry (N m/mrad)", 1e-3)}
 
 
 def plot_stiffness_curve(curve, ax=None):
@@ -37,7 +37,7 @@ def plot_stiffness_curve(curve, ax=None):
     ax.set_ylabel(ylabel)
     ax.set_title(f"{curve.bearing}: {curve.direction} stiffness")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(title="speed")
+    ax.legend(title="inner-ring speed")
     fig.tight_layout()
     return fig
 
@@ -69,7 +69,9 @@ def plot_load_distribution(dist, ax=None):
     for psi, load, angle in zip(dist.azimuth, dist.inner_load, dist.inner_angle):
         if load > 0.05 * dist.max_load:
             ax.annotate(f"{np.degrees(angle):.0f} deg", (psi, load), fontsize=7, ha="center")
-    ax.set_title(f"{dist.bearing}: element loads [N]\nmax {dist.max_load:,.0f} N, "
+    ax.set_xlabel("azimuth of the rolling element (deg)")
+    ax.set_ylabel("normal contact load (N)", labelpad=28)
+    ax.set_title(f"{dist.bearing}: element loads\nmax {dist.max_load:,.0f} N, "
                  f"{dist.loaded_elements} loaded, {dist.speed * _RPM:,.0f} rpm", fontsize=9)
     ax.legend(loc="lower left", bbox_to_anchor=(-0.1, -0.12), fontsize=8)
     return fig
