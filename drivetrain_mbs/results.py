@@ -147,14 +147,25 @@ def arrays_table(arrays: "Arrays", names=None, *, limit: int = 200) -> str:
 def _variable_rows(arrays: "Arrays", name: str, limit: int) -> list[list[str]]:
     dims, values, unit = arrays.data[name]
     labels = [_labels(arrays, dim, values.shape[i]) for i, dim in enumerate(dims)]
+    units = _units(arrays, dims, unit)
     rows = []
     for index in np.ndindex(values.shape):
         if len(rows) == limit:
             rows.append([name, f"... {values.size - limit} more", "", ""])
             break
         at = ", ".join(f"{dim} {labels[i][k]}" for i, (dim, k) in enumerate(zip(dims, index)))
-        rows.append([name, at, _cell(values[index]), unit])
+        rows.append([name, at, _cell(values[index]), units(index)])
     return rows
+
+
+def _units(arrays: "Arrays", dims: tuple, unit: str):
+    """Unit of each value: the variable's, or per signal (a ``unit`` coordinate) for
+    variables in "signal unit"."""
+    coord = arrays.coords.get("unit")
+    if unit != "signal unit" or coord is None or coord[0] not in dims:
+        return lambda index: unit
+    axis = dims.index(coord[0])
+    return lambda index: str(coord[1][index[axis]])
 
 
 def _labels(arrays: "Arrays", dim: str, n: int) -> list[str]:

@@ -102,3 +102,24 @@ def test_readme_commands_are_what_ci_runs():
         command = block.splitlines()[1]
         assert command.startswith("python3 -m venv --clear .venv && .venv/bin/pip install -e ")
     assert "readme_command test-command" in (root / ".ci" / "run").read_text()
+
+
+def test_readme_quick_start_runs_as_written(tmp_path, monkeypatch):
+    """The README's Quick start block runs unchanged (in a scratch folder) and the numbers its
+    comments state hold: 17 modes below 3 kHz from 462.6 Hz, the resolved dynamic-factor
+    maxima 1.0588 / 1.0392, and the figure it saves is written."""
+    from pathlib import Path
+
+    import matplotlib
+    matplotlib.use("Agg")
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    code = re.search(r"## Quick start\n.*?```python\n(.*?)```", readme, re.S).group(1)
+    monkeypatch.chdir(tmp_path)
+    scope: dict = {}
+    exec(compile(code, "README.md (Quick start)", "exec"), scope)
+    modes, response = scope["modes"], scope["response"]
+    assert len(modes.frequencies) == 17 and modes.frequencies[0] == pytest.approx(462.6, abs=0.05)
+    assert response.maximum["G1-G2"] == pytest.approx(1.0588, abs=5e-5)
+    assert response.maximum["G3-G4"] == pytest.approx(1.0392, abs=5e-5)
+    assert (tmp_path / "dynamic_factor.png").stat().st_size > 10_000
+    assert scope["run"].rms("G1-G2.force") > 0.0
