@@ -28,10 +28,11 @@ from .._threads import single_blas
 from .._validation import check_int
 from ..components.bearing import BearingDamping
 from ..errors import ModelError
+from ..plotting import plot_damping_measure, plot_study_cases
 from ..report import table as _text_table
+from ..results import Arrays, speed_coords
 from .damping_spec import DampingSpec
 from .peaks import TOLERANCE
-from ..results import Arrays, speed_coords
 
 _ZERO_BEARING = BearingDamping((0.0,) * 3, (0.0,) * 3)
 
@@ -345,7 +346,6 @@ class DampingStudy:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_damping_measure, plot_study_cases
         cases = [c for c in self.cases[1:] if group is None or _group(c) == group]
         if torque is None:
             return plot_damping_measure(self, cases, axes)

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
+from ..plotting_nvh import plot_housing_response
 from ..results import Arrays, Tabulated, speed_coords
 
 
@@ -87,7 +88,6 @@ class HousingResponse(Tabulated):
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_nvh import plot_housing_response
         return plot_housing_response(self, ax)
 
 

@@ -10,6 +10,7 @@ from scipy.linalg import eig, eigh
 
 from .._threads import single_blas
 from ..errors import ModelError, SolverError
+from ..plotting import plot_frequencies
 from ..results import Arrays, name_labels
 from .linearization import Linearization, linearize
 from .mode_energy import classify
@@ -173,7 +174,6 @@ class ModalResult:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_frequencies
         return plot_frequencies(self, axes) if index is None else self.plot_mode(index, axes)
 
 

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
+from ..plotting_time import plot_spectrum
 from ..results import Arrays, FieldsFile, Tabulated, speed_coords
 
 
@@ -81,7 +82,6 @@ class Spectrum(Tabulated, FieldsFile):
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_time import plot_spectrum
         return plot_spectrum(self, ax, order, unit)
 
 

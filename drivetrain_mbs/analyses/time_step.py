@@ -34,6 +34,7 @@ from typing import Literal
 import numpy as np
 
 from ..errors import ModelError, ResolutionWarning
+from ..plotting_time import plot_step_convergence
 from ..results import Arrays, FieldsFile, Tabulated
 
 PERIOD_ERROR = 0.005
@@ -404,7 +405,6 @@ class StepConvergence(Tabulated, FieldsFile):
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_time import plot_step_convergence
         return plot_step_convergence(self, ax)
 
 

@@ -22,6 +22,7 @@ from scipy.optimize import brentq, least_squares
 
 from ..errors import ModelError, SolverError
 from ..results import Arrays, FieldsFile, Tabulated
+from .bearing_plots import plot_compact_error
 from .compact_bearing import CompactStiffness, PowerLaw
 
 _SAMPLES = 40
@@ -250,7 +251,6 @@ class CompactError(Tabulated, FieldsFile):
         matplotlib.figure.Figure
             The figure.
         """
-        from .bearing_plots import plot_compact_error
         return plot_compact_error(self, ax)
 
 

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import check_instance, check_real
+from ..plotting import plot_iso6336
 from ..results import Arrays, FieldsFile, Tabulated
 
 N_PER_MM_UM = 1e9
@@ -234,7 +235,6 @@ class ISO6336Result(Tabulated, FieldsFile):
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_iso6336
         return plot_iso6336(self, ax)
 
 
