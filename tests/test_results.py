@@ -244,6 +244,15 @@ def test_plain_results_round_trip_through_a_file(results, name, tmp_path):
     assert not list(tmp_path.glob(".tmp-*"))  # written atomically, nothing left over
 
 
+def test_a_time_response_round_trips_through_its_two_files(results, tmp_path):
+    run = results["TimeResponse"]
+    run.save(tmp_path / "run")
+    again = dm.TimeResponse.load(tmp_path / "run")
+    for key, (_, values, _) in run.to_arrays().data.items():
+        np.testing.assert_array_equal(again.to_arrays().data[key][1], values, err_msg=key)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.json", "run.npz"]
+
+
 def test_a_result_file_of_another_class_or_schema_is_refused(results, tmp_path):
     path = results["StiffnessCurve"].save(tmp_path / "curve")
     with pytest.raises(ModelError, match="not LoadDistribution"):

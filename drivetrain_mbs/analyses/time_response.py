@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -9,6 +10,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from .._files import atomic_write
 from ..errors import ModelError
 from ..results import Arrays, Tabulated
 from .nvh_time import erp_history
@@ -300,6 +302,9 @@ class TimeResponse(Tabulated):
     def save(self, path: str | Path) -> None:
         """Write the run as ``<path>.npz`` (arrays) and ``<path>.json`` (names, units, info).
 
+        Each file is written atomically (`drivetrain_mbs._files.atomic_write`): a crash
+        leaves the old file or the new one, whole.
+
         Parameters
         ----------
         path : str or Path
@@ -308,12 +313,14 @@ class TimeResponse(Tabulated):
         base = Path(path).with_suffix("")
         names = list(self.signals)
         extra = {} if self.housing_velocity is None else {"housing_velocity": self.housing_velocity}
-        np.savez_compressed(base.with_suffix(".npz"), time=self.time, input_speed=self.input_speed,
+        buffer = io.BytesIO()
+        np.savez_compressed(buffer, time=self.time, input_speed=self.input_speed,
                             input_angle=self.input_angle,
                             signals=np.array([self.signals[n] for n in names]), **extra)
         meta = {"schema_version": SCHEMA_VERSION, "names": names, "units": self.units,
                 "info": self.info}
-        base.with_suffix(".json").write_text(json.dumps(meta, indent=1), encoding="utf-8")
+        atomic_write(base.with_suffix(".npz"), buffer.getvalue())
+        atomic_write(base.with_suffix(".json"), json.dumps(meta, indent=1).encode("utf-8"))
 
     @classmethod
     def load(cls, path: str | Path) -> "TimeResponse":
