@@ -73,7 +73,7 @@ def plot_load_distribution(dist, ax=None):
     ax.set_ylabel("normal contact load (N)", labelpad=28)
     ax.set_title(f"{dist.bearing}: element loads\nmax {dist.max_load:,.0f} N, "
                  f"{dist.loaded_elements} loaded, {dist.speed * _RPM:,.0f} rpm", fontsize=9)
-    ax.legend(loc="lower left", bbox_to_anchor=(-0.1, -0.12), fontsize=8)
+    ax.legend(loc="upper left", bbox_to_anchor=(-0.15, 1.02), fontsize=8)
     return fig
 
 
