@@ -138,6 +138,10 @@ def arrays_table(arrays: "Arrays", names=None, *, limit: int = 200) -> str:
         Columns quantity, at (the coordinate labels), value, unit.
     """
     names = list(names or arrays.table or arrays.data)
+    unknown = [n for n in names if n not in arrays.data]
+    if unknown:
+        raise ModelError(f"no variable {unknown[0]!r} (the result has {', '.join(arrays.data)})",
+                         "names")
     rows = []
     for name in names:
         rows.extend(_variable_rows(arrays, name, limit))

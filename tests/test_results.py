@@ -229,6 +229,8 @@ def test_tables_show_the_arrays_values(results):
     first = results["StaticResult"].table().splitlines()[2].split()
     load = results["StaticResult"].bearings[first[2].rstrip(",")]
     assert float(first[-2]) == pytest.approx(load.force[0], rel=1e-5)
+    with pytest.raises(ModelError, match="no variable 'stifness'"):
+        curve.table(["stifness"])
 
 
 @pytest.mark.parametrize("name", sorted(SAVED - {"TimeResponse"}))
