@@ -11,7 +11,7 @@ analyses. All quantities are SI; `drivetrain_mbs.units` has ``mm``, ``deg``,
 """
 
 from . import units
-from ._version import __version__
+from drivetrain_base.version import __version__
 from .components import (Bearing, BearingCatalog, BearingDamping, BearingStiffness,
                          ConstantStiffness, Disk, EngineExcitation, Gear, GearPair, Material,
                          OperatingPoint, Shaft, ShaftSegment)
@@ -27,8 +27,8 @@ from .components import (ISO6336Result, ISO6336Stiffness, MeshDamping, MeshDampi
 from .components import HousingMounts, Mount
 from .errors import ModelError, ResolutionWarning, SolverError
 from .gearbox import Gearbox
-from .namemap import NameMap
-from .operating_state import MeshState, OperatingState
+from drivetrain_base.namemap import NameMap
+from .gearbox.operating_state import MeshState, OperatingState
 from . import examples  # noqa: E402  (needs Gearbox)
 from .analyses import (CampbellResult, DampingSpec, DampingStudy, ForcedResponse,  # noqa: E402
                        Linearization, ModalResult, StaticResult, TimeResponse, campbell, compare,
@@ -37,7 +37,7 @@ from .analyses import (ErpField, ErpHistory, ErpSpectrum, HousingResponse, Regio
                        erp, erp_db, erp_history, erp_spectrum, housing_response,
                        surface_erp)
 from .analyses.time_step import StepChoice, StepConvergence  # noqa: E402
-from .components.series_stiffness import SeriesStiffness  # noqa: E402
+from .components.bearings.series_stiffness import SeriesStiffness  # noqa: E402
 from .exudyn_model import BuildOptions  # noqa: E402
 from .studies import Study, StudyInterrupted, load_study, register_analysis  # noqa: E402
 

@@ -27,9 +27,9 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from ._files import atomic_write
-from .errors import ModelError
-from .report import table as _text_table
+from drivetrain_base.atomic_files import atomic_write
+from drivetrain_base.errors import ModelError
+from drivetrain_base.text_table import table as _text_table
 
 
 @runtime_checkable
@@ -401,7 +401,7 @@ class FieldsFile:
     Plain fields are numbers, text, booleans, None, numpy arrays of numbers
     or text and tuples/lists of those. One ``.npz`` file holds every array
     field and a JSON member with the class name, the schema version and the
-    other fields; it is written atomically (`drivetrain_mbs._files`), read
+    other fields; it is written atomically (`drivetrain_base.atomic_files`), read
     without pickle.
     """
 

@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from drivetrain_mbs._validation import check_real
-from drivetrain_mbs.errors import ModelError
+from drivetrain_base.validation import check_real
+from drivetrain_base.errors import ModelError
 
 from .elements import ELEMENTS
 

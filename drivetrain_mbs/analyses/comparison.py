@@ -5,6 +5,8 @@ from __future__ import annotations
 import csv
 from dataclasses import dataclass
 from pathlib import Path
+from drivetrain_base.text_table import table
+from ..plotting.time_plots import plot_signals
 
 import numpy as np
 
@@ -48,7 +50,6 @@ class Comparison:
         str
             One row per signal.
         """
-        from ..report import table
         return table(self._header(), self._cells())
 
     def to_markdown(self) -> str:
@@ -91,7 +92,6 @@ class Comparison:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_time import plot_signals
         runs = dict(zip(self.labels, (self.run_a, self.run_b)))
         return plot_signals(runs, list(names), True, axes)
 

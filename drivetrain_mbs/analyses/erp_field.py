@@ -14,7 +14,9 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ModelError
+from ..plotting.erp_plots import plot_erp_fields
 from ..results import Arrays, Tabulated
+from .erp_power import erp_db
 
 
 @dataclass(frozen=True)
@@ -79,7 +81,6 @@ class ErpField(Tabulated):
         """
         import meshio
 
-        from .nvh import erp_db
         s = _surface(self.housing)
         dens = self.triangle_density()
         with np.errstate(invalid="ignore"):
@@ -106,7 +107,6 @@ class ErpField(Tabulated):
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_nvh import plot_erp_fields
         return plot_erp_fields([self], axes=None if ax is None else [ax], vmax=vmax, db=db)
 
     def to_arrays(self) -> Arrays:

@@ -8,10 +8,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import eig, eigh
 
+from drivetrain_base.text_table import table
+from drivetrain_base.validation import check_real
 from .._threads import single_blas
 from ..errors import ModelError, SolverError
-from ..plotting import plot_frequencies
+from ..plotting import plot_frequencies, plot_mode
 from ..results import Arrays, name_labels
+from .argument_checks import check_flag
 from .linearization import Linearization, linearize
 from .mode_energy import classify
 
@@ -105,7 +108,6 @@ class ModalResult:
         str
             Plain-text table like the damping article's Table 4.
         """
-        from ..report import table
         speeds = (self.critical_speeds(mesh, harmonic) * 30 / math.pi
                   if self.linearization.model.box.meshes else np.full(len(self.frequencies), np.nan))
         rows = []
@@ -130,7 +132,6 @@ class ModalResult:
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting import plot_mode
         return plot_mode(self, index, axes)
 
     def to_arrays(self) -> Arrays:
@@ -200,8 +201,6 @@ def modal(box, operating=None, options=None, max_frequency: float = 10_000.0,
     ModalResult
         Modes up to ``max_frequency``.
     """
-    from .._validation import check_real
-    from .arguments import check_flag
     check_real(max_frequency, "max_frequency", unit="Hz", minimum=0.0, strict_minimum=True)
     check_flag(gyroscopic, "gyroscopic")
     return modes_of(linearize(box, operating, options), max_frequency, gyroscopic)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
-from ..plotting_time import plot_spectrum
+from ..plotting.time_plots import plot_spectrum, plot_waterfall
 from ..results import Arrays, FieldsFile, Tabulated, speed_coords
 
 
@@ -216,7 +216,6 @@ class Waterfall(Tabulated, FieldsFile):
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_time import plot_waterfall
         return plot_waterfall(self, ax, orders, unit)
 
     def to_arrays(self) -> Arrays:

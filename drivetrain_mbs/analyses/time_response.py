@@ -10,11 +10,14 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from .._files import atomic_write
+from drivetrain_base.atomic_files import atomic_write
+from drivetrain_base.text_table import table
 from ..errors import ModelError
+from ..plotting.time_plots import plot_signals
 from ..results import Arrays, Tabulated
-from .nvh_time import erp_history
+from .erp_history import erp_history
 from .signals import Spectrum, Waterfall, amplitude_spectrum, order_spectrum, waterfall
+from .time_step import StepConvergence, describe_run
 
 SCHEMA_VERSION = 1
 """Version of the time-response file layout."""
@@ -248,7 +251,6 @@ class TimeResponse(Tabulated):
         str
             Plain-text table.
         """
-        from ..report import table
         rows = [[n, self.units.get(n, ""), f"{np.mean(x):.4g}", f"{self.max(n):.4g}",
                  f"{self.rms(n):.4g}", f"{self.peak_to_peak(n):.4g}"]
                 for n, x in self.signals.items()]
@@ -262,7 +264,6 @@ class TimeResponse(Tabulated):
         StepConvergence or None
             Acceleration RMS at the run's step and at half of it; None if not computed.
         """
-        from .time_step import StepConvergence
         data = self.info.get("step_convergence")
         return None if data is None else StepConvergence.from_info(data)
 
@@ -275,7 +276,6 @@ class TimeResponse(Tabulated):
         str
             Plain text, one item per line.
         """
-        from .time_step import describe_run
         return describe_run(self.info, self.step_convergence())
 
     def plot(self, names=None, spectrum: bool = False, axes=None):
@@ -295,14 +295,13 @@ class TimeResponse(Tabulated):
         matplotlib.figure.Figure
             The figure.
         """
-        from ..plotting_time import plot_signals
         names = names or [n for n in self.signals if n.endswith(".force") and "-" in n]
         return plot_signals({"": self}, names, spectrum, axes)
 
     def save(self, path: str | Path) -> None:
         """Write the run as ``<path>.npz`` (arrays) and ``<path>.json`` (names, units, info).
 
-        Each file is written atomically (`drivetrain_mbs._files.atomic_write`): a crash
+        Each file is written atomically (`drivetrain_base.atomic_files.atomic_write`): a crash
         leaves the old file or the new one, whole.
 
         Parameters

@@ -33,8 +33,9 @@ from typing import Literal
 
 import numpy as np
 
+from drivetrain_base.text_table import table
 from ..errors import ModelError, ResolutionWarning
-from ..plotting_time import plot_step_convergence
+from ..plotting.time_plots import plot_step_convergence
 from ..results import Arrays, FieldsFile, Tabulated
 
 PERIOD_ERROR = 0.005
@@ -336,7 +337,6 @@ class StepConvergence(Tabulated, FieldsFile):
         str
             Plain text.
         """
-        from ..report import table
         rows = [[n, f"{a:.4g}", f"{b:.4g}", f"{100 * c:+.2f}", f"{100 * e:+.2f}"]
                 for n, a, b, c, e in zip(self.names, self.rms, self.rms_half, self.change,
                                          self.error)]

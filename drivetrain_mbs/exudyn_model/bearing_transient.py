@@ -29,15 +29,21 @@ Constant laws stay native spring-dampers in every mode.
 
 from __future__ import annotations
 
+import inspect
+import warnings
+
+import exudyn as exu
 import numpy as np
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
+from ..components.bearings.bearing import BearingStiffness
+from ..components.bearings.compact_bearing import CompactStiffness
 from .laws import BEARING_TO_MODEL, bearing_user_function
-
-BEARING_LAW_MODES = ("auto", "compact", "exact", "tangent")
-"""How non-constant bearing laws act in time integration."""
+from .registry import Part
 
 
-def transient_functions(model, name: str, part, law, displacement5: np.ndarray):
+def transient_functions(model: BuiltModel, name: str, part: Part, law: BearingStiffness,
+                        displacement5: np.ndarray) -> object:
     """The spring user function of one bearing for the model's ``bearing_laws`` mode.
 
     Parameters
@@ -63,22 +69,24 @@ def transient_functions(model, name: str, part, law, displacement5: np.ndarray):
     damping = np.asarray(model.mbs.GetObjectParameter(part.item, "damping"), dtype=float)
     if mode == "exact":
         return bearing_user_function(law, speed, damping)
-    cache = model.__dict__.setdefault("_bearing_functions", {})
-    key = (name, damping.tobytes(), mode)
-    if key not in cache:
-        native = (_native_law(law, mode, speed, displacement5) if mode != "auto" else
-                  _better_native_law(model, name, law, speed, displacement5))
-        cache[key] = _symbolic(model, part, native, damping)
-    return cache[key]
+
+    def create():
+        if mode == "auto":
+            native, choice = _better_native_law(name, law, speed, displacement5)
+            model.record_bearing_law_choice(name, choice)
+        else:
+            native = _native_law(law, mode, speed, displacement5)
+        return _symbolic(model, part, native, damping)
+    return model.cached_user_function(("bearing", name, damping.tobytes(), mode), create)
 
 
 WARN_ERROR = 0.5
 """Stiffness error of the better native form above which ``"auto"`` warns (fraction)."""
 
 
-def _better_native_law(model, name: str, law, speed: float, u5: np.ndarray):
-    """The compact or the tangent form, whichever follows the law better near the static load."""
-    import warnings
+def _better_native_law(name: str, law, speed: float, u5: np.ndarray) -> tuple:
+    """The compact or the tangent form, whichever follows the law better near the static load,
+    and the choice with both forms' errors (``{"law": ..., "compact": e, "tangent": e}``)."""
     forms, errors = {}, {}
     for mode in ("compact", "tangent"):
         try:
@@ -88,18 +96,17 @@ def _better_native_law(model, name: str, law, speed: float, u5: np.ndarray):
             errors[mode] = float("inf")
     # the tangent on a tie; a form that could not be built is never chosen
     choice = min(forms, key=lambda m: (errors[m], m != "tangent"))
-    model.__dict__.setdefault("bearing_law_choice", {})[name] = {"law": choice, **errors}
     if errors[choice] > WARN_ERROR:
         warnings.warn(f"bearing {name}: neither native form follows its law within "
                       f"{WARN_ERROR:.0%} around the static load (compact "
                       f"{errors['compact']:.0%}, tangent {errors['tangent']:.0%}); "
                       "BuildOptions(bearing_laws='exact') evaluates the full law",
-                      stacklevel=4)
-    return forms[choice]
+                      stacklevel=6)  # BuiltModel.set_phase
+    return forms[choice], {"law": choice, **errors}
 
 
 NEAR_CASES = ("0.8 x", "1 x", "1.2 x", "operating +")
-"""Load cases of `compact_fit.reference_cases` that judge a native form: 0.8-1.25 times the
+"""Load cases of `stiffness_law.reference_cases` that judge a native form: 0.8-1.25 times the
 static load and the vibration amplitudes about it (not the torque-range cases 0.5 and 1.5)."""
 
 
@@ -117,7 +124,7 @@ def _form_error(law, native, speed: float) -> float:
 
 def _native_law(law, mode: str, speed: float, u5: np.ndarray):
     """The compact form fitted at the static displacement, or the law linearized there."""
-    from ..components.compact_bearing import CompactStiffness
+    from ..components.bearings.compact_bearing import CompactStiffness
     if mode == "tangent":
         k = law.stiffness_matrix(u5, speed)
         force = law.forces(u5, speed)
@@ -131,14 +138,11 @@ def _native_law(law, mode: str, speed: float, u5: np.ndarray):
 
 
 def _takes_displacement(law) -> bool:
-    import inspect
     return "displacement" in inspect.signature(law.compact).parameters
 
 
 def _symbolic(model, part, compact, damping: np.ndarray):
     """Native symbolic user function: damping D v plus the compact law's reaction."""
-    import exudyn as exu
-    from exudyn.advancedUtilities import CreateSymbolicUserFunction
     sym = exu.symbolic
     idx = list(BEARING_TO_MODEL)
 

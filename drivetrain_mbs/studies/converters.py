@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from ..analyses.campbell import CampbellResult
 from ..analyses.damping_study import DampingStudy
-from ..analyses.harmonic import ForcedResponse
+from ..analyses.forced_response import ForcedResponse
 from ..analyses.modal import ModalResult
 from ..analyses.static import StaticResult
 

@@ -14,9 +14,9 @@ time_response_arrays = TimeResponse.to_arrays
 
 def register_simulate() -> None:
     """Register `simulate` for studies (arguments: duration, step, housing, discard, ...)."""
-    from ..analyses.transient import simulate
-    from . import arguments
-    from .registry import register_analysis
+    from ..analyses.simulate import simulate
+    from . import argument_decoders as arguments
+    from .analysis_registry import register_analysis
     register_analysis("simulate", simulate, None,
                       {"options": arguments.decode_options, "damping": arguments.decode_damping,
                        "probes": arguments.decode_points},

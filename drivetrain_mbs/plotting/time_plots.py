@@ -1,0 +1,158 @@
+"""Plots of time-domain runs: signals and spectra of one or more runs, run-up waterfalls."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .axes import given_or_grid, given_or_new
+
+
+def signal_label(name: str) -> str:
+    """Readable words of a signal name: ``"G1.bending_acceleration"`` -> ``"G1 bending acceleration"``.
+
+    Parameters
+    ----------
+    name : str
+        A signal of a `TimeResponse` (``<item>.<quantity>[.<part>]``).
+
+    Returns
+    -------
+    str
+        The item and the quantity in words.
+    """
+    item, _, rest = name.partition(".")
+    return f"{item} {rest.replace('.', ' ').replace('_', ' ')}".strip()
+
+
+def plot_signals(runs: dict, names, spectrum: bool = False, axes=None,
+                 max_frequency: float | None = None):
+    """Time histories or amplitude spectra of signals of one or more runs.
+
+    Parameters
+    ----------
+    runs : dict
+        Label -> TimeResponse; an empty label draws no legend.
+    names : sequence of str
+        Signal names, one panel each.
+    spectrum : bool, optional
+        Draw amplitude spectra instead of time histories.
+    axes : sequence of matplotlib Axes, optional
+        One per signal; a new figure when omitted.
+    max_frequency : float, optional
+        Upper end of the spectrum axis (Hz); default just above the 4th harmonic
+        of the highest mesh frequency of the runs. Spectra use a logarithmic
+        amplitude axis (four decades below the largest line).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    names = list(names)
+    axes = given_or_grid(axes, len(names), 1, (9, 2.6 * len(names)))
+    for ax, name in zip(axes, names):
+        for label, run in runs.items():
+            unit = run.units.get(name, run.units.get(name + ".radial", ""))
+            if spectrum:
+                spec = run.spectrum(name)
+                ax.plot(spec.frequency, spec.amplitude, lw=0.8, label=label or None)
+                ax.set(xlabel="frequency (Hz)", ylabel=f"{signal_label(name)} amplitude ({unit})")
+                mesh = max(run.info.get("mesh_frequencies", {}).values(), default=None)
+                top = max_frequency or (4.3 * mesh if mesh else float(spec.frequency[-1]))
+                ax.set_xlim(0.0, min(top, float(spec.frequency[-1])))
+                ax.set_yscale("log")
+                peak = max(float(spec.amplitude.max()), ax.get_ylim()[1] if ax.lines[:-1] else 0.0)
+                ax.set_ylim(1e-4 * peak, 2.0 * peak)
+            else:
+                ax.plot(run.time, run._signal(name), lw=0.6, label=label or None)
+                ax.set(xlabel="time (s)", ylabel=f"{signal_label(name)} ({unit})")
+        ax.set_title(name, fontsize=9)
+        ax.grid(True, alpha=0.3)
+        if any(runs):
+            ax.legend(fontsize=8, title="run")
+    axes[0].figure.tight_layout()
+    return axes[0].figure
+
+
+def plot_waterfall(result, ax=None, orders=(), unit: str = "signal unit"):
+    """Colour map of slice spectra against input speed, with order lines.
+
+    Parameters
+    ----------
+    result : Waterfall
+        Slice spectra of a run-up.
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure when omitted.
+    orders : sequence of (str, float), optional
+        (label, Hz per rad/s of input speed) lines.
+    unit : str, optional
+        Unit of the amplitude, for the colour bar's label.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    ax = given_or_new(ax, (8, 5))
+    rpm = result.speed * 30 / np.pi
+    mesh = ax.pcolormesh(rpm, result.frequency, result.amplitude.T, shading="nearest", cmap="viridis")
+    ax.figure.colorbar(mesh, ax=ax, label=f"amplitude ({unit})")
+    for label, per_speed in orders:
+        ax.plot(rpm, per_speed * result.speed, "w--", lw=0.8)
+        ax.annotate(label, (rpm[-1], per_speed * result.speed[-1]), color="w", fontsize=7)
+    ax.set(xlabel="input speed (rpm)", ylabel="frequency (Hz)", title="Waterfall",
+           ylim=(0, result.frequency[-1]))
+    return ax.figure
+
+
+def plot_spectrum(spectrum, ax=None, order: bool = False, unit: str = "signal unit"):
+    """Amplitude against frequency (or order) of one spectrum.
+
+    Parameters
+    ----------
+    spectrum : Spectrum
+        An amplitude or order spectrum.
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure when omitted.
+    order : bool, optional
+        The x axis is in orders of the input speed (else Hz).
+    unit : str, optional
+        Unit of the amplitude, for the axis label.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    ax = given_or_new(ax, (8, 3.5))
+    ax.plot(spectrum.frequency, spectrum.amplitude, lw=0.8)
+    ax.set(xlabel="order of the input speed (-)" if order else "frequency (Hz)",
+           ylabel=f"amplitude ({unit})")
+    ax.grid(True, alpha=0.3)
+    return ax.figure
+
+
+def plot_step_convergence(convergence, ax=None):
+    """RMS of every compared signal at the run's step and at half of it.
+
+    Parameters
+    ----------
+    convergence : StepConvergence
+        The step check of a run.
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    ax = given_or_new(ax, (8, 3.5))
+    x = np.arange(len(convergence.names))
+    ax.bar(x - 0.2, convergence.rms, 0.4, label=f"step {convergence.step:.3g} s")
+    ax.bar(x + 0.2, convergence.rms_half, 0.4, label=f"half step {convergence.step / 2:.3g} s")
+    ax.set_xticks(x, convergence.names, rotation=30, ha="right", fontsize=7)
+    ax.set(xlabel="signal", ylabel="acceleration RMS (m/s^2)")
+    ax.legend(fontsize=8)
+    ax.figure.tight_layout()
+    return ax.figure
