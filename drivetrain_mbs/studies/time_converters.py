@@ -7,16 +7,16 @@ run outside a study.
 
 from __future__ import annotations
 
+from ..analyses.simulate import simulate
 from ..analyses.time_response import TimeResponse
+from . import argument_decoders as arguments
+from .analysis_registry import register_analysis
 
 time_response_arrays = TimeResponse.to_arrays
 
 
 def register_simulate() -> None:
     """Register `simulate` for studies (arguments: duration, step, housing, discard, ...)."""
-    from ..analyses.simulate import simulate
-    from . import argument_decoders as arguments
-    from .analysis_registry import register_analysis
     register_analysis("simulate", simulate, None,
                       {"options": arguments.decode_options, "damping": arguments.decode_damping,
                        "probes": arguments.decode_points},
