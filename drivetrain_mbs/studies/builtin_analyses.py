@@ -1,9 +1,9 @@
 """Registration of the built-in analyses of studies (imported by `drivetrain_mbs.studies`).
 
 ``static``, ``modal``, ``campbell``, ``forced_response``, ``damping_study`` and
-``simulate``, in that order (`registered` lists them so). This module sits above
-the registry, the converters and the analyses, so none of them imports another
-to register.
+``simulate``, in that order (`registered` lists them so), each storing its
+result's own ``to_arrays()``. This module sits above the registry and the
+analyses, so neither imports the other to register.
 """
 
 from __future__ import annotations
