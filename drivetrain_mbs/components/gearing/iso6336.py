@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -28,6 +29,10 @@ from drivetrain_base.validation import check_instance, check_real
 from ...plotting import plot_iso6336
 from ...results import Arrays, FieldsFile, Tabulated
 from .gear_pair import GearPair
+
+if TYPE_CHECKING:  # annotations only: matplotlib loads when a figure is drawn
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 N_PER_MM_UM = 1e9
 """1 N/(mm um) in SI units (N/m per m of face width)."""
@@ -223,7 +228,7 @@ class ISO6336Result(Tabulated, FieldsFile):
         data["face_width"] = ((), np.array(self.face_width), "m")
         return Arrays(data, {}, tuple(data))
 
-    def plot(self, ax=None):
+    def plot(self, ax: Axes | None = None) -> Figure:
         """Bar chart of the single and mesh stiffness per face width (ISO 6336-1 c', c_gamma).
 
         Parameters
