@@ -7,13 +7,17 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..gearbox.summary import table
+import numpy as np
+
+from drivetrain_base.text_table import table
 from ..plotting.time_plots import plot_signals
+from ..results import Arrays
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
+
 
 
 @dataclass(frozen=True)
@@ -96,3 +100,42 @@ class Comparison:
         """
         runs = dict(zip(self.labels, (self.run_a, self.run_b)))
         return plot_signals(runs, list(names), True, axes)
+
+    def plot(self, names: Sequence[str] | None = None,
+             axes: Sequence[Axes] | None = None) -> Figure:
+        """Spectra of both runs overlaid (see `plot_spectra`).
+
+        Parameters
+        ----------
+        names : sequence of str, optional
+            Signals; default those of the table.
+        axes : sequence of matplotlib Axes, optional
+            One per signal; new figure when omitted.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        return self.plot_spectra(names or [r[0] for r in self.rows], axes)
+
+    def to_arrays(self) -> Arrays:
+        """Maxima, RMS and their changes per signal and run.
+
+        Returns
+        -------
+        Arrays
+            ``max``, ``rms`` over ``signal`` x ``run`` (the signal's unit, the
+            ``unit`` coordinate), ``max_change``, ``rms_change`` over ``signal`` (%).
+        """
+        rows = self.rows
+        data = {"max": (("signal", "run"), np.array([[r[2], r[3]] for r in rows]).reshape(-1, 2),
+                        "signal unit"),
+                "max_change": (("signal",), np.array([r[4] for r in rows], dtype=float), "%"),
+                "rms": (("signal", "run"), np.array([[r[5], r[6]] for r in rows]).reshape(-1, 2),
+                        "signal unit"),
+                "rms_change": (("signal",), np.array([r[7] for r in rows], dtype=float), "%")}
+        coords = {"signal": ("signal", np.array([r[0] for r in rows], dtype=str), "-"),
+                  "unit": ("signal", np.array([r[1] for r in rows], dtype=str), "-"),
+                  "run": ("run", np.array(self.labels, dtype=str), "-")}
+        return Arrays(data, coords, tuple(data))

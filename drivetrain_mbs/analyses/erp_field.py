@@ -16,6 +16,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..plotting.erp_plots import plot_erp_fields
+from ..results import Arrays, Tabulated
 from .erp_power import erp_db
 
 if TYPE_CHECKING:
@@ -26,7 +27,7 @@ if TYPE_CHECKING:
 
 
 @dataclass(frozen=True)
-class ErpField:
+class ErpField(Tabulated):
     """ERP of every surface patch at one operating state.
 
     Attributes
@@ -114,6 +115,24 @@ class ErpField:
             The figure.
         """
         return plot_erp_fields([self], axes=None if ax is None else [ax], vmax=vmax, db=db)
+
+    def to_arrays(self) -> Arrays:
+        """ERP and ERP density of every patch, and the selection's total.
+
+        Returns
+        -------
+        Arrays
+            ``erp`` (W) and ``erp_density`` (W/m^2) over ``patch``, ``selected``
+            (1 for the selected patches, -), the scalar ``total_erp`` (W).
+        """
+        n = len(self.values)
+        selected = np.zeros(n)
+        selected[np.asarray(self.patches, dtype=int)] = 1.0
+        data = {"erp": (("patch",), np.asarray(self.values, dtype=float), "W"),
+                "erp_density": (("patch",), self.density, "W/m^2"),
+                "selected": (("patch",), selected, "-"),
+                "total_erp": ((), np.array(self.total), "W")}
+        return Arrays(data, {"patch": ("patch", np.arange(n), "-")}, ("total_erp",))
 
 
 def _surface(housing):

@@ -18,6 +18,7 @@ from drivetrain_base.validation import check_choice
 from ..choices import ErpConvention, values
 from ..errors import ModelError
 from ..plotting.erp_plots import plot_erp_history
+from ..results import Arrays, Tabulated
 from .argument_checks import check_housing, check_result
 from .erp_field import ErpField
 from .erp_power import C_AIR, RHO_AIR, erp_factor
@@ -34,7 +35,7 @@ if TYPE_CHECKING:
 
 
 @dataclass(frozen=True)
-class ErpHistory:
+class ErpHistory(Tabulated):
     """ERP of the housing surface over time.
 
     Attributes
@@ -123,6 +124,18 @@ class ErpHistory:
             The figure.
         """
         return plot_erp_history([self, *others], ax, log)
+
+    def to_arrays(self) -> Arrays:
+        """ERP over time and its mean.
+
+        Returns
+        -------
+        Arrays
+            ``erp`` over ``time`` (W) and the scalar ``mean_erp`` (W).
+        """
+        data = {"erp": (("time",), self.total, "W"), "mean_erp": ((), np.array(self.mean), "W")}
+        coords = {"time": ("time", np.asarray(self.time, dtype=float), "s")}
+        return Arrays(data, coords, ("mean_erp",))
 
 
 def erp_history(run: TimeResponse, housing: ReducedHousing | None = None,

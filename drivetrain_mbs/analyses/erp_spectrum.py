@@ -19,6 +19,7 @@ from .._threads import single_blas
 from drivetrain_base.validation import check_int, check_real
 from ..errors import ModelError
 from ..plotting.erp_plots import plot_erp_spectrum
+from ..results import Arrays, Tabulated, name_labels, speed_coords
 from .argument_checks import check_speeds
 from .erp_field import ErpField
 from .erp_power import C_AIR, ERP_REFERENCE, RHO_AIR, erp_db, erp_factor
@@ -36,7 +37,7 @@ if TYPE_CHECKING:
 
 
 @dataclass(frozen=True)
-class ErpSpectrum:
+class ErpSpectrum(Tabulated):
     """ERP of the housing surface per input speed and excitation (frequency domain).
 
     Attributes
@@ -256,6 +257,27 @@ class ErpSpectrum:
             The figure.
         """
         return plot_erp_spectrum([self, *others], ax, db)
+
+    def to_arrays(self) -> Arrays:
+        """ERP per speed and source, summed, in dB, and its maxima.
+
+        Returns
+        -------
+        Arrays
+            ``erp`` over ``speed`` x ``source`` (W), ``erp_summed`` (W) and
+            ``erp_db`` (dB re 1e-12 W) over ``speed``, ``excitation_frequency``
+            (Hz), the grid's maximum ``max_erp_grid`` (W) and the resolved one
+            ``max_erp`` (W; inf undamped; the grid's with ``resolve=False``).
+        """
+        data = {"erp": (("speed", "source"), self.total, "W"),
+                "erp_summed": (("speed",), self.summed, "W"),
+                "erp_db": (("speed",), self.db(), "dB re 1e-12 W"),
+                "excitation_frequency": (("speed", "source"), self.frequencies, "Hz"),
+                "max_erp_grid": ((), np.array(self.maximum_grid), "W"),
+                "max_erp": ((), np.array(self.maximum if self.refinement is not None
+                                      or not self.bounded else self.maximum_grid), "W")}
+        coords = dict(speed_coords(self.speeds), source=("source", name_labels(self.labels), "-"))
+        return Arrays(data, coords, ("erp_db", "max_erp_grid", "max_erp"))
 
 
 @single_blas

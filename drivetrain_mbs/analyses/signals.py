@@ -8,7 +8,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import ModelError
-from ..plotting.time_plots import plot_waterfall
+from ..plotting.time_plots import plot_spectrum, plot_waterfall
+from ..results import Arrays, FieldsFile, Tabulated, speed_coords
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -17,7 +18,7 @@ if TYPE_CHECKING:
 
 
 @dataclass(frozen=True)
-class Spectrum:
+class Spectrum(Tabulated, FieldsFile):
     """Single-sided amplitude spectrum.
 
     Attributes
@@ -55,6 +56,40 @@ class Spectrum:
             raise ModelError(f"no spectral line within {width:g} of {near:g}", "near")
         i = np.flatnonzero(band)[np.argmax(self.amplitude[band])]
         return float(self.frequency[i]), float(self.amplitude[i])
+
+    def to_arrays(self) -> Arrays:
+        """Amplitude per line.
+
+        Returns
+        -------
+        Arrays
+            ``amplitude`` over ``line`` (the signal's unit) and the ``frequency``
+            coordinate (Hz, or orders for an order spectrum), ``resolution``.
+        """
+        data = {"amplitude": (("line",), np.asarray(self.amplitude), "signal unit"),
+                "resolution": ((), np.array(self.resolution), "Hz or order")}
+        coords = {"frequency": ("line", np.asarray(self.frequency, dtype=float), "Hz or order")}
+        return Arrays(data, coords, ("resolution",))
+
+    def plot(self, ax: Axes | None = None, order: bool = False,
+             unit: str = "signal unit") -> Figure:
+        """Amplitude against frequency (or order).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure when omitted.
+        order : bool, optional
+            The spectrum is an order spectrum (x axis in orders).
+        unit : str, optional
+            Unit of the amplitude, for the axis label.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        return plot_spectrum(self, ax, order, unit)
 
 
 def amplitude_spectrum(time: np.ndarray, values: np.ndarray, window: str = "hann") -> Spectrum:
@@ -154,7 +189,7 @@ def steady_state_time(time: np.ndarray, values: np.ndarray, windows: int = 10,
 
 
 @dataclass(frozen=True)
-class Waterfall:
+class Waterfall(Tabulated, FieldsFile):
     """Spectra of consecutive slices of a run-up.
 
     Attributes
@@ -171,7 +206,8 @@ class Waterfall:
     frequency: np.ndarray
     amplitude: np.ndarray
 
-    def plot(self, ax: Axes | None = None, orders: Sequence[tuple[str, float]] = ()) -> Figure:
+    def plot(self, ax: Axes | None = None, orders: Sequence[tuple[str, float]] = (),
+             unit: str = "signal unit") -> Figure:
         """Colour map of the slice spectra against input speed, with order lines.
 
         Parameters
@@ -180,13 +216,28 @@ class Waterfall:
             Where to draw; new figure when omitted.
         orders : sequence of (str, float), optional
             (label, frequency per unit input speed in Hz per rad/s) lines.
+        unit : str, optional
+            Unit of the amplitude, for the colour bar's label.
 
         Returns
         -------
         matplotlib.figure.Figure
             The figure.
         """
-        return plot_waterfall(self, ax, orders)
+        return plot_waterfall(self, ax, orders, unit)
+
+    def to_arrays(self) -> Arrays:
+        """Slice spectra over speed and frequency.
+
+        Returns
+        -------
+        Arrays
+            ``amplitude`` over ``speed`` x ``frequency`` (the signal's unit).
+        """
+        coords = dict(speed_coords(self.speed),
+                      frequency=("frequency", np.asarray(self.frequency, dtype=float), "Hz"))
+        return Arrays({"amplitude": (("speed", "frequency"), np.asarray(self.amplitude),
+                                     "signal unit")}, coords)
 
 
 def waterfall(time: np.ndarray, values: np.ndarray, speed: np.ndarray,

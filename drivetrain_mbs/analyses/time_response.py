@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -10,10 +11,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from drivetrain_base.atomic_files import atomic_write
+from drivetrain_base.text_table import table
 from ..errors import ModelError
-from ..gearbox.summary import table
 from ..plotting.time_plots import plot_signals
 from ..signal_names import of_kind, parse_signal
+from ..results import Arrays, Tabulated
+from .erp_history import erp_history
 from .signals import Spectrum, Waterfall, amplitude_spectrum, order_spectrum, waterfall
 from .time_step import StepConvergence, describe_run
 
@@ -27,7 +31,7 @@ SCHEMA_VERSION = 1
 
 
 @dataclass(frozen=True)
-class TimeResponse:
+class TimeResponse(Tabulated):
     """Named signals of a time-domain run.
 
     Signal names: ``<gear>.acceleration.x|y|z`` (m/s^2, housing frame),
@@ -304,6 +308,9 @@ class TimeResponse:
     def save(self, path: str | Path) -> None:
         """Write the run as ``<path>.npz`` (arrays) and ``<path>.json`` (names, units, info).
 
+        Each file is written atomically (`drivetrain_base.atomic_files.atomic_write`): a crash
+        leaves the old file or the new one, whole.
+
         Parameters
         ----------
         path : str or Path
@@ -312,12 +319,14 @@ class TimeResponse:
         base = Path(path).with_suffix("")
         names = list(self.signals)
         extra = {} if self.housing_velocity is None else {"housing_velocity": self.housing_velocity}
-        np.savez_compressed(base.with_suffix(".npz"), time=self.time, input_speed=self.input_speed,
+        buffer = io.BytesIO()
+        np.savez_compressed(buffer, time=self.time, input_speed=self.input_speed,
                             input_angle=self.input_angle,
                             signals=np.array([self.signals[n] for n in names]), **extra)
         meta = {"schema_version": SCHEMA_VERSION, "names": names, "units": self.units,
                 "info": self.info}
-        base.with_suffix(".json").write_text(json.dumps(meta, indent=1), encoding="utf-8")
+        atomic_write(base.with_suffix(".npz"), buffer.getvalue())
+        atomic_write(base.with_suffix(".json"), json.dumps(meta, indent=1).encode("utf-8"))
 
     @classmethod
     def load(cls, path: str | Path) -> "TimeResponse":
@@ -346,3 +355,33 @@ class TimeResponse:
         velocity = arrays["housing_velocity"] if "housing_velocity" in arrays.files else None
         return cls(arrays["time"], signals, meta["units"], arrays["input_speed"],
                    arrays["input_angle"], meta["info"], velocity)
+
+    def to_arrays(self) -> Arrays:
+        """Statistics of every signal of the run, their histories, and the run's figures.
+
+        Returns
+        -------
+        Arrays
+            ``rms``, ``max``, ``mean``, ``peak_to_peak`` over ``signal`` (each in the
+            signal's own unit, the ``unit`` coordinate), ``history`` over ``signal`` x
+            ``time``, ``seconds_per_step`` (s); with a flexible housing also ``erp``
+            (the mean ERP of the exterior surface, W).
+        """
+        names = list(self.signals)
+        stats = {key: np.array([getattr(self, fn)(n) for n in names])
+                 for key, fn in (("rms", "rms"), ("max", "max"), ("mean", "mean"),
+                                 ("peak_to_peak", "peak_to_peak"))}
+        data = {key: (("signal",), values, "signal unit") for key, values in stats.items()}
+        data["history"] = (("signal", "time"), np.array([self.signals[n] for n in names]),
+                           "signal unit")
+        data["seconds_per_step"] = ((), np.array(self.info.get("seconds_per_step", np.nan)), "s")
+        if self.housing_velocity is not None:
+            data["erp"] = ((), np.array(erp_history(self).mean), "W")
+        coords = {"signal": ("signal", np.array(names, dtype=str), "-"),
+                  "unit": ("signal", np.array([self.units.get(n, "") for n in names], dtype=str),
+                           "-"),
+                  "time": ("time", np.asarray(self.time, dtype=float), "s")}
+        table = ("rms", "max", "peak_to_peak") + (("erp",) if "erp" in data else ())
+        return Arrays(data, coords, table)
+
+

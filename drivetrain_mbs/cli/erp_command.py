@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from drivetrain_base.text_table import table
 from ..analyses import (DampingSpec, Region, erp_db, erp_history, erp_spectrum, forced_response,
                         simulate)
 from ..analyses.simulate import default_options
 from ..components.excitation import OperatingPoint
 from ..exudyn_model import BuildOptions
-from ..gearbox.summary import table
 from ..plotting.erp_plots import plot_erp_fields
 from .shared import RPM, prepare, save_figure, speed_range, write_csv
 

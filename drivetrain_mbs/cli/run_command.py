@@ -7,8 +7,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from drivetrain_base.text_table import table
 from ..analyses import DampingSpec, campbell, damping_study, forced_response, modal, static
-from ..gearbox.summary import table
 from .erp_command import add_erp_arguments, run_erp
 from .shared import RPM, prepare, save_figure, speed_range, write_csv
 from .transient_command import add_transient_arguments, run_transient

@@ -18,6 +18,7 @@ import numpy as np
 from .axes import given_or_grid, given_or_new
 
 if TYPE_CHECKING:
+    from ..components.gearing.iso6336 import ISO6336Result
     from collections.abc import Sequence
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
@@ -77,7 +78,8 @@ def plot_layout(box: Gearbox, axes: Sequence[Axes] | None = None) -> Figure:
         end.plot(c.dot(e_x) / _MM, c.dot(e_y) / _MM, "k+", ms=10)
     end.set_aspect("equal")
     end.autoscale_view()
-    end.set(title="End view (tip and reference circles)", xlabel="mm", ylabel="mm")
+    end.set(title="End view (tip and reference circles)", xlabel="transverse position x (mm)",
+            ylabel="transverse position y (mm)")
     _side_view(box, side, e_x, e_y, e_z, origin, Rectangle)
     return end.figure
 
@@ -117,6 +119,33 @@ def _axes_per_shaft(names, axes, height=2.2):
     return list(given_or_grid(axes, len(names), 1, (8, height * len(names))))
 
 
+def plot_frequencies(result: ModalResult, ax: Axes | None = None) -> Figure:
+    """Eigenfrequency of every mode, one marker per mode, coloured by mode kind.
+
+    Parameters
+    ----------
+    result : ModalResult
+        Modal analysis result.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    ax = given_or_new(ax, (7, 3.5))
+    numbers = np.arange(1, len(result.frequencies) + 1)
+    kinds = np.array(result.kinds, dtype=str)
+    for kind in dict.fromkeys(kinds):
+        chosen = kinds == kind
+        ax.plot(numbers[chosen], np.asarray(result.frequencies)[chosen], "o", label=f"{kind} mode")
+    ax.set(xlabel="mode number", ylabel="eigenfrequency (Hz)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return ax.figure
+
+
 def plot_mode(result: ModalResult, index: int, axes: Sequence[Axes] | None = None) -> Figure:
     """Mode shape along each shaft: both lateral directions, axial and torsion.
 
@@ -149,7 +178,7 @@ def plot_mode(result: ModalResult, index: int, axes: Sequence[Axes] | None = Non
         for col, label in ((1, "bending XY (u_y)"), (2, "bending YZ (u_z)"), (0, "axial (u_x)")):
             ax.plot(pos, u[:, col] / scale_u, label=label)
         ax.plot(pos, u[:, 3] / scale_t, "k--", lw=1, label="torsion (theta_x, own scale)")
-        ax.set(ylabel=name, ylim=(-1.1, 1.1))
+        ax.set(ylabel=f"{name}: shape (normalised)", ylim=(-1.1, 1.1))
         ax.axhline(0.0, color="0.6", lw=0.5)
     axes[0].set_title(f"mode {index + 1}: {result.frequencies[index]:.1f} Hz, "
                       f"{result.labels[index]}")
@@ -177,7 +206,7 @@ def plot_deflections(result: StaticResult, ax: Axes | None = None) -> Figure:
     for name, rows in result.deflections.items():
         radial = np.linalg.norm(rows[:, 1:4], axis=1)
         ax.plot(rows[:, 0] / _MM, radial / 1e-6, marker=".", label=name)
-    ax.set(xlabel="position along the shaft (mm)", ylabel="deflection (um)",
+    ax.set(xlabel="position along the shaft (mm)", ylabel="radial deflection (um)",
            title="Static shaft deflection")
     ax.legend()
     return ax.figure
@@ -244,6 +273,33 @@ def plot_periodic_curve(curve: PeriodicCurve, ax: Axes | None = None) -> Axes:
     return ax
 
 
+def plot_iso6336(result: ISO6336Result, ax: Axes | None = None) -> Figure:
+    """Single stiffness c' and mesh stiffness c_gamma_alpha of ISO 6336-1, per face width.
+
+    Parameters
+    ----------
+    result : ISO6336Result
+        Tooth stiffness values of a gear pair.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    ax = given_or_new(ax, (5, 3.5))
+    names = ["single c' (theoretical)", "single c'", "mesh c_gamma_alpha", "c_gamma_beta"]
+    values = np.array([result.theoretical_single, result.single, result.mesh,
+                       result.c_gamma_beta]) * 1e-9  # N/m^2 -> N/(mm um)
+    ax.bar(np.arange(4), values)
+    ax.set_xticks(np.arange(4), names, rotation=20, ha="right", fontsize=8)
+    ax.set(xlabel="stiffness value (ISO 6336-1 method B)",
+           ylabel="stiffness per face width (N/(mm um))")
+    ax.figure.tight_layout()
+    return ax.figure
+
+
 def plot_dynamic_factor(responses: dict, axes: Sequence[Axes] | None = None) -> Figure:
     """Dynamic factor against input speed, one panel per mesh, one curve per response.
 
@@ -274,7 +330,7 @@ def plot_dynamic_factor(responses: dict, axes: Sequence[Axes] | None = None) -> 
                 peak = response.resolved_peaks(mesh, count=1)[0]
                 marks.append((peak.speed * 30 / np.pi, peak.value, line.get_color()))
         _mark_peaks(ax, marks)
-        ax.set(title=f"Dynamic factor {mesh}", xlabel="input speed (rpm)", ylabel="dynamic factor (-)")
+        ax.set(title=f"Dynamic factor {mesh}", xlabel="input speed (rpm)", ylabel="dynamic factor")
         ax.grid(True, alpha=0.3)
         if any(responses):
             ax.legend(fontsize=8)
@@ -320,7 +376,8 @@ def plot_bearing_p2p(response: ForcedResponse, ax: Axes | None = None) -> Figure
     rpm = response.speeds * 30 / np.pi
     for name, p2p in response.bearing_force_p2p.items():
         ax.plot(rpm, p2p, lw=1, label=name)
-    ax.set(title="Peak-to-peak bearing forces", xlabel="input speed (rpm)", ylabel="force (N)")
+    ax.set(title="Peak-to-peak bearing forces", xlabel="input speed (rpm)",
+           ylabel="peak-to-peak bearing force (N)")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, ncol=2)
     return ax.figure
@@ -349,7 +406,7 @@ def plot_damping_measure(study: DampingStudy, cases: Sequence[str],
         for case in cases:
             ax.plot(study.torques, study.measure(case)[:, m], marker="o", label=case)
         ax.set(title=f"Damping measure {mesh}", xlabel="input torque (N m)",
-               ylabel="undamped baseline - resolved max DF (-)")
+               ylabel="damping measure: reduction of the peak dynamic factor")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     return axes[0].figure
@@ -389,7 +446,7 @@ def plot_study_cases(study: DampingStudy, torque_index: int, cases: Sequence[str
                           study.maximum[torque_index, j, m], line.get_color()))
         _mark_peaks(ax, marks)
         ax.set(title=f"{mesh} at {study.torques[torque_index]:g} N m", xlabel="input speed (rpm)",
-               ylabel="dynamic factor (-)")
+               ylabel="dynamic factor")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     return axes[0].figure

@@ -9,14 +9,15 @@ import numpy as np
 from .axes import given_or_new
 
 if TYPE_CHECKING:
+    from ..components.bearings.stiffness_law import CompactError
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
     from ..components.bearings.bearing_results import LoadDistribution, StiffnessCurve
 
 _RPM = 30.0 / np.pi
-_UNITS = {"radial": ("radial load F_x [N]", "k_xx [N/um]", 1e-6),
-          "axial": ("axial load F_z [N]", "k_zz [N/um]", 1e-6),
-          "tilting": ("moment M_y [N m]", "k_ryry [N m/mrad]", 1e-3)}
+_UNITS = {"radial": ("radial load F_x (N)", "radial stiffness k_xx (N/um)", 1e-6),
+          "axial": ("axial load F_z (N)", "axial stiffness k_zz (N/um)", 1e-6),
+          "tilting": ("tilting moment M_y (N m)", "tilting stiffness k_ryry (N m/mrad)", 1e-3)}
 
 
 def plot_stiffness_curve(curve: StiffnessCurve, ax: Axes | None = None) -> Figure:
@@ -43,7 +44,7 @@ def plot_stiffness_curve(curve: StiffnessCurve, ax: Axes | None = None) -> Figur
     ax.set_ylabel(ylabel)
     ax.set_title(f"{curve.bearing}: {curve.direction} stiffness")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(title="speed")
+    ax.legend(title="inner-ring speed")
     fig.tight_layout()
     return fig
 
@@ -71,7 +72,37 @@ def plot_load_distribution(dist: LoadDistribution, ax: Axes | None = None) -> Fi
     for psi, load, angle in zip(dist.azimuth, dist.inner_load, dist.inner_angle):
         if load > 0.05 * dist.max_load:
             ax.annotate(f"{np.degrees(angle):.0f} deg", (psi, load), fontsize=7, ha="center")
-    ax.set_title(f"{dist.bearing}: element loads [N]\nmax {dist.max_load:,.0f} N, "
+    ax.set_xlabel("azimuth of the rolling element (deg)")
+    ax.set_ylabel("normal contact load (N)", labelpad=28)
+    ax.set_title(f"{dist.bearing}: element loads\nmax {dist.max_load:,.0f} N, "
                  f"{dist.loaded_elements} loaded, {dist.speed * _RPM:,.0f} rpm", fontsize=9)
-    ax.legend(loc="lower left", bbox_to_anchor=(-0.1, -0.12), fontsize=8)
+    ax.legend(loc="upper left", bbox_to_anchor=(-0.15, 1.02), fontsize=8)
     return fig
+
+
+def plot_compact_error(error: CompactError, ax: Axes | None = None) -> Figure:
+    """Force, displacement and stiffness error of a compact law per load case.
+
+    Parameters
+    ----------
+    error : CompactError
+        Errors of a compact law against its full law.
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    ax = given_or_new(ax, (7.0, 3.5))
+    x = np.arange(len(error.labels))
+    for k, (name, values) in enumerate((("force error", error.force_error),
+                                        ("displacement error", error.displacement_error),
+                                        ("stiffness error", error.stiffness_error))):
+        ax.bar(x + (k - 1) * 0.27, 100.0 * np.asarray(values), 0.27, label=name)
+    ax.set_xticks(x, error.labels, rotation=30, ha="right", fontsize=7)
+    ax.set(xlabel="load case", ylabel="relative error of the compact law (%)")
+    ax.legend(fontsize=8)
+    ax.figure.tight_layout()
+    return ax.figure

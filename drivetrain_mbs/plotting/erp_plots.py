@@ -10,6 +10,7 @@ import numpy as np
 from .axes import given_or_new
 
 if TYPE_CHECKING:
+    from ..analyses.housing_response import HousingResponse
     from collections.abc import Sequence
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
@@ -148,7 +149,7 @@ def plot_erp_fields(fields: Sequence[ErpField], axes: Sequence[Axes] | None = No
         poly.set_facecolor(face)
         ax.set_box_aspect(np.ptp(x[:, [0, 2, 1]], axis=0))
         ax.view_init(*_view(f))
-        ax.set(xlabel="x (m)", ylabel="z (m)", zlabel="y (m)")
+        ax.set(xlabel="housing x (m)", ylabel="housing z (m)", zlabel="housing y (m)")
         ax.set_title(f"{f.title}\nERP {f.total:.3g} W", fontsize=9)
     fig = axes[0].figure
     cax = fig.add_axes([0.91, 0.2, 0.015, 0.6])
@@ -171,3 +172,30 @@ def _view(field) -> tuple[float, float]:
     elev = float(np.clip(np.degrees(np.arcsin(plotted[2])), -10.0, 60.0)) or 20.0
     azim = float(np.degrees(np.arctan2(plotted[1], plotted[0])))
     return elev, azim
+
+
+def plot_housing_response(response: HousingResponse, ax: Axes | None = None) -> Figure:
+    """Norm of the housing coordinates against input speed, one line per source.
+
+    Parameters
+    ----------
+    response : HousingResponse
+        Harmonic response of the housing.
+    ax : matplotlib Axes, optional
+        Where to draw; new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    ax = given_or_new(ax, (8, 4.0))
+    rpm = np.asarray(response.speeds) * 30 / math.pi
+    norm = np.linalg.norm(np.asarray(response.housing_response), axis=2)
+    for j, source in enumerate(response.sources):
+        ax.semilogy(rpm, norm[:, j], lw=1.0, label=f"excitation {source.name}")
+    ax.set(xlabel="input speed (rpm)",
+           ylabel="housing coordinate amplitude, 2-norm (m, rad or -)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return ax.figure

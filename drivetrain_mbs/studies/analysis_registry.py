@@ -4,11 +4,12 @@ Built in: ``static``, ``modal``, ``campbell``, ``forced_response``,
 ``damping_study`` and ``simulate`` (time domain). A new analysis plugs in with
 one call, as ``simulate`` does (`time_converters.register_simulate`)::
 
-    register_analysis("simulate", simulate, time_response_arrays,
+    register_analysis("simulate", simulate, None,
                       {"options": decode_options}, excluded=("operating", "progress"))
 
-(or without ``to_arrays`` when its result has a ``to_arrays()`` method
-returning `Arrays`). Worker processes find an analysis by name: they import
+(``None``: the result's own ``to_arrays()`` method, the result protocol of
+`drivetrain_mbs.results`; pass a converter ``result -> Arrays`` for a result
+without one). Worker processes find an analysis by name: they import
 the module that defines its function, so that module must register it at
 import (the built-ins are registered by importing `drivetrain_mbs.studies`, in
 `builtin_analyses`).

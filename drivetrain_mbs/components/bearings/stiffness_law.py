@@ -17,13 +17,19 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, Literal, get_args
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ...choices import BearingLawMode, values
 from ...errors import ModelError, SolverError
+from ...plotting.bearing_plots import plot_compact_error
+from ...results import Arrays, FieldsFile, Tabulated
+
+if TYPE_CHECKING:  # annotations only: matplotlib loads when a figure is drawn
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 BEARING_LAW_MODES: tuple[str, ...] = values(BearingLawMode)
 """The values of `drivetrain_mbs.choices.BearingLawMode` (how a non-constant bearing law acts
@@ -266,7 +272,7 @@ def moment_lever(law: BearingStiffness) -> float:
 
 
 @dataclass(frozen=True)
-class CompactError:
+class CompactError(Tabulated, FieldsFile):
     """Error of a compact law against the full law over load cases.
 
     Attributes
@@ -325,6 +331,38 @@ class CompactError:
         if not np.all(np.isfinite(self.displacement_error)):
             lines.append("no equil.: the compact law finds no equilibrium under that load")
         return "\n".join(lines)
+
+    def to_arrays(self) -> Arrays:
+        """Errors of the compact law per load case.
+
+        Returns
+        -------
+        Arrays
+            ``force_error``, ``displacement_error``, ``stiffness_error`` (-) over
+            ``case``; ``load`` over ``case`` x ``component`` (N, N m).
+        """
+        data = {"force_error": (("case",), self.force_error, "-"),
+                "displacement_error": (("case",), self.displacement_error, "-"),
+                "stiffness_error": (("case",), self.stiffness_error, "-"),
+                "load": (("case", "component"), self.loads, "N, N m")}
+        coords = {"case": ("case", np.array(self.labels, dtype=str), "-"),
+                  "component": ("component", np.array(["Fx", "Fy", "Fz", "Mx", "My"]), "-")}
+        return Arrays(data, coords, ("force_error", "displacement_error", "stiffness_error"))
+
+    def plot(self, ax: Axes | None = None) -> Figure:
+        """Bar chart of the three errors per load case.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure when omitted.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        return plot_compact_error(self, ax)
 
 
 def reference_cases(law: BearingStiffness, compact: BearingStiffness,

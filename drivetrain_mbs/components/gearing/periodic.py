@@ -25,12 +25,13 @@ from numpy.typing import ArrayLike
 from drivetrain_base.validation import check_int
 from ...errors import ModelError
 from ...plotting import plot_periodic_curve
+from ...results import Arrays, FieldsFile, Tabulated
 
 if TYPE_CHECKING:  # annotations only: matplotlib loads when a figure is drawn
     from matplotlib.axes import Axes
 
 
-class PeriodicCurve:
+class PeriodicCurve(Tabulated, FieldsFile):
     """Mixin of results sampled over one mesh period.
 
     Subclasses are dataclasses with ``angle`` (rad), ``teeth`` (z_A) and
@@ -137,6 +138,22 @@ class PeriodicCurve:
             The axes.
         """
         return plot_periodic_curve(self, ax)
+
+    def to_arrays(self) -> Arrays:
+        """The sampled quantity over one mesh period, with its mean and extremes.
+
+        Returns
+        -------
+        Arrays
+            The quantity (its unit) over ``angle`` (rad, rotation of gear A);
+            scalars ``mean``, ``max``, ``min``.
+        """
+        unit = self._unit
+        data = {self._quantity: (("angle",), np.asarray(self.samples, dtype=float), unit),
+                "mean": ((), np.array(self.mean), unit), "max": ((), np.array(self.max), unit),
+                "min": ((), np.array(self.min), unit)}
+        coords = {"angle": ("angle", np.asarray(self.angle, dtype=float), "rad")}
+        return Arrays(data, coords, ("mean", "max", "min"))
 
 
 def fourier_amplitudes(samples: ArrayLike, n: int) -> np.ndarray:
