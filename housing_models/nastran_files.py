@@ -126,9 +126,16 @@ def _read_deck(path: str | Path):
         with redirect_stdout(io.StringIO()):
             model.read_bdf(str(file), xref=False, punch=punch)
     except Exception as exc:  # pyNastran raises many kinds; its message names card and field
-        raise ModelError(f"pyNastran cannot read the file: {_first_line(exc)}",
-                         str(file)) from None
+        message = _first_line(exc)
+        raise ModelError(f"pyNastran cannot read the file: {message}",
+                         _card_path(str(file), message)) from None
     return model
+
+
+def _card_path(file: str, message: str) -> str:
+    """``file.CARD.id`` when pyNastran's message shows the card, else the file."""
+    card = re.search(r"card=\[\s*'([A-Z0-9]+)\*?',\s*'(\d+)'", message)
+    return f"{file}.{card.group(1)}.{card.group(2)}" if card else file
 
 
 def _first_line(exc: Exception) -> str:
@@ -167,8 +174,8 @@ def read_bdf(path: str | Path, *, scale: float | None = None, stress_scale: floa
     try:
         grid_ids, points = _grids(model)
         blocks, element_ids, pids = _solids(model, grid_ids)
-        material = _material(model, pids, stress, density)
         mesh = mesh_from_arrays(points, blocks, scale=scale, check=check)
+        material = _material(model, pids, stress, density)
     except ModelError as exc:
         raise exc.under(str(file)) from None
     used = np.unique(np.concatenate([conn.ravel() for _, conn in blocks]))
