@@ -8,7 +8,8 @@ The housing side of drivetrain_mbs:
   Hex8, Hex20) as sparse matrices;
 - `Bore`, `Foot`: interfaces found by geometry;
 - `craig_bampton` for plain matrices (`read_fe_matrix`: Abaqus / Ansys matrix
-  files through Exudyn's readers), `reduce_housing` for a housing with
+  files through Exudyn's readers; `nastran_files`: BDF meshes with their
+  material, DMIG and OP4 matrices through pyNastran, the ``nastran`` extra), `reduce_housing` for a housing with
   rigid-ring bores and fixed feet (native or through `exudyn.FEM`);
   `fem_interface` hands the same basis to Exudyn's FFRF tools;
 - `ReducedHousing`: the coupling-ready model (save/load, eigenfrequencies,

@@ -50,6 +50,12 @@ def test_box_bdf_imports_and_reduces_like_meshio(tmp_path, element):
     np.testing.assert_allclose(f_ours, f_meshio, rtol=1e-3)       # acceptance: 0.1 %
     # GRIDs in 16-character fields: the file reproduces the in-memory mesh itself
     np.testing.assert_allclose(f_ours, _reduced_frequencies(mesh, material), rtol=1e-9)
+    if element in ("tetra10", "hexahedron20"):
+        # Euler-Bernoulli cantilever, 1st bending in the 40 mm direction: (1.8751^2 / 2 pi)
+        # sqrt(E h^2 / (12 rho L^4)) = 826.8 Hz; shear (L/h = 5) lowers it by ~0.5 %
+        h, length = LENGTHS[2], LENGTHS[0]
+        euler = 1.8751 ** 2 / (2 * np.pi) * np.sqrt(71e9 * h ** 2 / (12 * 2710.0 * length ** 4))
+        assert f_ours[0] == pytest.approx(euler, rel=0.02)
     # density read: the consistent mass integrates to rho V exactly
     assert assemble(ours.mesh, ours.material).total_mass() == \
         pytest.approx(2710.0 * np.prod(LENGTHS), rel=1e-12)
