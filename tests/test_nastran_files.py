@@ -15,12 +15,15 @@ from pyNastran.bdf.bdf import BDF  # noqa: E402
 
 from drivetrain_base.errors import ModelError  # noqa: E402
 from drivetrain_base.material import Material  # noqa: E402
-from housing_models import assemble, craig_bampton, read_mesh, structured  # noqa: E402
+from housing_models import (Bore, Foot, assemble, craig_bampton, read_mesh,  # noqa: E402
+                            reduce_housing, structured)
 from housing_models import nastran_files as nf  # noqa: E402
 
 LENGTHS = (0.2, 0.05, 0.04)
 DIVISIONS = (6, 2, 2)
 N_MODES = 6
+RING_BORE = Bore("B1", (0.0, 0.0, 0.015), (0.0, 0.0, 1.0), 0.04, 0.03)   # as tests/housing_cases
+RING_FOOT = Foot("F1", (-0.021, -0.061, -0.001), (0.021, -0.0575, 0.031))
 
 
 def _clamped_face(mesh):
@@ -200,3 +203,20 @@ def test_grid_in_a_local_system_and_bad_matrices_are_refused(tmp_path):
     unsymmetric = np.array([[1.0, 2.0], [0.0, 1.0]])
     assert _error(nf.write_dmig, tmp_path / "u.pch",
                   {"K": (unsymmetric, [(1, 1), (1, 2)])}).path == "matrices.K"
+
+
+@pytest.mark.parametrize("element", ["tetra10", "hexahedron20"])
+def test_ring_housing_from_bdf_reduces_to_the_same_reduced_housing(tmp_path, element):
+    """BDF -> read_bdf -> reduce_housing (rigid-ring bore, fixed foot) gives the ReducedHousing
+    of the same file read by meshio: frequencies and bore compliance (acceptance 0.1 %)."""
+    mesh = structured.ring_mesh(0.04, 0.06, 0.03, 2, 16, 3, element)
+    file = nf.write_bdf(tmp_path / "ring.bdf", mesh, Material.aluminium())
+    deck = nf.read_bdf(file)
+    housings = [reduce_housing(assemble(m, deck.material), [RING_BORE], [RING_FOOT], 8,
+                               n_shapes=0) for m in (deck.mesh, read_mesh(file))]
+    ours, meshio_path = housings
+    np.testing.assert_allclose(ours.eigenfrequencies(), meshio_path.eigenfrequencies(),
+                               rtol=1e-3)
+    compliance = meshio_path.bore_compliance("B1")
+    np.testing.assert_allclose(ours.bore_compliance("B1"), compliance, rtol=1e-3,
+                               atol=1e-9 * abs(compliance).max())
