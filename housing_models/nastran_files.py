@@ -48,6 +48,7 @@ SOLID_CARDS: dict[str, dict[int, str]] = {
 }
 """Solid element cards read, by number of nodes: the `HousingMesh` cell type."""
 _NASTRAN_HEX20_TO_VTK = np.r_[0:12, 16:20, 12:16]
+_VTK_HEX20_TO_NASTRAN = np.argsort(_NASTRAN_HEX20_TO_VTK)
 _INSTALL_HINT = "reading Nastran files needs pyNastran: pip install 'drivetrain_mbs[nastran]'"
 
 MatrixForm = Literal["symmetric", "square", "rectangular"]
@@ -144,7 +145,8 @@ def _first_line(exc: Exception) -> str:
 
 
 def read_bdf(path: str | Path, *, scale: float | None = None, stress_scale: float = 1.0,
-             density_scale: float = 1.0, check: bool = True) -> NastranMesh:
+             density_scale: float = 1.0, ignore_cards: Sequence[str] = (),
+             check: bool = True) -> NastranMesh:
     """Read the solid mesh and material of a Nastran bulk-data file.
 
     Parameters
@@ -158,6 +160,10 @@ def read_bdf(path: str | Path, *, scale: float | None = None, stress_scale: floa
         Pascals per stress unit of MAT1 E (1e6 for N/mm^2) (Pa).
     density_scale : float, optional
         kg/m^3 per density unit of MAT1 RHO (1e12 for t/mm^3) (kg/m^3).
+    ignore_cards : sequence of str, optional
+        Element, rigid-element and mass cards to leave out (e.g. ``("RBE2", "CONM2")``:
+        the bores are modelled by `Bore` instead). Any other such card that is not a
+        solid is refused, so that nothing of the model is dropped silently.
     check : bool, optional
         Run `check_elements` on the mesh.
 
@@ -173,6 +179,7 @@ def read_bdf(path: str | Path, *, scale: float | None = None, stress_scale: floa
     model = _read_deck(file)
     try:
         grid_ids, points = _grids(model)
+        _refuse_unread(model, {str(c).upper() for c in ignore_cards})
         blocks, element_ids, pids = _solids(model, grid_ids)
         mesh = mesh_from_arrays(points, blocks, scale=scale, check=check)
         material = _material(model, pids, stress, density)
@@ -194,14 +201,21 @@ def _grids(model) -> tuple[np.ndarray, np.ndarray]:
     return ids, np.array([model.nodes[nid].xyz for nid in ids], dtype=float)
 
 
+def _refuse_unread(model, ignored: set[str]) -> None:
+    cards = [*model.elements.values(), *model.rigid_elements.values(), *model.masses.values()]
+    other = sorted({c.type for c in cards} - set(SOLID_CARDS) - ignored)
+    if other:
+        raise ModelError(f"cards other than {', '.join(SOLID_CARDS)} are not read: "
+                         f"{', '.join(other)}; pass ignore_cards={tuple(other)!r} to leave "
+                         f"them out", other[0])
+
+
 def _solids(model, grid_ids: np.ndarray):
     by_type: dict[str, list] = {}
-    other = sorted({e.type for e in model.elements.values() if e.type not in SOLID_CARDS})
-    if other:
-        raise ModelError(f"element cards other than {', '.join(SOLID_CARDS)} are not read: "
-                         f"{', '.join(other)}", other[0])
     for eid in sorted(model.elements):
         element = model.elements[eid]
+        if element.type not in SOLID_CARDS:
+            continue
         by_type.setdefault(_cell_type(element), []).append(element)
     blocks, eids, pids = [], [], set()
     for kind, elements in by_type.items():
@@ -233,6 +247,10 @@ def _material(model, pids: set, stress: float, density: float) -> Material:
     if missing:
         raise ModelError(f"elements refer to property {missing[0]}, which is not defined",
                          f"PSOLID.{missing[0]}")
+    shells = sorted(pid for pid in pids if model.properties[pid].type != "PSOLID")
+    if shells:
+        raise ModelError(f"solid elements refer to property {shells[0]}, a "
+                         f"{model.properties[shells[0]].type}, not a PSOLID", f"PSOLID.{shells[0]}")
     mids = sorted({model.properties[pid].mid for pid in pids})
     if len(mids) != 1:
         raise ModelError(f"the solids use {len(mids)} materials ({mids}); the housing FE "
@@ -279,8 +297,7 @@ def write_bdf(path: str | Path, mesh: HousingMesh, material: Material, *,
     _full_deck(model, f"housing mesh, {mesh.n_nodes} nodes, SI units (m, kg, s)")
     eid = 1
     for kind, conn in mesh.blocks:
-        for cell in ids[conn[:, _NASTRAN_HEX20_TO_VTK.argsort()] if kind == "hexahedron20"
-                        else conn]:
+        for cell in ids[conn[:, _VTK_HEX20_TO_NASTRAN] if kind == "hexahedron20" else conn]:
             _add_solid(model, kind, eid, [int(n) for n in cell])
             eid += 1
     return _write_model(model, Path(path))
@@ -422,8 +439,7 @@ def fe_dofs(grid_ids: Sequence[int]) -> tuple[tuple[int, int], ...]:
     return tuple((int(g), c) for g in grid_ids for c in (1, 2, 3))
 
 
-def write_dmig(path: str | Path, matrices: Mapping[str, tuple], *,
-               digits: int = 16) -> Path:
+def write_dmig(path: str | Path, matrices: Mapping[str, tuple]) -> Path:
     """Write real symmetric matrices as DMIG cards (lower triangle, large field, double).
 
     Parameters
@@ -433,17 +449,13 @@ def write_dmig(path: str | Path, matrices: Mapping[str, tuple], *,
     matrices : mapping of str to (matrix, dofs)
         DMIG name (at most 8 characters) -> (symmetric square matrix, dense or
         sparse, in the units of the model; its ``(grid, component)`` row labels).
-    digits : int, optional
-        Accepted for clarity: pyNastran writes DMIG in 16-character large fields,
-        which keeps about 10 significant digits; only 16 is accepted.
+        The 16-character fields keep 10 significant digits.
 
     Returns
     -------
     Path
         The file written.
     """
-    if digits != 16:
-        raise ModelError("DMIG are written in 16-character fields only", "digits")
     model = _bdf_class()(log=_quiet_log())
     for name, (matrix, dofs) in matrices.items():
         _add_dmig(model, _dmig_name(name), matrix, list(dofs))

@@ -173,7 +173,16 @@ def test_bad_bdf_files_are_model_errors_naming_card_and_field(tmp_path):
                                       "PSOLID         1       1\nPSOLID         2       1"
                                       "\nCPENTA        99       2       1       2       3"
                                       "       4       5       6"))
-    assert err.path.endswith("CPENTA") and "CPENTA" in str(err)
+    assert err.path.endswith("CPENTA") and "ignore_cards=('CPENTA',)" in str(err)
+    rbe2 = _edited(tmp_path, "PSOLID         1       1", "PSOLID         1       1\n"
+                   "RBE2         100       1  123456       2       3", name="rbe2.bdf")
+    assert _error(nf.read_bdf, rbe2).path.endswith("RBE2")
+    assert nf.read_bdf(rbe2, ignore_cards=["rbe2"]).mesh.n_elements == 12
+    shell = _edited(tmp_path, "PSOLID         1       1", "PSOLID         1       1\n"
+                    "PSHELL         3       1    .002", name="shell.bdf")
+    (tmp_path / "shell.bdf").write_text(shell.read_text().replace("CTETRA         2       1",
+                                                                   "CTETRA         2       3", 1))
+    assert "a PSHELL, not a PSOLID" in str(_error(nf.read_bdf, tmp_path / "shell.bdf"))
     err = _error(nf.read_bdf, _edited(tmp_path, "CTETRA         2       1",
                                       "CTETRA         2       5"))
     assert err.path.endswith("PSOLID.5")
