@@ -11,8 +11,9 @@ maps them onto the housing side:
   punch file) -> `NastranMatrix` (a symmetric sparse matrix and the
   ``(grid, component)`` label of each row), with `NastranMatrix.dof_index` to
   name the boundary DOFs of `craig_bampton`.
-- `read_op4` / `write_op4`: OP4 matrices (ASCII; binary files as pyNastran
-  reads them) -> plain arrays, e.g. reduced ``KAA``/``MAA``.
+- `read_op4` / `write_op4`: OP4 matrices -> plain arrays, e.g. reduced
+  ``KAA``/``MAA``; ASCII is written and tested, binary files go to pyNastran's
+  reader untested (its binary writer fails, so no test file can be made).
 
 Units: Nastran has none; a deck in N, mm, t (tonne) is common. ``scale``
 (metres per length unit) scales the GRID coordinates as in `read_mesh`, and
