@@ -15,8 +15,8 @@ from pyNastran.bdf.bdf import BDF  # noqa: E402
 
 from drivetrain_base.errors import ModelError  # noqa: E402
 from drivetrain_base.material import Material  # noqa: E402
-from housing_models import (Bore, Foot, assemble, craig_bampton, read_mesh,  # noqa: E402
-                            reduce_housing, structured)
+from housing_models import (Bore, Foot, assemble, catalog, craig_bampton,  # noqa: E402
+                            read_mesh, reduce_housing, structured)
 from housing_models import nastran_files as nf  # noqa: E402
 
 LENGTHS = (0.2, 0.05, 0.04)
@@ -194,6 +194,27 @@ def test_bad_bdf_files_are_model_errors_naming_card_and_field(tmp_path):
     (tmp_path / "two.bdf").write_text(two.read_text().replace("CTETRA         2       1",
                                                                "CTETRA         2       2", 1))
     assert _error(nf.read_bdf, tmp_path / "two.bdf").path.endswith("PSOLID.MID")
+
+
+def test_a_partial_quadratic_tetra_is_refused_with_its_id(tmp_path):
+    good = nf.write_bdf(tmp_path / "good.bdf", structured.box_mesh(LENGTHS, (2, 1, 1),
+                                                                    "tetra10"), Material.steel())
+    lines = good.read_text().splitlines()
+    first = next(i for i, line in enumerate(lines) if line.startswith("CTETRA         1 "))
+    lines[first + 1] = lines[first + 1][:-8]                     # drop the 10th node (G10)
+    partial = tmp_path / "partial.bdf"
+    partial.write_text("\n".join(lines) + "\n")
+    err = _error(nf.read_bdf, partial)
+    assert err.path.endswith("CTETRA.1.G") and "has 9 nodes" in str(err)
+
+
+def test_a_catalog_housing_goes_out_and_back_through_op4(tmp_path):
+    """Data out: a ReducedHousing's matrices for another code, unchanged on reading back."""
+    housing = catalog.load("ev_two_stage")
+    file = nf.write_op4(tmp_path / "ev.op4", {"KAA": housing.stiffness, "MAA": housing.mass})
+    back = nf.read_op4(file)
+    np.testing.assert_array_equal(back["KAA"], housing.stiffness)
+    np.testing.assert_array_equal(back["MAA"], housing.mass)
 
 
 def test_grid_in_a_local_system_and_bad_matrices_are_refused(tmp_path):
