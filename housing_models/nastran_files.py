@@ -5,7 +5,8 @@ maps them onto the housing side:
 
 - `read_bdf`: GRID, CTETRA (4 or 10 nodes), CHEXA (8 or 20 nodes), PSOLID and
   MAT1 of a bulk-data file -> `NastranMesh` (a `HousingMesh` in metres, its
-  `Material` and the GRID id of every node), ready for `assemble`;
+  `Material` and the GRID id of every node), ready for `assemble`; GRIDs in
+  local coordinate systems (CORD1/2 R, C, S) are placed in the basic system;
   `write_bdf` writes a `HousingMesh` and its material back.
 - `read_dmig` / `write_dmig`: DMIG matrices (e.g. ``KAAX``, ``MAAX`` of a
   punch file) -> `NastranMatrix` (a symmetric sparse matrix and the
@@ -194,12 +195,28 @@ def _grids(model) -> tuple[np.ndarray, np.ndarray]:
     if not model.nodes:
         raise ModelError("the file has no GRID cards", "GRID")
     ids = np.array(sorted(model.nodes), dtype=np.int64)
-    for nid in ids:
-        grid = model.nodes[nid]
-        if grid.cp not in (0, None):
-            raise ModelError(f"GRID {nid} is given in coordinate system CP={grid.cp}; only "
-                             f"the basic system (CP=0 or blank) is read", f"GRID.{nid}.CP")
-    return ids, np.array([model.nodes[nid].xyz for nid in ids], dtype=float)
+    local = [nid for nid in ids if model.nodes[nid].cp not in (0, None)]
+    if not local:
+        return ids, np.array([model.nodes[nid].xyz for nid in ids], dtype=float)
+    missing = [nid for nid in local if model.nodes[nid].cp not in model.coords]
+    if missing:
+        nid = missing[0]
+        raise ModelError(f"GRID {nid} is given in coordinate system CP={model.nodes[nid].cp},"
+                         f" which the file does not define", f"GRID.{nid}.CP")
+    _cross_reference_grids(model)
+    return ids, np.array([model.nodes[nid].get_position() for nid in ids], dtype=float)
+
+
+def _cross_reference_grids(model) -> None:
+    """Resolve the coordinate systems of the GRIDs only (elements are read by id)."""
+    off = dict.fromkeys(("xref_elements", "xref_nodes_with_elements", "xref_properties",
+                         "xref_masses", "xref_materials", "xref_loads", "xref_constraints",
+                         "xref_aero", "xref_sets", "xref_optimization"), False)
+    try:
+        model.cross_reference(xref_nodes=True, **off)
+    except Exception as exc:  # pyNastran raises many kinds on bad coordinate cards
+        raise ModelError(f"pyNastran cannot place the GRIDs in the basic system: "
+                         f"{_first_line(exc)}", "CORD") from None
 
 
 def _refuse_unread(model, ignored: set[str]) -> None:

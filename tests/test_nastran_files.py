@@ -28,7 +28,7 @@ RING_FOOT = Foot("F1", (-0.021, -0.061, -0.001), (0.021, -0.0575, 0.031))
 
 def _clamped_face(mesh):
     """DOFs of the nodes on x = 0, the interface of the reduction."""
-    nodes = np.flatnonzero(np.isclose(mesh.nodes[:, 0], 0.0, atol=1e-12))
+    nodes = np.flatnonzero(np.isclose(mesh.nodes[:, 0], 0.0, atol=1e-6 * max(LENGTHS)))
     return (3 * nodes[:, None] + np.arange(3)).ravel()
 
 
@@ -217,10 +217,39 @@ def test_a_catalog_housing_goes_out_and_back_through_op4(tmp_path):
     np.testing.assert_array_equal(back["MAA"], housing.mass)
 
 
-def test_grid_in_a_local_system_and_bad_matrices_are_refused(tmp_path):
+def test_grids_in_local_coordinate_systems_land_in_the_basic_one(tmp_path):
+    """GRIDs in a rotated, shifted CORD2R (and one in a CORD2C) give the mesh written in basic
+    coordinates and so the same frequencies; the local coordinates (~0.3 m) keep 10 digits in
+    their 16-character fields: 1e-9 of the box size, frequencies 1e-7."""
+    mesh = structured.box_mesh(LENGTHS, (3, 1, 1), "tetra10")
+    origin, angle = np.array([0.3, -0.1, 0.05]), np.radians(30.0)
+    ex, ez = np.array([np.cos(angle), np.sin(angle), 0.0]), np.array([0.0, 0.0, 1.0])
+    axes = np.array([ex, np.cross(ez, ex), ez])
+    model = BDF(debug=None)
+    model.add_cord2r(5, list(origin), list(origin + ez), list(origin + ex))
+    model.add_cord2c(6, [0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0])
+    for nid, xyz in enumerate(mesh.nodes, start=1):
+        if nid == 1:                                  # cylindrical: r, theta (deg), z
+            r, theta = np.hypot(*xyz[:2]), np.degrees(np.arctan2(xyz[1], xyz[0]))
+            model.add_grid(nid, [r, theta, xyz[2]], cp=6)
+        else:
+            model.add_grid(nid, list(axes @ (xyz - origin)), cp=5)
+    model.add_mat1(1, 71e9, None, 0.33, rho=2710.0)
+    model.add_psolid(1, 1)
+    for eid, cell in enumerate(mesh.blocks[0][1] + 1, start=1):
+        model.add_ctetra(eid, 1, [int(n) for n in cell])
+    model.write_bdf(str(tmp_path / "local.bdf"), size=16, is_double=True)
+    read = nf.read_bdf(tmp_path / "local.bdf")
+    np.testing.assert_allclose(read.mesh.nodes, mesh.nodes, atol=1e-9 * max(LENGTHS))
+    np.testing.assert_allclose(_reduced_frequencies(read.mesh, read.material),
+                               _reduced_frequencies(mesh, Material.aluminium()), rtol=1e-7)
+
+
+def test_grid_in_an_undefined_system_and_bad_matrices_are_refused(tmp_path):
     local = _edited(tmp_path, "GRID*                  3                              0.",
                     "GRID*                  3               4              0.")
-    assert _error(nf.read_bdf, local).path.endswith("GRID.3.CP")
+    err = _error(nf.read_bdf, local)
+    assert err.path.endswith("GRID.3.CP") and "does not define" in str(err)
     square = BDF(debug=None)
     square.add_dmig("KX", 1, 2, 2, 0, None, [(1, 1), (1, 1)], [(1, 1), (1, 2)], Real=[1.0, 2.0])
     square.write_bdf(str(tmp_path / "sq.pch"), size=16)
