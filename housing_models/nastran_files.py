@@ -237,13 +237,26 @@ def _solids(model, grid_ids: np.ndarray):
         by_type.setdefault(_cell_type(element), []).append(element)
     blocks, eids, pids = [], [], set()
     for kind, elements in by_type.items():
-        conn = np.searchsorted(grid_ids, [_node_ids(e) for e in elements])
+        conn = _node_indices(grid_ids, elements)
         if kind == "hexahedron20":
             conn = conn[:, _NASTRAN_HEX20_TO_VTK]
         blocks.append((kind, conn))
         eids.extend(e.eid for e in elements)
         pids.update(e.pid for e in elements)
     return blocks, np.array(eids, dtype=np.int64), pids
+
+
+def _node_indices(grid_ids: np.ndarray, elements: list) -> np.ndarray:
+    """0-based node indices of the elements' GRIDs; a GRID that does not exist is refused."""
+    nodes = np.array([_node_ids(e) for e in elements], dtype=np.int64)
+    index = np.minimum(np.searchsorted(grid_ids, nodes), len(grid_ids) - 1)
+    bad = np.flatnonzero((grid_ids[index] != nodes).any(axis=1))
+    if bad.size:
+        element = elements[bad[0]]
+        missing = sorted(set(nodes[bad[0]].tolist()) - set(grid_ids.tolist()))
+        raise ModelError(f"{element.type} {element.eid} refers to GRID {missing[0]}, which "
+                         f"the file does not define", f"{element.type}.{element.eid}.G")
+    return index
 
 
 def _cell_type(element) -> str:

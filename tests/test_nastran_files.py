@@ -186,6 +186,9 @@ def test_bad_bdf_files_are_model_errors_naming_card_and_field(tmp_path):
     err = _error(nf.read_bdf, _edited(tmp_path, "CTETRA         2       1",
                                       "CTETRA         2       5"))
     assert err.path.endswith("PSOLID.5")
+    err = _error(nf.read_bdf, _edited(tmp_path, "CTETRA         2       1       1",
+                                      "CTETRA         2       1     999"))
+    assert err.path.endswith("CTETRA.2.G") and "GRID 999" in str(err)
     no_rho = _edited(tmp_path, "    7850.", "")
     assert _error(nf.read_bdf, no_rho).path.endswith("MAT1.1.RHO")
     two = _edited(tmp_path, "PSOLID         1       1",
