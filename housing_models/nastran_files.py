@@ -11,7 +11,8 @@ maps them onto the housing side:
 - `read_dmig` / `write_dmig`: DMIG matrices (e.g. ``KAAX``, ``MAAX`` of a
   punch file) -> `NastranMatrix` (a symmetric sparse matrix and the
   ``(grid, component)`` label of each row), with `NastranMatrix.dof_index` to
-  name the boundary DOFs of `craig_bampton`.
+  name the boundary DOFs of `craig_bampton`; `fe_model_from_dmig` puts Nastran's
+  matrices on the deck's mesh for `reduce_housing` (bores and feet by geometry).
 - `read_op4` / `write_op4`: OP4 matrices -> plain arrays, e.g. reduced
   ``KAA``/``MAA``; ASCII is written and tested, binary files go to pyNastran's
   reader untested (its binary writer fails, so no test file can be made).
@@ -42,6 +43,7 @@ from drivetrain_base.errors import ModelError
 from drivetrain_base.material import Material
 from drivetrain_base.validation import check_real
 
+from .fe import FEModel
 from .mesh import HousingMesh, mesh_from_arrays
 
 SOLID_CARDS: dict[str, dict[int, str]] = {
@@ -438,20 +440,23 @@ def _dmig_matrix(card) -> NastranMatrix:
     values = np.asarray(card.Real, dtype=float)
     if not np.isfinite(values).all():
         raise ModelError("contains non-finite entries", key)
-    coo = sp.coo_matrix((values, (i, j)), shape=(len(dofs), len(dofs))).tocsr()
-    return NastranMatrix(card.name, _mirror(coo, key), dofs)
+    return NastranMatrix(card.name, _symmetric(i, j, values, len(dofs), key), dofs)
 
 
-def _mirror(matrix: sp.csr_matrix, key: str) -> sp.csr_matrix:
-    """Full matrix from one stored triangle (IFO=6 stores one), or check a full one."""
-    upper, lower = sp.triu(matrix, 1), sp.tril(matrix, -1)
-    if upper.nnz == 0 or lower.nnz == 0:
-        return (matrix + upper.T + lower.T).tocsr()
-    scale = max(abs(matrix).max(), 1e-300)
-    if abs(matrix - matrix.T).max() > 1e-9 * scale:
-        raise ModelError("holds entries on both sides of the diagonal that do not agree "
-                         "(not symmetric)", key)
-    return matrix
+def _symmetric(i: np.ndarray, j: np.ndarray, values: np.ndarray, n: int, key: str):
+    """Full matrix from IFO=6 entries: each pair (i, j) once, in either triangle; a pair
+    given twice (both triangles) must agree."""
+    lo, hi = np.maximum(i, j), np.minimum(i, j)
+    pairs, first, count = np.unique(lo * n + hi, return_index=True, return_counts=True)
+    if (count > 1).any():
+        kept = sp.coo_matrix((values[first], (lo[first], hi[first])), shape=(n, n)).tocsr()
+        again = sp.coo_matrix((values, (lo, hi)), shape=(n, n)).tocsr()
+        expected = kept.multiply(sp.coo_matrix((count, (lo[first], hi[first])), shape=(n, n)))
+        if abs(again - expected).max() > 1e-9 * max(abs(values).max(), 1e-300):
+            raise ModelError("gives an entry on both sides of the diagonal with different "
+                             "values (not symmetric)", key)
+    lower = sp.coo_matrix((values[first], (lo[first], hi[first])), shape=(n, n)).tocsr()
+    return (lower + sp.tril(lower, -1).T).tocsr()
 
 
 def fe_dofs(grid_ids: Sequence[int]) -> tuple[tuple[int, int], ...]:
@@ -468,6 +473,52 @@ def fe_dofs(grid_ids: Sequence[int]) -> tuple[tuple[int, int], ...]:
         ``3 * n_nodes`` labels: DOF ``3 * node + d`` is ``(grid_ids[node], d + 1)``.
     """
     return tuple((int(g), c) for g in grid_ids for c in (1, 2, 3))
+
+
+def fe_model_from_dmig(deck: NastranMesh, stiffness: NastranMatrix,
+                       mass: NastranMatrix) -> FEModel:
+    """An `FEModel` of the deck's mesh with the stiffness and mass Nastran assembled.
+
+    For `reduce_housing`: the bores and feet are found on the mesh geometry, the
+    matrices are Nastran's own (e.g. ``KAAX``/``MAAX`` punched with
+    ``PARAM,EXTOUT,DMIGPCH`` of the free, unconstrained structure), reordered to the
+    node-major DOFs of `assemble`.
+
+    Parameters
+    ----------
+    deck : NastranMesh
+        The mesh read with `read_bdf` from the same model.
+    stiffness, mass : NastranMatrix
+        The DMIG matrices (N/m and kg in SI; scale them before if the deck is not SI).
+        They must hold the translations (components 1-3) of every mesh node; rows of
+        other DOFs must be zero (solids have no rotations).
+
+    Returns
+    -------
+    FEModel
+        Mesh and material of ``deck``, the DMIG matrices.
+    """
+    order = {}
+    for key, matrix in (("stiffness", stiffness), ("mass", mass)):
+        order[key] = _fe_order(matrix, deck, key)
+    K = stiffness.matrix[order["stiffness"]][:, order["stiffness"]].tocsr()
+    M = mass.matrix[order["mass"]][:, order["mass"]].tocsr()
+    return FEModel(deck.mesh, deck.material, M, K)
+
+
+def _fe_order(matrix: NastranMatrix, deck: NastranMesh, key: str) -> np.ndarray:
+    index = {dof: i for i, dof in enumerate(matrix.dofs)}
+    wanted = fe_dofs(deck.grid_ids)
+    missing = [dof for dof in wanted if dof not in index]
+    if missing:
+        raise ModelError(f"DMIG {matrix.name} has no row for {missing[0]} (grid, component) "
+                         f"of the mesh ({len(missing)} missing)", key)
+    rows = np.array([index[dof] for dof in wanted])
+    rest = np.setdiff1d(np.arange(len(matrix.dofs)), rows)
+    if rest.size and abs(matrix.matrix[rest]).max() > 1e-12 * abs(matrix.matrix).max():
+        raise ModelError(f"DMIG {matrix.name} couples DOFs the solid mesh does not have, e.g. "
+                         f"{matrix.dofs[rest[0]]} (grid, component)", key)
+    return rows
 
 
 def write_dmig(path: str | Path, matrices: Mapping[str, tuple]) -> Path:
@@ -506,7 +557,10 @@ def _add_dmig(model, name: str, matrix, dofs: list) -> None:
     if A.shape != (len(dofs), len(dofs)) or abs(A - A.T).max() > 1e-12 * abs(A).max():
         raise ModelError("must be a symmetric square matrix with one label per row",
                          f"matrices.{name}")
-    low = sp.tril(A).tocoo()
+    labels = [tuple(int(v) for v in d) for d in dofs]
+    sort = np.array(sorted(range(len(labels)), key=labels.__getitem__))
+    dofs = [labels[k] for k in sort]                       # the triangle in label order
+    low = sp.tril(A[sort][:, sort]).tocoo()
     order = np.lexsort((low.row, low.col))
     gcj = [tuple(dofs[c]) for c in low.col[order]]
     gci = [tuple(dofs[r]) for r in low.row[order]]

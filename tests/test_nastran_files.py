@@ -134,6 +134,22 @@ def test_dmig_round_trip_and_craig_bampton_on_its_labels(tmp_path):
         k.dof_index([(1, 4)])
 
 
+def test_dmig_pairs_in_either_triangle_are_mirrored_and_must_agree(tmp_path):
+    """IFO=6 gives each off-diagonal pair once; a deck may mix the triangles."""
+    model = BDF(debug=None)
+    cols = [(1, 1), (1, 1), (1, 2), (1, 3), (1, 3)]
+    rows = [(1, 1), (1, 2), (1, 2), (1, 2), (1, 3)]       # (1,2)-(1,3) in the upper triangle
+    model.add_dmig("KMIX", 6, 2, 2, 0, None, cols, rows, Real=[4.0, -1.0, 5.0, -2.0, 6.0])
+    model.add_dmig("KBAD", 6, 2, 2, 0, None, [(1, 1), (1, 2), (1, 1), (1, 2)],
+                   [(1, 2), (1, 1), (1, 1), (1, 2)], Real=[-1.0, -1.5, 4.0, 5.0])
+    model.write_bdf(str(tmp_path / "mix.pch"), size=16)
+    mixed = nf.read_dmig(tmp_path / "mix.pch", names=["KMIX"])["KMIX"]
+    np.testing.assert_array_equal(mixed.matrix.toarray(),
+                                  [[4.0, -1.0, 0.0], [-1.0, 5.0, -2.0], [0.0, -2.0, 6.0]])
+    err = _error(nf.read_dmig, tmp_path / "mix.pch", names=["KBAD"])
+    assert err.path.endswith("DMIG.KBAD") and "not symmetric" in str(err)
+
+
 def test_op4_round_trip_of_reduced_matrices(tmp_path):
     fe = assemble(structured.box_mesh(LENGTHS, (4, 1, 1), "hexahedron20"), Material.steel())
     cb = craig_bampton(fe.mass, fe.stiffness, _clamped_face(fe.mesh), N_MODES)
@@ -282,3 +298,30 @@ def test_ring_housing_from_bdf_reduces_to_the_same_reduced_housing(tmp_path, ele
     compliance = meshio_path.bore_compliance("B1")
     np.testing.assert_allclose(ours.bore_compliance("B1"), compliance, rtol=1e-3,
                                atol=1e-9 * abs(compliance).max())
+
+
+def test_nastran_matrices_on_the_deck_mesh_reduce_to_the_same_housing(tmp_path):
+    """fe_model_from_dmig: K and M from DMIG (GRID ids descending, so the DMIG row order is
+    not the mesh order) on the BDF mesh -> reduce_housing equals the native reduction of the
+    same mesh (frequencies 1e-6: the DMIG keep 10 digits, see the DMIG test)."""
+    mesh = structured.ring_mesh(0.04, 0.06, 0.03, 2, 16, 3, "tetra10")
+    ids = 10 * np.arange(mesh.n_nodes, 0, -1)
+    deck = nf.read_bdf(nf.write_bdf(tmp_path / "ring.bdf", mesh, Material.aluminium(),
+                                    grid_ids=ids))
+    fe = assemble(mesh, Material.aluminium())
+    dofs = nf.fe_dofs(ids)                               # the original mesh's node order
+    matrices = nf.read_dmig(nf.write_dmig(tmp_path / "ring.pch", {
+        "KAAX": (fe.stiffness, dofs), "MAAX": (fe.mass, dofs)}))
+    from_nastran = nf.fe_model_from_dmig(deck, matrices["KAAX"], matrices["MAAX"])
+    housings = [reduce_housing(model, [RING_BORE], [RING_FOOT], 8, n_shapes=0)
+                for model in (from_nastran, fe)]
+    np.testing.assert_allclose(housings[0].eigenfrequencies(), housings[1].eigenfrequencies(),
+                               rtol=1e-6)
+    compliance = housings[1].bore_compliance("B1")
+    np.testing.assert_allclose(housings[0].bore_compliance("B1"), compliance, rtol=1e-5,
+                               atol=1e-9 * abs(compliance).max())
+    short = nf.NastranMatrix("KAAX", matrices["KAAX"].matrix[:-3, :-3],
+                             matrices["KAAX"].dofs[:-3])
+    with pytest.raises(ModelError, match="has no row for") as info:
+        nf.fe_model_from_dmig(deck, short, matrices["MAAX"])
+    assert info.value.path == "stiffness"
