@@ -300,7 +300,7 @@ def _material(model, pids: set, stress: float, density: float) -> Material:
 
 def write_bdf(path: str | Path, mesh: HousingMesh, material: Material, *,
               grid_ids: Sequence[int] | None = None) -> Path:
-    """Write a housing mesh and its material as a Nastran bulk-data deck (SI units).
+    """Write a housing mesh and its material as a Nastran SOL 103 deck (SI units).
 
     Parameters
     ----------
@@ -337,11 +337,14 @@ def write_bdf(path: str | Path, mesh: HousingMesh, material: Material, *,
 
 
 def _full_deck(model, title: str) -> None:
-    """Executive and case control, so that readers that need BEGIN BULK (meshio) read it."""
+    """Executive and case control of a free-free modal run (SOL 103, 20 modes by Lanczos),
+    so that the deck runs as it is and readers that need BEGIN BULK (meshio) read it."""
     from pyNastran.bdf.case_control_deck import CaseControlDeck
     model.sol = 103
     model.executive_control_lines = ["SOL 103", "CEND"]
-    model.case_control_deck = CaseControlDeck([f"TITLE = {title}"], log=model.log)
+    model.case_control_deck = CaseControlDeck([f"TITLE = {title}", "METHOD = 1"],
+                                              log=model.log)
+    model.add_eigrl(1, nd=20)
 
 
 def _add_solid(model, kind: str, eid: int, nodes: list[int]) -> None:
