@@ -338,7 +338,7 @@ def write_bdf(path: str | Path, mesh: HousingMesh, material: Material, *,
 
 def _full_deck(model, title: str) -> None:
     """Executive and case control of a free-free modal run (SOL 103, 20 modes by Lanczos),
-    so that the deck runs as it is and readers that need BEGIN BULK (meshio) read it."""
+    a complete modal deck, which readers that need BEGIN BULK (meshio) also read."""
     from pyNastran.bdf.case_control_deck import CaseControlDeck
     model.sol = 103
     model.executive_control_lines = ["SOL 103", "CEND"]
