@@ -17,6 +17,7 @@ import math
 import time
 
 import numpy as np
+from scipy.integrate import trapezoid
 
 import drivetrain_mbs as dm
 from drivetrain_mbs.components.gearing.mesh_contact import contact_path
@@ -40,8 +41,8 @@ def naive_tooth(tc: ToothCompliance, s: float) -> float:
     keep = p.y <= y_c
     y = np.append(p.y[keep], y_c)
     x = np.append(p.half_thickness[keep], np.interp(y_c, p.y, p.half_thickness))
-    bending = np.trapezoid((y_m - y) ** 2 / (2 / 3 * x ** 3), y) * math.cos(alpha_m) ** 2
-    area = np.trapezoid(1 / (2 * x), y)
+    bending = trapezoid((y_m - y) ** 2 / (2 / 3 * x ** 3), y) * math.cos(alpha_m) ** 2
+    area = trapezoid(1 / (2 * x), y)
     f = tc.foundation
     u = (y_m - p.root_radius) / (2 * p.root_radius * p.root_half_angle)
     found = math.cos(alpha_m) ** 2 * (f["L"] * u * u + f["M"] * u
