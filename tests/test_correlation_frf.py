@@ -16,31 +16,15 @@ H1 with 127 Hann segments is ~1 % (Bendat and Piersol, Random Data, 4th ed., eq.
 import numpy as np
 import pytest
 import scipy.linalg as la
-import scipy.signal as sg
 
 import housing_models
 from drivetrain_mbs.analyses.time_response import TimeResponse
 from drivetrain_mbs.correlation import estimate_frf, frf_from_arrays
 from drivetrain_mbs.errors import ModelError
+from housing_integration import respond
 
 FS = 25_600.0
 BAND = (100.0, 1200.0)
-
-
-def modal_displacements(housing, force, rows, fs):
-    """Displacements rows @ q of the housing under a force on its coordinates (exact FOH)."""
-    M, K, D = housing.mass, housing.stiffness, housing.damping_matrix()
-    w2, phi = la.eigh(K, M)
-    w = np.sqrt(w2)
-    zeta = np.diag(phi.T @ D @ phi) / (2 * w)
-    out = np.zeros((len(rows), force.shape[1]))
-    for i in range(len(w)):
-        a = np.array([[0.0, 1.0], [-w2[i], -2 * zeta[i] * w[i]]])
-        ss = (a, np.array([[0.0], [1.0]]), np.array([[1.0, 0.0]]), np.zeros((1, 1)))
-        sys = sg.cont2discrete(ss, 1 / fs, method="foh")
-        num, den = sg.ss2tf(*sys[:4])
-        out += np.outer(rows @ phi[:, i], sg.lfilter(num[0], den, phi[:, i] @ force))
-    return out
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +34,7 @@ def white_noise_run():
     f = np.random.default_rng(1).standard_normal(n)
     b = housing.interfaces["B1"].rows.T @ np.array([1.0, 0, 0, 0, 0, 0])
     rows = housing.measuring_points["top_middle"].rows
-    u = modal_displacements(housing, np.outer(b, f), rows, FS)
+    u = respond(housing, b, f, rows, FS)
     signals = {"B1.force.x": f} | {f"housing:top_middle.u.{a}": u[k] for k, a in enumerate("xyz")}
     units = {name: ("N" if name.startswith("B1") else "m") for name in signals}
     t = np.arange(n) / FS
