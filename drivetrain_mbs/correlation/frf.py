@@ -20,7 +20,6 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-import pyFRF
 
 from drivetrain_base.validation import check_int, check_real
 from ..errors import ModelError
@@ -55,6 +54,8 @@ class FRFEstimate:
         Number of Welch segments averaged (-).
     window : str
         Segment window.
+    estimator : str
+        The library that averaged the spectra, with its version.
     """
 
     frequency: np.ndarray
@@ -66,6 +67,7 @@ class FRFEstimate:
     units: tuple
     segments: int
     window: str
+    estimator: str = ""
 
     @property
     def resolution(self) -> float:
@@ -82,7 +84,7 @@ class FRFEstimate:
         """
         return "\n".join([
             f"Welch averages of {self.segments} segments ({self.window} window, "
-            f"{self.resolution:.4g} Hz lines), sdypy-frf (pyFRF) {pyFRF.__version__}",
+            f"{self.resolution:.4g} Hz lines), {self.estimator}",
             "H1 = G_xy / G_xx, H2 = G_yy / G_yx, coherence = H1 / H2",
             f"excitation {self.excitation!r}; responses {', '.join(self.responses)}"])
 
@@ -116,6 +118,15 @@ class FRFEstimate:
         return plot_frf(self.frequency, self.h1, self.h2, self.coherence,
                         [f"{r} / {self.excitation}" for r in self.responses], self.units,
                         max_frequency=max_frequency, axes=axes)
+
+
+def _pyfrf():
+    try:
+        import pyFRF  # an optional extra: drivetrain_mbs[correlation]
+    except ImportError as exc:
+        raise ImportError("FRF estimation needs sdypy-frf: pip install "
+                          "'drivetrain_mbs[correlation]'") from exc
+    return pyFRF
 
 
 def _segment(length: int | None, samples: int) -> int:
@@ -176,6 +187,7 @@ def frf_from_arrays(excitation: np.ndarray, responses: np.ndarray, *, sampling_r
                          "window")
     nseg = _segment(segment_length, x.size)
     nover = int(round(overlap * nseg))
+    pyFRF = _pyfrf()
     # pyFRF takes whole-number rates only; H1, H2 and the coherence are ratios of spectra
     # with one common scaling, so they do not depend on the rate: pass 1 sample per
     # unit time and put the lines at the true frequencies below.
@@ -189,7 +201,8 @@ def frf_from_arrays(excitation: np.ndarray, responses: np.ndarray, *, sampling_r
         coherence = np.real(estimator.get_coherence())
     return FRFEstimate(np.fft.rfftfreq(nseg, 1.0 / fs), h1, h2, coherence, exc_name, tuple(resp_names),
                        tuple(f"{u}/{exc_unit}" for u in resp_units),
-                       1 + (x.size - nseg) // (nseg - nover), window)
+                       1 + (x.size - nseg) // (nseg - nover), window,
+                       f"sdypy-frf (pyFRF {pyFRF.__version__})")
 
 
 def estimate_frf(run: Any, excitation: str, responses: Sequence[str], *,
