@@ -13,6 +13,7 @@ response by sinc^2(f / fs) <= 0.7 % at 1200 Hz (fs = 25.6 kHz); the random error
 H1 with 127 Hann segments is ~1 % (Bendat and Piersol, Random Data, 4th ed., eq. 9.90).
 """
 
+import matplotlib
 import numpy as np
 import pytest
 import scipy.linalg as la
@@ -22,6 +23,8 @@ from drivetrain_mbs.analyses.time_response import TimeResponse
 from drivetrain_mbs.correlation import estimate_frf, frf_from_arrays
 from drivetrain_mbs.errors import ModelError
 from housing_integration import respond
+
+matplotlib.use("Agg")
 
 FS = 25_600.0
 BAND = (100.0, 1200.0)
@@ -90,3 +93,21 @@ def test_bad_input_names_the_field():
     with pytest.raises(ModelError) as err:
         frf_from_arrays(np.arange(64.0), np.arange(64.0), sampling_rate=100.0, window="kaiser")
     assert err.value.path == "window"
+
+
+def test_estimate_frf_reads_a_run_and_plots(white_noise_run):
+    _, _, _, run = white_noise_run
+    est = estimate_frf(run, "B1.force.x", ["housing:top_middle.u.z"], segment_length=4096)
+    fig = est.plot(max_frequency=1200.0)
+    assert len(fig.axes) == 2 and len(fig.axes[0].lines) == 2     # H1, H2; coherence
+    coherence = fig.axes[1].lines[0].get_ydata()
+    assert coherence.max() <= 1.0 + 1e-9
+    assert est.describe().startswith("Welch averages of 511 segments")
+    uneven = TimeResponse(run.time ** 1.01, run.signals, run.units, run.input_speed,
+                          run.input_angle)
+    with pytest.raises(ModelError) as err:
+        estimate_frf(uneven, "B1.force.x", ["housing:top_middle.u.z"])
+    assert err.value.path == "run.time"
+    with pytest.raises(ModelError) as err:
+        estimate_frf(run, "B1.force.x", "housing:top_middle.u.z")
+    assert err.value.path == "responses"

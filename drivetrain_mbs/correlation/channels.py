@@ -73,3 +73,22 @@ def unit_of(run: Any, name: str) -> str:
         The unit.
     """
     return run.units.get(name, run.units.get(name + ".radial", ""))
+
+
+def check_labels(labels: Any) -> tuple[str, str]:
+    """Check the names of the two compared sides (tables and figures).
+
+    Parameters
+    ----------
+    labels : object
+        Candidate: a tuple of two non-empty strings.
+
+    Returns
+    -------
+    tuple of str
+        The labels.
+    """
+    if (not isinstance(labels, tuple) or len(labels) != 2
+            or not all(isinstance(x, str) and x for x in labels)):
+        raise ModelError("must be two non-empty names", "labels")
+    return labels

@@ -186,7 +186,7 @@ def frf_from_arrays(excitation: np.ndarray, responses: np.ndarray, *, sampling_r
         raise ModelError(f"must be 'hann', 'hamming', 'blackman' or 'none', got {window!r}",
                          "window")
     nseg = _segment(segment_length, x.size)
-    nover = int(round(overlap * nseg))
+    nover = min(int(round(overlap * nseg)), nseg - 1)
     pyFRF = _pyfrf()
     # pyFRF takes whole-number rates only; H1, H2 and the coherence are ratios of spectra
     # with one common scaling, so they do not depend on the rate: pass 1 sample per

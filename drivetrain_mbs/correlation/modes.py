@@ -23,6 +23,7 @@ from drivetrain_base.validation import check_real
 from ..errors import ModelError
 from ..gearbox.summary import table
 from ..plotting.correlation_plots import plot_mac
+from .channels import check_labels
 
 
 def _shapes(value: Any, key: str) -> np.ndarray:
@@ -35,9 +36,9 @@ def _shapes(value: Any, key: str) -> np.ndarray:
     if not np.all(np.isfinite(shapes)):
         raise ModelError("contains NaN or infinite values", key)
     norms = np.sum(np.abs(shapes) ** 2, axis=0)
-    if np.any(norms <= 1e-300 * max(float(norms.max()), 1e-300)) or not norms.max() > 0:
-        raise ModelError(f"mode {int(np.argmin(norms)) + 1} is zero on every degree of "
-                         "freedom", key)
+    if not norms.max() > 0 or np.any(norms <= 1e-24 * norms.max()):
+        raise ModelError(f"mode {int(np.argmin(norms)) + 1} is zero (below 1e-12 of the "
+                         "largest shape) on every compared degree of freedom", key)
     return shapes
 
 
@@ -258,9 +259,7 @@ def compare_modes(reference: Any, other: Any, *, min_mac: float = 0.5,
         frequencies and their relative shift.
     """
     min_mac = check_real(min_mac, "min_mac", unit="-", minimum=0.0, maximum=1.0)
-    if (not isinstance(labels, tuple) or len(labels) != 2
-            or not all(isinstance(x, str) and x for x in labels)):
-        raise ModelError("must be two non-empty names", "labels")
+    check_labels(labels)
     f_ref, f_other = _frequencies(reference, "reference"), _frequencies(other, "other")
     a, b, dofs = _common(reference, other)
     matrix = mac(a, b)

@@ -13,7 +13,7 @@ maximum is the largest absolute value, both over the chosen time window.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
@@ -22,7 +22,7 @@ from ..analyses.signals import amplitude_spectrum, order_spectrum
 from ..errors import ModelError
 from ..gearbox.summary import table
 from ..plotting.correlation_plots import plot_overlay
-from .channels import check_run, samples, unit_of
+from .channels import check_labels, check_run, samples, unit_of
 
 PlotDomain = Literal["time", "spectrum", "orders"]
 """What `Correlation.plot` draws: time histories, amplitude spectra or order spectra."""
@@ -93,8 +93,8 @@ class Correlation:
 
     pairs: tuple
     window: tuple
-    simulated: Any
-    measured: Any
+    simulated: Any = field(repr=False)
+    measured: Any = field(repr=False)
     labels: tuple = ("simulated", "measured")
 
     def table(self) -> str:
@@ -269,9 +269,7 @@ def correlate(simulated: Any, measured: Any, *, pairs: Any,
     """
     check_run(simulated, "simulated")
     check_run(measured, "measured")
-    if (not isinstance(labels, tuple) or len(labels) != 2
-            or not all(isinstance(x, str) and x for x in labels)):
-        raise ModelError("must be two non-empty names", "labels")
+    check_labels(labels)
     span = _window(simulated, measured, window)
     rows = tuple(_pair(simulated, measured, names, span) for names in _pair_list(pairs))
     return Correlation(rows, span, simulated, measured, labels)
