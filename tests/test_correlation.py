@@ -128,15 +128,15 @@ def test_frequency_shifts_and_mac_of_the_synthetic_measurement(synthetic_test):
         noise -= phi * (phi @ noise) / (phi @ phi)
         test_shapes[:, j] = phi + EPS * np.linalg.norm(phi) * noise / np.linalg.norm(noise)
     measured = SimpleNamespace(frequencies=f_test, shapes=test_shapes,
-                               dofs=[dofs[i] for i in order])
-    model = SimpleNamespace(frequencies=f_model, shapes=shapes, dofs=dofs)
+                               dof_labels=[dofs[i] for i in order])
+    model = SimpleNamespace(frequencies=f_model, shapes=shapes, dof_labels=dofs)
     result = compare_modes(model, measured, labels=("model", "test"))
     arrays = result.to_arrays()
     np.testing.assert_array_equal(arrays["paired_index"], np.arange(count))
     np.testing.assert_allclose(arrays["frequency_shift"], 100 * (np.sqrt(STIFFENING) - 1),
                                rtol=1e-9)
     np.testing.assert_allclose(np.diag(arrays["mac"]), 1 / (1 + EPS ** 2), rtol=1e-9)
-    assert len(result.dofs) == len(dofs) - 6
+    assert len(result.dof_labels) == len(dofs) - 6
     assert "+2.96" in result.table()
     assert len(result.plot().axes) == 2           # the map and its colour bar
 
@@ -189,7 +189,7 @@ def test_bad_input_names_the_field():
              (lambda: correlate(run, run, pairs=["x"], window=(1.0, 0.0)), "window"),
              (lambda: compare_modes(SimpleNamespace(frequencies=[1.0], shapes=np.ones((2, 1))),
                                     SimpleNamespace(frequencies=[1.0], shapes=np.ones((3, 1)))),
-              "other.dofs"),
+              "other.dof_labels"),
              (lambda: mac(np.zeros(3), np.ones(3)), "shapes_a")]
     for call, path in cases:
         with pytest.raises(ModelError) as err:

@@ -12,7 +12,7 @@
 The inputs are duck-typed so that measured data read by another module and the
 library's own results both fit: a run is anything with ``time``, ``signals`` and
 ``units`` (a `TimeResponse`); a mode set anything with ``frequencies`` (Hz) and
-``shapes`` (n_dof, n_modes), optionally ``dofs`` (one label per row).
+``shapes`` (n_dof, n_modes), optionally ``dof_labels`` (one label per row).
 """
 
 from .frf import FRFEstimate, estimate_frf, frf_from_arrays

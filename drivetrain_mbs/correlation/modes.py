@@ -7,7 +7,7 @@ years of use and abuse", Sound and Vibration 37(8), 2003):
 
 1 for shapes that are multiples of each other, 0 for orthogonal ones. A mode set is
 anything with ``frequencies`` (Hz, one per mode) and ``shapes`` (n_dof, n_modes),
-optionally ``dofs`` (one label per row): a `ModalResult`, a housing's modes or a
+optionally ``dof_labels`` (one label per row): a `ModalResult`, a housing's modes or a
 measured mode set read from a file. With labels on both sides the shapes are
 compared on the labels they share (a test measures fewer points than a model has).
 """
@@ -116,7 +116,7 @@ class ModeComparison:
         Frequencies of the other set (Hz).
     pairs : tuple of ModePair
         For each reference mode, the other set's mode of largest MAC.
-    dofs : tuple of str
+    dof_labels : tuple of str
         Degrees of freedom compared (labels, or ``"0"``, ``"1"``, ... by row).
     labels : tuple of str
         Names of the two sets, e.g. ``("model", "test")``.
@@ -128,7 +128,7 @@ class ModeComparison:
     reference_frequencies: np.ndarray
     other_frequencies: np.ndarray
     pairs: tuple
-    dofs: tuple
+    dof_labels: tuple
     labels: tuple
     min_mac: float
 
@@ -174,7 +174,7 @@ class ModeComparison:
             Plain text, one item per line.
         """
         return "\n".join([
-            f"MAC = |a^H b|^2 / ((a^H a)(b^H b)) on {len(self.dofs)} shared degrees of freedom",
+            f"MAC = |a^H b|^2 / ((a^H a)(b^H b)) on {len(self.dof_labels)} shared degrees of freedom",
             f"each {self.labels[0]} mode paired with the {self.labels[1]} mode of largest MAC;"
             f" unpaired below MAC {self.min_mac:g}",
             f"shift = ({self.labels[1]} - {self.labels[0]}) / {self.labels[0]} frequency"])
@@ -210,13 +210,13 @@ def _labelled(modes: Any, key: str) -> tuple[np.ndarray, list[str] | None]:
     if shapes.shape[1] != len(np.ravel(modes.frequencies)):
         raise ModelError(f"{shapes.shape[1]} shapes for {len(np.ravel(modes.frequencies))} "
                          "frequencies", f"{key}.shapes")
-    dofs = getattr(modes, "dofs", None)
+    dofs = getattr(modes, "dof_labels", None)
     if dofs is None:
         return shapes, None
     dofs = [str(d) for d in dofs]
     if len(dofs) != len(shapes) or len(set(dofs)) != len(dofs):
         raise ModelError(f"needs {len(shapes)} distinct labels, one per shape row",
-                         f"{key}.dofs")
+                         f"{key}.dof_labels")
     return shapes, dofs
 
 
@@ -225,12 +225,12 @@ def _common(reference: Any, other: Any) -> tuple[np.ndarray, np.ndarray, tuple]:
     b, dofs_b = _labelled(other, "other")
     if dofs_a is None or dofs_b is None:
         if len(a) != len(b):
-            raise ModelError(f"{len(a)} and {len(b)} shape rows and no 'dofs' labels to "
-                             "match them by", "other.dofs")
+            raise ModelError(f"{len(a)} and {len(b)} shape rows and no 'dof_labels' to "
+                             "match them by", "other.dof_labels")
         return a, b, tuple(dofs_a or dofs_b or [str(i) for i in range(len(a))])
     shared = [d for d in dofs_a if d in set(dofs_b)]
     if not shared:
-        raise ModelError("no degree of freedom label is shared with the reference", "other.dofs")
+        raise ModelError("no degree of freedom label is shared with the reference", "other.dof_labels")
     rows_b = {d: i for i, d in enumerate(dofs_b)}
     index_a = [dofs_a.index(d) for d in shared]
     return a[index_a], b[[rows_b[d] for d in shared]], tuple(shared)
@@ -244,7 +244,7 @@ def compare_modes(reference: Any, other: Any, *, min_mac: float = 0.5,
     ----------
     reference : object
         Mode set with ``frequencies`` (Hz) and ``shapes`` (n_dof, n_modes), optionally
-        ``dofs`` (row labels): the model, or the first of two models.
+        ``dof_labels`` (row labels): the model, or the first of two models.
     other : object
         Mode set of the same form: the measurement, or the second model.
     min_mac : float, optional
