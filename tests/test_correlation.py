@@ -142,7 +142,8 @@ def test_frequency_shifts_and_mac_of_the_synthetic_measurement(synthetic_test):
 
 
 def test_mac_of_known_angles_and_complex_scaling():
-    """MAC(a, cos t a + sin t b) = cos^2 t for orthonormal a, b; a complex factor changes nothing."""
+    """MAC(a, cos t a + sin t b) = cos^2 t for orthonormal a, b (Allemang 2003, eq. 1);
+    a complex factor changes nothing."""
     a, b = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
     angles = np.array([0.0, 0.3, 1.0, np.pi / 2])
     others = np.column_stack([np.cos(t) * a + np.sin(t) * b for t in angles])

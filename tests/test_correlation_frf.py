@@ -74,11 +74,12 @@ def test_coherence_falls_with_response_noise_and_h1_stays_unbiased():
     x = rng.standard_normal(2 ** 18)
     y = 2 * x + rng.standard_normal(x.size)
     est = frf_from_arrays(x, y, sampling_rate=1000.0, segment_length=1024)
-    inner = slice(2, -2)
+    inner = slice(1, -2)
     assert abs(np.mean(est.coherence[0][inner]) - 0.8) < 0.01
     assert abs(np.mean(est.h1[0][inner].real) - 2.0) < 0.01
     assert abs(np.mean(est.h2[0][inner].real) - 2.5) < 0.02
-    assert est.frequency[1] == pytest.approx(1000.0 / 1024)
+    assert est.frequency[0] == pytest.approx(1000.0 / 1024)
+    assert est.frequency[-1] == pytest.approx(500.0)
 
 
 def test_bad_input_names_the_field():

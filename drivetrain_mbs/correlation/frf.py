@@ -37,7 +37,8 @@ class FRFEstimate:
     Attributes
     ----------
     frequency : numpy.ndarray
-        Frequency lines (Hz).
+        Frequency lines (Hz), from the line spacing to the Nyquist frequency (the
+        0 Hz line, removed by each segment's detrending, is left out).
     h1 : numpy.ndarray, shape (n_responses, n_lines)
         H1 estimate (response unit per excitation unit), complex.
     h2 : numpy.ndarray, shape (n_responses, n_lines)
@@ -171,15 +172,7 @@ def frf_from_arrays(excitation: np.ndarray, responses: np.ndarray, *, sampling_r
     FRFEstimate
         Frequencies, H1, H2 and coherence of each response.
     """
-    x = np.asarray(excitation, dtype=float)
-    y = np.atleast_2d(np.asarray(responses, dtype=float))
-    if x.ndim != 1 or y.shape[1] != x.size or x.size < 16:
-        raise ModelError(f"need one excitation of n >= 16 samples and responses of the same "
-                         f"length, got {x.shape} and {y.shape}", "responses")
-    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
-        raise ModelError("the signals contain NaN or infinite values", "responses")
-    if not np.std(x) > 0:
-        raise ModelError("the excitation is constant: no FRF can be estimated", "excitation")
+    x, y = _checked_arrays(excitation, responses)
     fs = check_real(sampling_rate, "sampling_rate", unit="Hz", minimum=0.0, strict_minimum=True)
     overlap = check_real(overlap, "overlap", unit="-", minimum=0.0, maximum=0.99)
     if window not in ("hann", "hamming", "blackman", "none"):
@@ -187,22 +180,41 @@ def frf_from_arrays(excitation: np.ndarray, responses: np.ndarray, *, sampling_r
                          "window")
     nseg = _segment(segment_length, x.size)
     nover = min(int(round(overlap * nseg)), nseg - 1)
+    h1, h2, coherence, version = _welch(x, y, nseg, nover, window)
+    exc_name, resp_names = names or ("excitation", [f"response {i + 1}" for i in range(len(y))])
+    exc_unit, resp_units = units or ("", [""] * len(y))
+    return FRFEstimate(np.fft.rfftfreq(nseg, 1.0 / fs)[1:], h1, h2, coherence, exc_name,
+                       tuple(resp_names), tuple(f"{u}/{exc_unit}" for u in resp_units),
+                       1 + (x.size - nseg) // (nseg - nover), window, version)
+
+
+def _checked_arrays(excitation: Any, responses: Any) -> tuple[np.ndarray, np.ndarray]:
+    x = np.asarray(excitation, dtype=float)
+    y = np.atleast_2d(np.asarray(responses, dtype=float))
+    if x.ndim != 1 or y.ndim != 2 or y.shape[1] != x.size or x.size < 16:
+        raise ModelError(f"need one excitation of n >= 16 samples and responses of the same "
+                         f"length, got {x.shape} and {y.shape}", "responses")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+        raise ModelError("the signals contain NaN or infinite values", "responses")
+    if not np.std(x) > 0:
+        raise ModelError("the excitation is constant: no FRF can be estimated", "excitation")
+    return x, y
+
+
+def _welch(x: np.ndarray, y: np.ndarray, nseg: int, nover: int, window: str):
+    """H1, H2 and coherence on lines 1 to nseg / 2 (the 0 Hz line, removed by the
+    segments' detrending, is dropped) and the estimator's name."""
     pyFRF = _pyfrf()
     # pyFRF takes whole-number rates only; H1, H2 and the coherence are ratios of spectra
     # with one common scaling, so they do not depend on the rate: pass 1 sample per
-    # unit time and put the lines at the true frequencies below.
+    # unit time and put the lines at the true frequencies (the caller).
     estimator = pyFRF.FRF(1, exc=x[None, None, :], resp=y[None, :, :], exc_type="f",
                           resp_type="d", window=window, fft_len=nseg, nperseg=nseg,
                           noverlap=nover)
-    exc_name, resp_names = names or ("excitation", [f"response {i + 1}" for i in range(len(y))])
-    exc_unit, resp_units = units or ("", [""] * len(y))
     with np.errstate(divide="ignore", invalid="ignore"):
-        h1, h2 = estimator.get_H1()[:, 0, :], estimator.get_H2()[:, 0, :]
-        coherence = np.real(estimator.get_coherence())
-    return FRFEstimate(np.fft.rfftfreq(nseg, 1.0 / fs), h1, h2, coherence, exc_name, tuple(resp_names),
-                       tuple(f"{u}/{exc_unit}" for u in resp_units),
-                       1 + (x.size - nseg) // (nseg - nover), window,
-                       f"sdypy-frf (pyFRF {pyFRF.__version__})")
+        h1, h2 = estimator.get_H1()[:, 0, 1:], estimator.get_H2()[:, 0, 1:]
+        coherence = np.real(estimator.get_coherence())[:, 1:]
+    return h1, h2, coherence, f"sdypy-frf (pyFRF {pyFRF.__version__})"
 
 
 def estimate_frf(run: Any, excitation: str, responses: Sequence[str], *,

@@ -174,7 +174,8 @@ class ModeComparison:
             Plain text, one item per line.
         """
         return "\n".join([
-            f"MAC = |a^H b|^2 / ((a^H a)(b^H b)) on {len(self.dof_labels)} shared degrees of freedom",
+            f"MAC = |a^H b|^2 / ((a^H a)(b^H b)) on {len(self.dof_labels)} shared degrees "
+            "of freedom",
             f"each {self.labels[0]} mode paired with the {self.labels[1]} mode of largest MAC;"
             f" unpaired below MAC {self.min_mac:g}",
             f"shift = ({self.labels[1]} - {self.labels[0]}) / {self.labels[0]} frequency"])
@@ -230,7 +231,8 @@ def _common(reference: Any, other: Any) -> tuple[np.ndarray, np.ndarray, tuple]:
         return a, b, tuple(dofs_a or dofs_b or [str(i) for i in range(len(a))])
     shared = [d for d in dofs_a if d in set(dofs_b)]
     if not shared:
-        raise ModelError("no degree of freedom label is shared with the reference", "other.dof_labels")
+        raise ModelError("no degree of freedom label is shared with the reference",
+                         "other.dof_labels")
     rows_b = {d: i for i, d in enumerate(dofs_b)}
     index_a = [dofs_a.index(d) for d in shared]
     return a[index_a], b[[rows_b[d] for d in shared]], tuple(shared)
