@@ -180,6 +180,27 @@ def test_signal_pairs_of_known_sines_and_order_spectra():
     assert orders[np.argmax(amplitude)] == pytest.approx(3.0, abs=0.05)
 
 
+def test_run_up_order_spectra_of_both_sides():
+    """A run-up 600 -> 3000 rpm with the 23rd order (a mesh order) of amplitude 2 (model)
+    and 1 (test): the order spectra peak at order 23 with the amplitude ratio 2, while
+    the frequency spectrum spreads over 230-1150 Hz."""
+    fs, duration = 20_000.0, 4.0
+    t = np.arange(int(fs * duration)) / fs
+    speed = 2 * np.pi * (10.0 + 40.0 * t / duration)                 # rad/s
+    angle = 2 * np.pi * (10.0 * t + 20.0 * t ** 2 / duration)        # its integral
+    sim = _run({"a": 2.0 * np.sin(23 * angle)}, {"a": "m/s^2"}, fs, angle)
+    meas = _run({"b": np.sin(23 * angle)}, {"b": "m/s^2"}, fs, angle)
+    assert np.allclose(sim.input_speed[1:-1], speed[1:-1], rtol=1e-6)
+    fig = correlate(sim, meas, pairs={"a": "b"}).plot(domain="orders")
+    (o_sim, a_sim), (o_meas, a_meas) = (line.get_data() for line in fig.axes[0].lines)
+    assert o_sim[np.argmax(a_sim)] == pytest.approx(23.0, abs=0.05)
+    assert np.max(a_sim) == pytest.approx(2.0, rel=0.02)   # Hann scalloping <= 1.4 %
+    assert np.max(a_sim) / np.max(a_meas) == pytest.approx(2.0, rel=1e-9)
+    spectrum = correlate(sim, meas, pairs={"a": "b"}).plot(domain="spectrum")
+    f, amp = spectrum.axes[0].lines[0].get_data()
+    assert np.max(amp) < 0.1 * np.max(a_sim)      # smeared over the sweep
+
+
 def test_bad_input_names_the_field():
     run = _run({"x": np.ones(8)}, {"x": "m"})
     other = _run({"x": np.ones(8)}, {"x": "N"})
