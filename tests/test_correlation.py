@@ -194,7 +194,7 @@ def test_run_up_order_spectra_of_both_sides():
     fig = correlate(sim, meas, pairs={"a": "b"}).plot(domain="orders")
     (o_sim, a_sim), (o_meas, a_meas) = (line.get_data() for line in fig.axes[0].lines)
     assert o_sim[np.argmax(a_sim)] == pytest.approx(23.0, abs=0.05)
-    assert np.max(a_sim) == pytest.approx(2.0, rel=0.02)   # Hann scalloping <= 1.4 %
+    assert np.max(a_sim) == pytest.approx(2.0, rel=0.02)  # 120 revolutions: order 23 is on a line
     assert np.max(a_sim) / np.max(a_meas) == pytest.approx(2.0, rel=1e-9)
     spectrum = correlate(sim, meas, pairs={"a": "b"}).plot(domain="spectrum")
     f, amp = spectrum.axes[0].lines[0].get_data()
