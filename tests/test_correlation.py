@@ -209,6 +209,8 @@ def test_bad_input_names_the_field():
              (lambda: correlate(run, run, pairs=[]), "pairs"),
              (lambda: correlate(run, object(), pairs=["x"]), "measured"),
              (lambda: correlate(run, run, pairs=["x"], window=(1.0, 0.0)), "window"),
+             (lambda: correlate(run, _run({"x": np.full(8, np.nan)}, {"x": "m"}), pairs=["x"]),
+              "pairs.x"),
              (lambda: compare_modes(SimpleNamespace(frequencies=[1.0], shapes=np.ones((2, 1))),
                                     SimpleNamespace(frequencies=[1.0], shapes=np.ones((3, 1)))),
               "other.dof_labels"),

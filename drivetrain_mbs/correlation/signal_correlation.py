@@ -60,12 +60,12 @@ class SignalPair:
 
     @property
     def rms_error(self) -> float:
-        """RMS error, 100 (simulated - measured) / measured (%)."""
+        """RMS error, 100 (simulated - measured) / measured; NaN for a zero measurement (%)."""
         return _percent(self.rms_simulated, self.rms_measured)
 
     @property
     def max_error(self) -> float:
-        """Maximum error, 100 (simulated - measured) / measured (%)."""
+        """Maximum error, 100 (simulated - measured) / measured; NaN for a zero measurement (%)."""
         return _percent(self.max_simulated, self.max_measured)
 
 
@@ -235,6 +235,9 @@ def _pair(simulated: Any, measured: Any, names: tuple[str, str], window: tuple) 
         values = _windowed(run, name, window)[1]
         if values.size < 2:
             raise ModelError(f"fewer than two samples of {name!r} in the window", "window")
+        if not np.all(np.isfinite(values)):
+            raise ModelError(f"{name!r} has NaN or infinite samples in the window",
+                             f"pairs.{sim_name}")
         stats.append((float(np.std(values)), float(np.max(np.abs(values)))))
     return SignalPair(sim_name, meas_name, unit, stats[0][0], stats[1][0], stats[0][1],
                       stats[1][1])
