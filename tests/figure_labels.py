@@ -17,6 +17,8 @@ UNITLESS = frozenset({
     "undamped maximum dynamic factor (article grid)", "mesh energy share",
     "peak converged (1 = yes)", "evaluations of the peak refinement",
     "modes of the modal basis", "refinement tolerance",
+    # test correlation (drivetrain_mbs.correlation)
+    "coherence", "MAC",
 })
 """Axis labels of quantities without a unit (counts, names, ratios)."""
 

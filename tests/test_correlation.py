@@ -77,8 +77,8 @@ def test_table4_rms_errors_of_the_synthetic_measurement(synthetic_test):
     result = correlate(s.sim, s.meas, pairs=pairs, labels=("model", "test"))
     arrays = result.to_arrays()
     expected_error = 100 * (s.model_rms - s.expected_rms) / s.expected_rms
-    np.testing.assert_allclose(arrays["rms_simulated"], s.model_rms, rtol=1e-12)
-    np.testing.assert_allclose(arrays["rms_error"], expected_error, atol=0.5)
+    np.testing.assert_allclose(arrays.data["rms_simulated"][1], s.model_rms, rtol=1e-12)
+    np.testing.assert_allclose(arrays.data["rms_error"][1], expected_error, atol=0.5)
     assert [p.measured for p in result.pairs] == list(pairs.values())
     assert all(p.unit == "m/s^2" for p in result.pairs)
     text = result.table()
@@ -132,10 +132,10 @@ def test_frequency_shifts_and_mac_of_the_synthetic_measurement(synthetic_test):
     model = SimpleNamespace(frequencies=f_model, shapes=shapes, dof_labels=dofs)
     result = compare_modes(model, measured, labels=("model", "test"))
     arrays = result.to_arrays()
-    np.testing.assert_array_equal(arrays["paired_index"], np.arange(count))
-    np.testing.assert_allclose(arrays["frequency_shift"], 100 * (np.sqrt(STIFFENING) - 1),
+    np.testing.assert_array_equal(arrays.data["paired_index"][1], np.arange(count))
+    np.testing.assert_allclose(arrays.data["frequency_shift"][1], 100 * (np.sqrt(STIFFENING) - 1),
                                rtol=1e-9)
-    np.testing.assert_allclose(np.diag(arrays["mac"]), 1 / (1 + EPS ** 2), rtol=1e-9)
+    np.testing.assert_allclose(np.diag(arrays.data["mac"][1]), 1 / (1 + EPS ** 2), rtol=1e-9)
     assert len(result.dof_labels) == len(dofs) - 6
     assert "+2.96" in result.table()
     assert len(result.plot().axes) == 2           # the map and its colour bar
@@ -159,7 +159,7 @@ def test_two_models_modal_results_compare():
     plain = dm.modal(box, gyroscopic=False, max_frequency=2000.0)
     same = compare_modes(plain, plain)
     np.testing.assert_allclose(np.diag(same.mac), 1.0, rtol=1e-12)
-    assert np.all(np.abs(same.to_arrays()["frequency_shift"]) == 0.0)
+    assert np.all(np.abs(same.to_arrays().data["frequency_shift"][1]) == 0.0)
 
 
 def test_signal_pairs_of_known_sines_and_order_spectra():

@@ -28,6 +28,7 @@ from figure_labels import figure_problems  # noqa: E402
 
 import drivetrain_mbs as dm  # noqa: E402
 from drivetrain_mbs.analyses.signals import Waterfall  # noqa: E402
+from drivetrain_mbs.correlation import compare_modes, correlate, estimate_frf  # noqa: E402
 from drivetrain_mbs.errors import ModelError  # noqa: E402
 from drivetrain_mbs.results import Arrays, Result, SavedResult  # noqa: E402
 from drivetrain_mbs.studies import Study  # noqa: E402
@@ -60,6 +61,7 @@ EXPECTED = {
     "TimeResponse", "Comparison", "ErpSpectrum", "ErpHistory", "ErpField", "HousingResponse",
     "LoadDistribution", "StiffnessCurve", "ISO6336Result", "MeshDampingCurve", "MeshStiffness",
     "TransmissionError", "CompactError", "StepConvergence", "Spectrum", "Waterfall",
+    "Correlation", "FRFEstimate", "ModeComparison",
 }
 """Results the issue names (and those found today): the search must find at least these."""
 
@@ -193,10 +195,29 @@ def _analysis_results(ev):
             "ErpHistory": history, "HousingResponse": dm.housing_response(flexible)}
 
 
+def _correlation_results(modal):
+    """Correlation results of synthetic data: a run against a scaled copy, white-noise FRF."""
+    run = _run()
+    other = dm.TimeResponse(run.time, {k: 1.1 * v for k, v in run.signals.items()}, run.units,
+                            run.input_speed, run.input_angle, run.info)
+    rng = np.random.default_rng(7)
+    t = np.arange(8192) / 8192.0
+    force = rng.standard_normal(t.size)
+    noisy = dm.TimeResponse(t, {"B1.force.x": force, "B1.force.y": 2.0 * force
+                                + 0.1 * rng.standard_normal(t.size)},
+                            {"B1.force.x": "N", "B1.force.y": "N"}, np.zeros(t.size),
+                            np.zeros(t.size), {})
+    return {"Correlation": correlate(run, other, pairs={n: n for n in run.signals}),
+            "FRFEstimate": estimate_frf(noisy, "B1.force.x", ["B1.force.y"],
+                                        segment_length=512),
+            "ModeComparison": compare_modes(modal, modal)}
+
+
 @pytest.fixture(scope="module")
 def results(ev):
     with threadpool_limits(limits=1):
-        return {**_component_results(ev), **_time_results(), **_analysis_results(ev)}
+        found = {**_component_results(ev), **_time_results(), **_analysis_results(ev)}
+        return {**found, **_correlation_results(found["ModalResult"])}
 
 
 def test_the_built_results_are_the_expected_classes(results):

@@ -17,21 +17,26 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from drivetrain_base.validation import check_int, check_real
 from ..errors import ModelError
 from ..plotting.correlation_plots import plot_frf
+from ..results import Arrays, Tabulated
 from .channels import check_run, samples, unit_of
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 FrfWindow = Literal["hann", "hamming", "blackman", "none"]
 """Window of each Welch segment."""
 
 
 @dataclass(frozen=True)
-class FRFEstimate:
+class FRFEstimate(Tabulated):
     """FRFs estimated from time data, with their coherence.
 
     Attributes
@@ -89,19 +94,27 @@ class FRFEstimate:
             "H1 = G_xy / G_xx, H2 = G_yy / G_yx, coherence = H1 / H2",
             f"excitation {self.excitation!r}; responses {', '.join(self.responses)}"])
 
-    def to_arrays(self) -> dict[str, np.ndarray]:
-        """The estimate as plain arrays.
+    def to_arrays(self) -> Arrays:
+        """The estimate as labelled arrays (the result protocol).
 
         Returns
         -------
-        dict of str to numpy.ndarray
-            ``frequency`` (Hz), ``h1``, ``h2`` (complex, response unit per excitation
-            unit), ``coherence`` (-).
+        Arrays
+            ``h1``, ``h2`` (complex, each response's unit per excitation unit, the
+            ``unit`` coordinate) and ``coherence`` (-) over ``response`` x ``frequency``
+            (Hz).
         """
-        return {"frequency": self.frequency, "h1": self.h1, "h2": self.h2,
-                "coherence": self.coherence}
+        dims = ("response", "frequency")
+        data = {"h1": (dims, self.h1, "response unit per excitation unit"),
+                "h2": (dims, self.h2, "response unit per excitation unit"),
+                "coherence": (dims, self.coherence, "-")}
+        coords = {"frequency": ("frequency", self.frequency, "Hz"),
+                  "response": ("response", np.array(self.responses, dtype=str), "-"),
+                  "unit": ("response", np.array(self.units, dtype=str), "-")}
+        return Arrays(data, coords, ("coherence",))
 
-    def plot(self, *, max_frequency: float | None = None, axes=None):
+    def plot(self, *, max_frequency: float | None = None,
+             axes: Sequence[Axes] | None = None) -> Figure:
         """Magnitude of H1 and H2 and the coherence of each response.
 
         Parameters

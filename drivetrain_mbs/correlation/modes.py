@@ -15,15 +15,20 @@ compared on the labels they share (a test measures fewer points than a model has
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from drivetrain_base.validation import check_real
 from ..errors import ModelError
-from ..gearbox.summary import table
+from drivetrain_base.text_table import table
 from ..plotting.correlation_plots import plot_mac
+from ..results import Arrays
 from .channels import check_labels
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 
 def _shapes(value: Any, key: str) -> np.ndarray:
@@ -149,21 +154,29 @@ class ModeComparison:
         return table([f"{ref} mode", f"{ref} Hz", f"{other} mode", f"{other} Hz",
                       "shift %", "MAC"], rows)
 
-    def to_arrays(self) -> dict[str, np.ndarray]:
-        """The comparison as plain arrays (for studies, files and reports).
+    def to_arrays(self) -> Arrays:
+        """The comparison as labelled arrays (for studies, files and reports).
 
         Returns
         -------
-        dict of str to numpy.ndarray
-            ``mac`` (n_ref, n_other), ``reference_frequency``, ``other_frequency`` (Hz;
-            NaN when unpaired), ``paired_index`` (-1 when unpaired), ``pair_mac`` (-),
-            ``frequency_shift`` (%).
+        Arrays
+            ``mac`` over ``reference_mode`` x ``other_mode`` (-); per reference mode
+            ``reference_frequency``, ``other_frequency`` (Hz; NaN when unpaired),
+            ``paired_index`` (-1 when unpaired), ``pair_mac`` (-), ``frequency_shift`` (%).
         """
+        ref = ("reference_mode",)
         index = np.array([-1 if p.other is None else p.other for p in self.pairs])
-        return {"mac": self.mac, "reference_frequency": self.reference_frequencies,
-                "other_frequency": np.array([p.other_frequency for p in self.pairs]),
-                "paired_index": index, "pair_mac": np.array([p.mac for p in self.pairs]),
-                "frequency_shift": np.array([p.frequency_shift for p in self.pairs])}
+        data = {"mac": (("reference_mode", "other_mode"), self.mac, "-"),
+                "reference_frequency": (ref, self.reference_frequencies, "Hz"),
+                "other_frequency": (ref, np.array([p.other_frequency for p in self.pairs]),
+                                    "Hz"),
+                "paired_index": (ref, index, "-"),
+                "pair_mac": (ref, np.array([p.mac for p in self.pairs]), "-"),
+                "frequency_shift": (ref, np.array([p.frequency_shift for p in self.pairs]),
+                                    "%")}
+        coords = {"reference_mode": ("reference_mode", np.arange(1, len(self.pairs) + 1), "-"),
+                  "other_mode": ("other_mode", np.arange(1, self.mac.shape[1] + 1), "-")}
+        return Arrays(data, coords, tuple(k for k in data if k != "mac"))
 
     def describe(self) -> str:
         """How the comparison was computed.
@@ -180,7 +193,7 @@ class ModeComparison:
             f" unpaired below MAC {self.min_mac:g}",
             f"shift = ({self.labels[1]} - {self.labels[0]}) / {self.labels[0]} frequency"])
 
-    def plot(self, ax=None):
+    def plot(self, ax: Axes | None = None) -> Figure:
         """MAC matrix as a colour map, annotated with the values and both frequencies.
 
         Parameters

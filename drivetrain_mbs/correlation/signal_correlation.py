@@ -14,15 +14,20 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from ..analyses.signals import amplitude_spectrum, order_spectrum
 from ..errors import ModelError
-from ..gearbox.summary import table
+from drivetrain_base.text_table import table
 from ..plotting.correlation_plots import plot_overlay
+from ..results import Arrays
 from .channels import check_labels, check_run, samples, unit_of
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 PlotDomain = Literal["time", "spectrum", "orders"]
 """What `Correlation.plot` draws: time histories, amplitude spectra or order spectra."""
@@ -112,18 +117,24 @@ class Correlation:
         return table(["signal", "channel", "unit", f"RMS {sim}", f"RMS {meas}", "RMS error %",
                       f"max {sim}", f"max {meas}", "max error %"], rows)
 
-    def to_arrays(self) -> dict[str, np.ndarray]:
-        """The table as plain arrays, one entry per pair.
+    def to_arrays(self) -> Arrays:
+        """The table as labelled arrays over ``pair`` (the result protocol).
 
         Returns
         -------
-        dict of str to numpy.ndarray
+        Arrays
             ``rms_simulated``, ``rms_measured``, ``max_simulated``, ``max_measured``
-            (each pair's unit), ``rms_error``, ``max_error`` (%).
+            (each pair's unit, the ``unit`` coordinate), ``rms_error``, ``max_error`` (%).
         """
-        keys = ("rms_simulated", "rms_measured", "max_simulated", "max_measured",
-                "rms_error", "max_error")
-        return {k: np.array([getattr(p, k) for p in self.pairs]) for k in keys}
+        keys = ("rms_simulated", "rms_measured", "max_simulated", "max_measured")
+        data = {k: (("pair",), np.array([getattr(p, k) for p in self.pairs]), "pair unit")
+                for k in keys}
+        data.update({k: (("pair",), np.array([getattr(p, k) for p in self.pairs]), "%")
+                     for k in ("rms_error", "max_error")})
+        coords = {"pair": ("pair", np.array([p.simulated for p in self.pairs], dtype=str), "-"),
+                  "channel": ("pair", np.array([p.measured for p in self.pairs], dtype=str), "-"),
+                  "unit": ("pair", np.array([p.unit for p in self.pairs], dtype=str), "-")}
+        return Arrays(data, coords, tuple(data))
 
     def describe(self) -> str:
         """How the numbers were computed.
@@ -140,7 +151,7 @@ class Correlation:
             f"error = 100 ({self.labels[0]} - {self.labels[1]}) / {self.labels[1]} (%)"])
 
     def plot(self, *, domain: PlotDomain = "time", points_per_revolution: int = 256,
-             axes=None):
+             axes: Sequence[Axes] | None = None) -> Figure:
         """Each pair drawn over each other, one panel per pair.
 
         Parameters

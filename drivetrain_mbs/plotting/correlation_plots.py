@@ -3,14 +3,19 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .axes import given_or_grid, given_or_new
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
 
 def plot_overlay(curves: Sequence, labels: tuple[str, str], xlabel: str, *, log: bool = False,
-                 axes=None):
+                 axes: Sequence[Axes] | None = None) -> Figure:
     """Pairs of curves drawn over each other, one panel per pair.
 
     Parameters
@@ -39,14 +44,14 @@ def plot_overlay(curves: Sequence, labels: tuple[str, str], xlabel: str, *, log:
         if log:
             ax.set_yscale("log")
         ax.set_title(title, fontsize=9)
-        ax.set_ylabel(unit)
+        ax.set_ylabel(f"{'amplitude' if log else 'signal'} ({unit})")
         ax.legend(fontsize=8)
     axes[len(curves) - 1].set_xlabel(xlabel)
     return axes[0].figure
 
 
 def plot_mac(matrix: np.ndarray, reference_frequencies: np.ndarray,
-             other_frequencies: np.ndarray, labels: tuple[str, str], *, ax=None):
+             other_frequencies: np.ndarray, labels: tuple[str, str], *, ax: Axes | None = None) -> Figure:
     """MAC matrix as a colour map, each cell annotated with its value.
 
     Parameters
@@ -78,13 +83,13 @@ def plot_mac(matrix: np.ndarray, reference_frequencies: np.ndarray,
     ax.set_yticks(range(n), [f"{f:.0f}" for f in reference_frequencies], fontsize=7)
     ax.set_xlabel(f"{labels[1]} modes (Hz)")
     ax.set_ylabel(f"{labels[0]} modes (Hz)")
-    ax.figure.colorbar(image, ax=ax, label="MAC (-)")
+    ax.figure.colorbar(image, ax=ax, label="MAC")
     return ax.figure
 
 
 def plot_frf(frequency: np.ndarray, h1: np.ndarray, h2: np.ndarray, coherence: np.ndarray,
              titles: Sequence[str], units: Sequence[str], *, max_frequency: float | None = None,
-             axes=None):
+             axes: Sequence[Axes] | None = None) -> Figure:
     """Magnitude of H1 and H2 over the coherence, per response.
 
     Parameters
@@ -124,6 +129,6 @@ def plot_frf(frequency: np.ndarray, h1: np.ndarray, h2: np.ndarray, coherence: n
         mag.legend(fontsize=8)
         coh.plot(frequency[band], coherence[k][band], lw=0.9)
         coh.set_ylim(0.0, 1.05)
-        coh.set_ylabel("coherence (-)")
+        coh.set_ylabel("coherence")
     axes[2 * n - 1].set_xlabel("frequency (Hz)")
     return axes[0].figure
