@@ -191,3 +191,34 @@ def trend_figure(da, study_dims: tuple):
                ylabel=f"{da.name} ({da.attrs.get('units', '')})")
     _legend(fig, axes, line_dims)
     return fig
+
+
+def panel_lines(da, study_dims: tuple, x_dim: str) -> list[tuple[str, list, list]]:
+    """The panels and lines that `curve_figure` and `trend_figure` draw, as data.
+
+    For figure builders other than matplotlib (the HTML report's plotly
+    figures): the same panels, lines and held dimensions.
+
+    Parameters
+    ----------
+    da : xarray.DataArray
+        Variable with an ``x_dim`` dimension.
+    study_dims : tuple of str
+        The study's dimensions (held fixed first when lines are too many).
+    x_dim : str
+        Dimension on the x axis.
+
+    Returns
+    -------
+    list of (str, list of (str, numpy.ndarray), list of str)
+        Per panel: its title, its lines (label, values along ``x_dim``) and
+        the dimensions held fixed (``"dim = label"``).
+    """
+    panel = _panel_dim(da, (x_dim,))
+    out = []
+    for label in (list(da[panel].values) if panel else [None]):
+        sub = da.sel({panel: label}) if panel else da
+        sub, line_dims, held = _limit_lines(sub, [d for d in sub.dims if d != x_dim], study_dims)
+        lines = [(name, line.transpose(x_dim).values) for name, line in _lines(sub, line_dims)]
+        out.append((f"{da.name} {label}" if label is not None else str(da.name), lines, held))
+    return out
