@@ -6,7 +6,9 @@ import signal
 import sys
 from pathlib import Path
 from ..errors import ModelError
+from ..plotting.interactive import plotly_module
 from ..studies import StudyInterrupted, bundled_studies, load_study
+from ..studies.html_report import write_html_report
 from ..studies.study_file import study_name
 
 
@@ -32,6 +34,10 @@ def add_study_parser(sub) -> None:
     p.add_argument("--out", type=Path, default=None,
                    help="output folder: tables and figures, result store in OUT/store "
                         "(default: ./<study name>)")
+    p.add_argument("--report", nargs="?", type=Path, const=True, default=None, metavar="PATH",
+                   help="also write one self-contained HTML page (interactive figures, tables, "
+                        "metadata; opens without Python) to PATH (default: OUT/report.html); "
+                        "needs the report extra (plotly)")
     p.add_argument("--retry-failed", action="store_true", help="run failed cases again")
     p.add_argument("--list", action="store_true", help="list the cases and their state; run nothing")
     bar = p.add_mutually_exclusive_group()
@@ -67,6 +73,8 @@ def run_study_command(args) -> int:
         0 all cases done, 4 some cases failed (recorded), 5 interrupted.
     """
     out = args.out or Path(study_name(args.study))
+    if args.report is not None:
+        plotly_module()  # a missing extra stops before any case runs
     study = load_study(args.study, store=out / "store")
     print(f"study {study.name}: {study.entry.name}, {len(study.cases)} cases over "
           f"{', '.join(study.dims) or 'one case'}; store {study.store.root}")
@@ -104,6 +112,9 @@ def run_study_command(args) -> int:
         print(f"  failed: {record['case']['label']}: {record['error_type']}: {record['message']}")
     for path in study.write_outputs(out):
         print(f"wrote {path}")
+    if args.report is not None:
+        target = out / "report.html" if args.report is True else args.report
+        print(f"wrote {write_html_report(study, target)}")
     return 4 if study.status()["failed"] else 0
 
 
