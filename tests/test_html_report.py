@@ -11,6 +11,7 @@ of the screenshot).
 import json
 import os
 import re
+import shutil
 import sys
 import textwrap
 
@@ -68,6 +69,7 @@ def test_page_is_self_contained_and_carries_the_metadata(study_report):
                    "2 done, 0 failed, 0 missing", "exudyn", dm.__version__,
                    "How the numbers were computed", "dynamic_factor (-) against input speed"):
         assert needed in text, needed
+    assert ">None<" not in text  # empty cells, not Python's None
 
 
 def test_figures_hold_the_studys_numbers(study_report):
@@ -125,6 +127,25 @@ def test_a_broken_or_missing_figure_fails_the_browser_check(study_report, tmp_pa
         assert any(p.startswith(expected) for p in problems), (file, problems)
     garbled_problems = check_page(tmp_path / "garbled.html", names).problems
     assert any("did not finish" in p for p in garbled_problems)
+
+
+def test_an_unfinished_case_is_a_gap_and_counted(study_report, tmp_path):
+    """A case whose result file is gone: 'missing' in the metadata, no line, a gap in trends."""
+    study, _ = study_report
+    shutil.copytree(study.store.root, tmp_path / "store")
+    partial = dm.Study.open(tmp_path / "store")
+    partial.store.done_path(partial.cases[0].key).unlink()
+    page = write_html_report(partial, tmp_path / "partial.html")
+    text = page.read_text(encoding="utf-8")
+    assert "1 done, 0 failed, 1 missing" in text
+    specs = _specs(text)
+    curves = specs["dynamic_factor"]["data"]  # the unfinished case's lines are left out
+    assert [c["name"] for c in curves] == [str(TORQUES[1])] * 2
+    assert all(None not in c["y"] for c in curves)
+    trend = specs["max_dynamic_factor"]["data"][0]  # over torque: a gap at the first
+    assert trend["y"][0] is None and trend["y"][1] is not None
+    if chromium() is not None:  # gaps draw without errors; the other lines still show
+        assert check_page(page, list(specs)).problems == []
 
 
 def test_cli_study_report(tmp_path, capsys):

@@ -81,8 +81,7 @@ def report_html(study) -> str:
     figures = report_figures(study, ds)
     body = [f"<h1>{_e(study.name)}</h1>", _section("Study", _kv_table(report_metadata(study, ds))),
             _section("How the numbers were computed", _list(computation_notes(study, ds))),
-            _section("Cases", study.table().drop(columns=["key", "model_hash"])
-                     .to_html(na_rep="", classes="data"))]
+            _section("Cases", _case_table(study))]
     own = _analysis_table(study, ds)
     if own:
         body.append(_section(*own))
@@ -198,7 +197,7 @@ def computation_notes(study, ds) -> list[str]:
     doc = (study.entry.function.__doc__ or "").strip().split("\n\n")[0]
     notes = [f"Each case runs {study.entry.name} ({' '.join(doc.split())}) on the base model "
              "with the case's overrides; results are collected over the study's dimensions "
-             "(unfinished cases are gaps)."]
+             "(an unfinished case has no line over speed and a gap in trends)."]
     result = damping_study_of(ds) if study.entry.name == "damping_study" else None
     if isinstance(result, DampingStudy):
         notes += result.describe().splitlines()
@@ -217,6 +216,12 @@ def _analysis_table(study, ds):
     cells = "".join("<tr>" + "".join(f"<td>{_e(v)}</td>" for v in row) + "</tr>" for row in rows)
     return (f"Table 6 analogue at {nominal:g} N m",
             f'<table class="data"><thead><tr>{head}</tr></thead><tbody>{cells}</tbody></table>')
+
+
+def _case_table(study) -> str:
+    """The case table as HTML, empty cells where a case has no value (not "None")."""
+    table = study.table().drop(columns=["key", "model_hash"]).astype(object)
+    return table.where(table.notna(), "").to_html(classes="data")
 
 
 def _figure_html(index: int, name: str, caption: str, fig) -> str:
