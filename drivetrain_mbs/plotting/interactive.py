@@ -74,7 +74,8 @@ def line_panels(x: np.ndarray, panels: Sequence[tuple[str, Sequence[tuple[str, n
         for i, (label, values) in enumerate(lines):
             values = np.asarray(values, dtype=float)
             if values.shape != x.shape:
-                raise ModelError(f"{values.shape} values for {x.shape} abscissae", f"panels.{label}")
+                raise ModelError(f"{values.shape} values for {x.shape} abscissae",
+                                 f"panels.{label}")
             fig.add_trace(go.Scatter(x=x.tolist(), y=_gaps(values), mode=mode, name=label or title,
                                      legendgroup=label, showlegend=row == 1,
                                      line={"width": 1.5}, marker={"size": 5},
