@@ -45,13 +45,14 @@ def chromium() -> str | None:
 
 
 def _run(page: Path, *extra: str, height: int) -> subprocess.CompletedProcess:
-    args = [chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
-            "--force-device-scale-factor=1", f"--window-size={WIDTH},{height}",
-            "--virtual-time-budget=20000", "--enable-logging=stderr", "--v=0",
-            f"--user-data-dir={tempfile.mkdtemp(prefix='dm-chromium-')}", *extra,
-            page.resolve().as_uri()]
+    """One headless Chromium run on a fresh profile (removed afterwards)."""
     env = dict(os.environ, DBUS_SESSION_BUS_ADDRESS="disabled:")
-    return subprocess.run(args, capture_output=True, text=True, timeout=180, env=env)
+    with tempfile.TemporaryDirectory(prefix="dm-chromium-") as profile:
+        args = [chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                "--force-device-scale-factor=1", f"--window-size={WIDTH},{height}",
+                "--virtual-time-budget=20000", "--enable-logging=stderr", "--v=0",
+                f"--user-data-dir={profile}", *extra, page.resolve().as_uri()]
+        return subprocess.run(args, capture_output=True, text=True, timeout=180, env=env)
 
 
 class _FigureParser(HTMLParser):
