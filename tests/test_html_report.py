@@ -104,7 +104,8 @@ def test_report_renders_in_headless_chromium(study_report):
 
 
 def test_a_broken_or_missing_figure_fails_the_browser_check(study_report, tmp_path):
-    """Three broken pages: an empty figure, a removed figure, an unreadable specification."""
+    """Broken pages: an empty figure, one drawn but not visible (only the screenshot shows
+    it), a removed figure, an unreadable specification."""
     _need_chromium()
     study, page = study_report
     text = page.read_text(encoding="utf-8")
@@ -117,7 +118,9 @@ def test_a_broken_or_missing_figure_fails_the_browser_check(study_report, tmp_pa
                      "", text, count=1)
     removed = re.sub(spec.pattern.format(1), "", removed, count=1, flags=re.S)
     garbled = re.sub(spec.pattern.format(2), r'\1{"data": [\3', text, count=1, flags=re.S)
+    hidden = text.replace("</style>", "#dm-figure-3{visibility:hidden}</style>", 1)
     cases = {"empty.html": (empty_page, f"figure {names[0]}: no trace drawn"),
+             "hidden.html": (hidden, f"figure {names[3]}: its screenshot region is blank"),
              "removed.html": (removed, f"figure {names[1]}: missing from the page"),
              "garbled.html": (garbled, "console:")}
     for file, (content, expected) in cases.items():
