@@ -87,7 +87,9 @@ def test_uff58_fields_follow_the_standard(run, tmp_path):
     """The datasets carry what other programs read: function type 1, the unit on the
     ordinate label, the direction from the axis suffix, the time step in the header."""
     exchange.write_signals_uff(tmp_path / "run.uff", run)
-    sets = {s["id1"].strip(): s for s in pyuff.UFF(str(tmp_path / "run.uff")).read_sets()}
+    every = pyuff.UFF(str(tmp_path / "run.uff")).read_sets()
+    assert [s["type"] for s in every[:2]] == [151, 164] and every[1]["units_code"] == 1
+    sets = {s["id1"].strip(): s for s in every if s["type"] == 58}
     s = sets["B1.force.y"]
     assert (s["func_type"], s["rsp_dir"], s["ordinate_axis_units_lab"].strip()) == (1, 2, "N")
     assert s["abscissa_inc"] == pytest.approx(run.time[1] - run.time[0], rel=1e-5)
@@ -330,6 +332,20 @@ def test_mixed_sampling_and_orphan_nodes_are_refused(tmp_path):
     pyuff.UFF(str(tmp_path / "orphan.uff")).write_sets(sets, mode="overwrite")
     with pytest.raises(ModelError, match=r"nodes \[7\]"):
         exchange.read_modes_uff(tmp_path / "orphan.uff")
+
+
+def test_files_in_other_units_are_refused(tmp_path):
+    """Values are read as SI: a file declaring mm (dataset 164, units code 5) stops."""
+    t = np.arange(12) * 1e-3
+    sets = [pyuff.prepare_164(units_code=5, units_description="mm (milli newton)",
+                              temp_mode=2, length=1000.0, force=1000.0, temp=1.0,
+                              temp_offset=273.15)]
+    pyuff.UFF(str(tmp_path / "mm.uff")).write_sets(sets, mode="overwrite")
+    with open(tmp_path / "mm.uff", "a") as f:
+        f.write(_foreign_uff58([("a", 1, 1, "mm/s^2", np.sin(t))], 1e-3))
+    with pytest.raises(ModelError) as info:
+        exchange.read_signals_uff(tmp_path / "mm.uff")
+    assert info.value.path == f"{tmp_path / 'mm.uff'}:dataset 164.units_code"
 
 
 def test_mode_set_checks_its_shapes():

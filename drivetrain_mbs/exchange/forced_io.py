@@ -124,7 +124,7 @@ def write_forced_uff(path: str | Path, result: ForcedResponse | HarmonicAmplitud
                              if axis in AXES else 0, entity=name.split(".")[0],
                              abscissa_label="input speed", abscissa_unit="rad/s", note=source)
             sets.append(dict(s, id3=f"factor={float(table.factors[j])!r}"))
-    write_sets(path, sets)
+    write_sets(path, sets, description="forced response: complex amplitudes over input speed")
 
 
 def read_forced_uff(path: str | Path) -> HarmonicAmplitudes:
@@ -190,7 +190,23 @@ def write_forced_csv(path: str | Path, result: ForcedResponse | HarmonicAmplitud
     result : ForcedResponse or HarmonicAmplitudes
         The response.
     """
-    t = amplitudes_of(result) if isinstance(result, ForcedResponse) else result
+    table = amplitudes_of(result) if isinstance(result, ForcedResponse) else result
+    atomic_write(path, forced_csv_text(table).encode("utf-8"))
+
+
+def forced_csv_text(t: HarmonicAmplitudes) -> str:
+    """The CSV text of `write_forced_csv`.
+
+    Parameters
+    ----------
+    t : HarmonicAmplitudes
+        The amplitudes.
+
+    Returns
+    -------
+    str
+        Source comment lines, then the library's CSV layout.
+    """
     n, m = len(t.speeds), len(t.sources)
     names, units = ["speed", "source", "factor", "frequency"], ["rad/s", "-", "-", "Hz"]
     cols = [np.repeat(t.speeds, m), np.tile(np.arange(m), n), np.tile(t.factors, n),
@@ -200,7 +216,7 @@ def write_forced_csv(path: str | Path, result: ForcedResponse | HarmonicAmplitud
         units += [t.units.get(name, "")] * 2
         cols += [v.real.reshape(-1), v.imag.reshape(-1)]
     header = "".join(f"# source {j} {s}\n" for j, s in enumerate(t.sources))
-    atomic_write(path, (header + csv_text(names, units, np.column_stack(cols))).encode("utf-8"))
+    return header + csv_text(names, units, np.column_stack(cols))
 
 
 def read_forced_csv(path: str | Path) -> HarmonicAmplitudes:
@@ -274,19 +290,25 @@ def write_bearing_forces(path: str | Path, result: TimeResponse | ForcedResponse
     points = bearing_points(box)
     head = "".join(f"# bearing {n} at {p[0]!r} {p[1]!r} {p[2]!r} m\n" for n, p in points.items())
     head += "# force of the shaft on the housing, housing frame (docs/data_exchange.md)\n"
-    if isinstance(result, ForcedResponse):
-        t = amplitudes_of(result)
-        keep = {n: v for n, v in t.values.items() if n.split(".")[0] in points
-                and (".force." in n or ".moment." in n)}
-        table = HarmonicAmplitudes(t.speeds, t.sources, t.factors, keep,
-                                   {n: t.units[n] for n in keep})
-        write_forced_csv(path, table)
-        atomic_write(path, (head + Path(path).read_text(encoding="utf-8")).encode("utf-8"))
-        return
+    body = (_forced_bearings(result, points) if isinstance(result, ForcedResponse)
+            else _run_bearings(result, points))
+    atomic_write(path, (head + body).encode("utf-8"))
+
+
+def _forced_bearings(result: ForcedResponse, points: dict) -> str:
+    """CSV text of the bearing forces and moments of a forced response."""
+    t = amplitudes_of(result)
+    keep = {n: v for n, v in t.values.items()
+            if n.split(".")[0] in points and (".force." in n or ".moment." in n)}
+    return forced_csv_text(HarmonicAmplitudes(t.speeds, t.sources, t.factors, keep,
+                                              {n: t.units[n] for n in keep}))
+
+
+def _run_bearings(run: TimeResponse, points: dict) -> str:
+    """CSV text of the bearing force signals of a run."""
     names = [f"{b}.force.{a}" for b in points for a in AXES]
-    missing = [n for n in names if n not in result.signals]
+    missing = [n for n in names if n not in run.signals]
     if missing:
         raise ModelError(f"the run has no {missing[0]!r}", "result.signals")
-    data = np.column_stack([result.time, *(result.signals[n] for n in names)])
-    text = csv_text(["time", *names], ["s", *["N"] * len(names)], data)
-    atomic_write(path, (head + text).encode("utf-8"))
+    data = np.column_stack([run.time, *(run.signals[n] for n in names)])
+    return csv_text(["time", *names], ["s", *["N"] * len(names)], data)

@@ -63,7 +63,7 @@ def write_frf_uff(path: str | Path, frf: FrequencyFunctions) -> None:
                          entity=name.split(".")[0], abscissa_label="frequency",
                          abscissa_unit="Hz", reference=(ref_node, 0, ref.split(".")[0] or "NONE"))
         sets.append(dict(s, id3=ref[:80]))
-    write_sets(path, sets)
+    write_sets(path, sets, description="frequency response functions")
 
 
 def read_frf_uff(path: str | Path, *,

@@ -152,7 +152,7 @@ def write_modes_uff(path: str | Path, modes: ModeSet | ModalResult) -> None:
     table = _node_table(modes, 3 if complex_shapes else 6)
     for j in range(modes.n_modes):
         sets.append(_mode_set(modes, shapes[:, j], table, j, complex_shapes))
-    write_sets(path, sets)
+    write_sets(path, sets, description="mode set: nodes, trace lines, modes")
 
 
 def real_shapes(shapes: np.ndarray, tolerance: float = 1e-6) -> np.ndarray | None:

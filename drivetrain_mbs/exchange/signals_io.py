@@ -56,7 +56,7 @@ def write_signals_uff(path: str | Path, run: TimeResponse) -> None:
         sets.append(function_set(name, units.get(name, ""), np.asarray(values, dtype=float),
                                  run.time, func_type=1, node=node, direction=direction,
                                  entity=entity, abscissa_label="time", abscissa_unit="s"))
-    write_sets(path, sets)
+    write_sets(path, sets, description="time signals")
 
 
 def read_signals_uff(path: str | Path, *, channel_map: Mapping[str, str] | None = None,

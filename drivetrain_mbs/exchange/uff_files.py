@@ -4,11 +4,13 @@ and 55 (data at nodes), with file errors turned into `ModelError` naming the fil
 from __future__ import annotations
 
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
 
 from drivetrain_base.atomic_files import atomic_write
+from drivetrain_base.version import __version__
 
 from ..errors import ModelError
 
@@ -57,11 +59,23 @@ def read_sets(path: str | Path) -> list[dict]:
         sets = pyuff.UFF(str(path)).read_sets()
     except Exception as exc:  # pyuff raises bare Exceptions on malformed files
         raise ModelError(f"not a readable Universal File ({exc})", str(path)) from None
-    return [sets] if isinstance(sets, dict) else list(sets)
+    sets = [sets] if isinstance(sets, dict) else list(sets)
+    _check_units(sets, path)
+    return sets
 
 
-def write_sets(path: str | Path, sets: list[dict]) -> None:
-    """Write datasets to a Universal File atomically (ASCII, double precision).
+def _check_units(sets: list[dict], path: Path) -> None:
+    """Refuse files whose units dataset (164) is not SI: values are read as SI."""
+    for s in sets:
+        if s.get("type") == 164 and int(s.get("units_code", 1)) != 1:
+            raise ModelError(f"units {str(s.get('units_description', '')).strip()!r} (code "
+                             f"{s['units_code']}); only SI files (code 1) are read",
+                             f"{path}:dataset 164.units_code")
+
+
+def write_sets(path: str | Path, sets: list[dict], *, description: str) -> None:
+    """Write datasets to a Universal File atomically (ASCII, double precision), after a
+    header (dataset 151: program, description, date) and the units (164: SI).
 
     Parameters
     ----------
@@ -69,12 +83,38 @@ def write_sets(path: str | Path, sets: list[dict]) -> None:
         Target file; replaced as a whole.
     sets : list of dict
         pyuff dataset dictionaries.
+    description : str
+        What the file holds (dataset 151, at most 80 characters).
     """
     pyuff = import_pyuff()
     with tempfile.TemporaryDirectory() as folder:
         tmp = Path(folder) / "out.uff"
-        pyuff.UFF(str(tmp)).write_sets(sets, mode="overwrite")
+        pyuff.UFF(str(tmp)).write_sets(header_sets(description) + list(sets), mode="overwrite")
         atomic_write(path, tmp.read_bytes())
+
+
+def header_sets(description: str) -> list[dict]:
+    """Datasets 151 (header) and 164 (units: SI, factors 1) of the files the library writes.
+
+    Parameters
+    ----------
+    description : str
+        What the file holds.
+
+    Returns
+    -------
+    list of dict
+        The two datasets.
+    """
+    day, clock = time.strftime("%d-%b-%y"), time.strftime("%H:%M:%S")
+    header = dict(type=151, model_name="drivetrain_mbs", description=description[:80],
+                  db_app="drivetrain_mbs", date_db_created=day, time_db_created=clock,
+                  version_db1=0, version_db2=0, file_type=0, date_db_saved=day,
+                  time_db_saved=clock, program=f"drivetrain_mbs {__version__}"[:80],
+                  date_db_written=day, time_db_written=clock)
+    units = dict(type=164, units_code=1, units_description="SI", temp_mode=2, length=1.0,
+                 force=1.0, temp=1.0, temp_offset=273.15)
+    return [header, units]
 
 
 def function_set(name: str, unit: str, data: np.ndarray, abscissa: np.ndarray, *,
