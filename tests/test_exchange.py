@@ -198,7 +198,8 @@ def test_mode_set_of_a_modal_result_is_the_station_motion(box):
     lin, model = modal.linearization, modal.linearization.model
     first = model.registry.shafts["in"].stations[2]
     rows = lin.station_rows("in", first.position) @ modal.shapes[lin.free]
-    expected = np.vstack([model.frame.to_housing(rows[:3].T).T, model.frame.to_housing(rows[3:].T).T])
+    expected = np.vstack([model.frame.to_housing(rows[:3].T).T,
+                          model.frame.to_housing(rows[3:].T).T])
     assert np.allclose(modes.select([f"3:{a}" for a in exchange.modes_io.AXES]), expected,
                        rtol=0, atol=1e-12 * np.abs(modal.shapes).max())
     assert np.allclose(modes.coordinates[2], model.frame.to_housing(first.point))

@@ -96,7 +96,8 @@ def read_frf_uff(path: str | Path, *,
             continue
         if len(s["data"]) != len(frequency) or not np.allclose(abscissa_of(s), frequency,
                                                                 rtol=1e-9):
-            raise ModelError(f"FRF {name!r} is on another frequency grid", f"{path}:datasets[{k}].x")
+            raise ModelError(f"FRF {name!r} is on another frequency grid",
+                             f"{path}:datasets[{k}].x")
         values[name] = np.asarray(s["data"], dtype=complex)
         units[name] = str(s.get("ordinate_axis_units_lab", "")).strip()
         refs[name] = str(s.get("id3", "")).strip() or f"{s.get('ref_node')}:{s.get('ref_dir')}"

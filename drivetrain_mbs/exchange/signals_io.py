@@ -165,7 +165,7 @@ def read_csv_table(path: str | Path) -> tuple[list[str], list[str], np.ndarray]:
         raise ModelError(f"cannot read the CSV file ({exc})", str(path)) from None
     if len(lines) < 3:
         raise ModelError("needs a name row, a unit row and data", f"{path}:header")
-    names, units = [c.strip() for c in lines[0].split(",")], [c.strip() for c in lines[1].split(",")]
+    names, units = ([c.strip() for c in line.split(",")] for line in lines[:2])
     if len(units) != len(names):
         raise ModelError(f"{len(units)} units for {len(names)} columns", f"{path}:units")
     try:
