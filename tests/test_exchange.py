@@ -30,10 +30,11 @@ def box():
 
 @pytest.fixture(scope="module")
 def ev():
-    """The EV axle and a short run of it (10 ms, its own step: ~2200 samples; the
-    transmission error makes every signal vary)."""
+    """The EV axle in its flexible housing and a short run of it (5 ms, its own step:
+    ~1100 samples; the transmission error makes the signals vary), with the
+    housing's measuring-point accelerations."""
     box = dm.examples.ev_two_stage()
-    return box, dm.simulate(box, duration=0.01, progress=False)
+    return box, dm.simulate(box, duration=0.005, housing="flexible", progress=False)
 
 
 @pytest.fixture(scope="module")
@@ -95,6 +96,33 @@ def test_uff58_fields_follow_the_standard(run, tmp_path):
     assert s["abscissa_inc"] == pytest.approx(run.time[1] - run.time[0], rel=1e-5)
     assert sets["G1-G2.force"]["rsp_dir"] == 0
     assert sets["G1.acceleration.x"]["rsp_node"] == sets["G1.acceleration.z"]["rsp_node"]
+    point = [n for n in sets if n.startswith("housing:") and n.count(".") == 1][0]
+    assert sets[point]["rsp_dir"] == 0 and sets[point + ".z"]["rsp_dir"] == 3
+    assert sets[point]["rsp_node"] == sets[point + ".z"]["rsp_node"]
+    assert sets[point]["ordinate_spec_data_type"] == 12  # acceleration
+
+
+def test_bench_channels_map_to_the_housing_points(run, tmp_path):
+    """The measurement workflow: a bench file names its accelerometers its own way
+    (here the run's measuring points written as another program would, E13.5); the
+    channel map gives them the model's names, and they equal the model's signals at
+    the file's precision (5e-6 of each signal's scale)."""
+    points = [n for n in run.signals if n.startswith("housing:") and n.count(".") == 1]
+    assert len(points) >= 2
+    dt = float(run.time[1] - run.time[0])
+    channels = [(f"ACC{k + 1:02d} normal", 100 + k, 0, "m/s^2", run.signals[n])
+                for k, n in enumerate(points)]
+    (tmp_path / "bench.uff").write_text(_foreign_uff58(channels, dt))
+    mapping = {f"ACC{k + 1:02d} normal": n for k, n in enumerate(points)}
+    bench = exchange.read_signals_uff(tmp_path / "bench.uff", channel_map=mapping,
+                                      input_speed=float(run.input_speed[0]))
+    assert list(bench.signals) == points
+    for n in points:
+        scale = np.max(np.abs(run.signals[n]))
+        assert np.max(np.abs(bench.signals[n] - run.signals[n])) < 5e-6 * scale
+        assert bench.rms(n) == pytest.approx(run.rms(n), rel=1e-4)
+    assert np.allclose(bench.time - bench.time[0], run.time - run.time[0],
+                       rtol=0, atol=1e-5 * run.time[-1])
 
 
 def test_csv_round_trip_keeps_values_and_units(run, tmp_path):
