@@ -231,6 +231,8 @@ def test_mode_set_of_a_modal_result_is_the_station_motion(box):
     assert np.allclose(modes.select([f"3:{a}" for a in exchange.modes_io.AXES]), expected,
                        rtol=0, atol=1e-12 * np.abs(modal.shapes).max())
     assert np.allclose(modes.coordinates[2], model.frame.to_housing(first.point))
+    assert modes.node_names[2] == f"in@{first.position * 1e3:g}"
+    assert len(modes.table().splitlines()) >= modes.n_modes + 1
 
 
 def test_measured_modes_from_pyuff_datasets(tmp_path):
@@ -252,6 +254,7 @@ def test_measured_modes_from_pyuff_datasets(tmp_path):
     assert list(ema.nodes) == [101, 102, 103, 104, 105]
     assert np.allclose(ema.select([f"{n}:z" for n in range(101, 106)]), shapes, atol=1e-5)
     assert np.allclose(ema.coordinates[:, 0], x, atol=1e-6)
+    assert "1650.25" in ema.table() and "0.0210" in ema.table()
 
 
 def test_forced_response_amplitudes_through_uff_and_csv(forced, tmp_path):

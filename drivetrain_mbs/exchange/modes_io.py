@@ -11,6 +11,7 @@ import numpy as np
 
 from ..analyses.modal import ModalResult
 from ..errors import ModelError
+from ..gearbox.summary import table
 from .uff_files import read_sets, write_sets
 
 WRITER = "drivetrain_mbs"
@@ -41,6 +42,9 @@ class ModeSet:
         Viscous damping ratio of each mode (-); None when not known (model modes).
     traces : tuple of tuple of int
         Node sequences drawn as lines (shafts, wire frames); may be empty.
+    node_names : tuple of str
+        A name per node (``"<shaft>@<mm>"`` for model stations), or empty; kept in
+        memory only (dataset 15 has no names).
     """
 
     frequencies: np.ndarray
@@ -50,6 +54,7 @@ class ModeSet:
     coordinates: np.ndarray
     damping: np.ndarray | None = None
     traces: tuple = ()
+    node_names: tuple = ()
 
     def __post_init__(self):
         n_dof, n_modes = np.shape(self.shapes) if np.ndim(self.shapes) == 2 else (-1, -1)
@@ -62,11 +67,27 @@ class ModeSet:
                              f"{len(self.nodes)} nodes", "coordinates")
         if self.damping is not None and len(self.damping) != n_modes:
             raise ModelError(f"{len(self.damping)} damping ratios for {n_modes} modes", "damping")
+        if self.node_names and len(self.node_names) != len(self.nodes):
+            raise ModelError(f"{len(self.node_names)} names for {len(self.nodes)} nodes",
+                             "node_names")
 
     @property
     def n_modes(self) -> int:
         """Number of modes (-)."""
         return len(self.frequencies)
+
+    def table(self) -> str:
+        """Mode number, frequency and damping ratio of every mode.
+
+        Returns
+        -------
+        str
+            Plain-text table.
+        """
+        zeta = ["-"] * self.n_modes if self.damping is None else [
+            f"{z:.4f}" for z in self.damping]
+        rows = [[str(j + 1), f"{f:.2f}", z] for j, (f, z) in enumerate(zip(self.frequencies, zeta))]
+        return table(["mode", "frequency (Hz)", "damping ratio (-)"], rows)
 
     def select(self, dof_labels) -> np.ndarray:
         """Shape rows of some DOFs, in the order given (to pair with another set).
@@ -91,8 +112,8 @@ class ModeSet:
 def mode_set_of(modal: ModalResult) -> ModeSet:
     """The modes of a `ModalResult` at the shaft stations, housing frame.
 
-    Nodes are the shaft stations, numbered shaft after shaft from 1, at their
-    reference positions; each has six DOFs (translations, rotations). Damping is
+    Nodes are the shaft stations, numbered shaft after shaft from 1 and named
+    ``"<shaft>@<mm>"``, at their reference positions; each has six DOFs (translations, rotations). Damping is
     None: a `ModalResult` carries frequencies, not damping ratios.
 
     Parameters
@@ -106,11 +127,12 @@ def mode_set_of(modal: ModalResult) -> ModeSet:
         The mode set, one trace line per shaft.
     """
     model = modal.linearization.model
-    rows, points, traces, labels = [], [], [], []
+    rows, points, traces, labels, names = [], [], [], [], []
     for entry in model.registry.shafts.values():
         trace = []
         for station in entry.stations:
             node = len(points) + 1
+            names.append(f"{entry.name}@{station.position * 1e3:g}")
             i = model.coordinate_index(station)
             points.append(model.frame.to_housing(station.point))
             for block in (slice(i, i + 3), slice(i + 3, i + 6)):
@@ -119,7 +141,8 @@ def mode_set_of(modal: ModalResult) -> ModeSet:
             trace.append(node)
         traces.append(tuple(trace))
     return ModeSet(np.asarray(modal.frequencies, dtype=float), np.vstack(rows), tuple(labels),
-                   np.arange(1, len(points) + 1), np.array(points), None, tuple(traces))
+                   np.arange(1, len(points) + 1), np.array(points), None, tuple(traces),
+                   tuple(names))
 
 
 def write_modes_uff(path: str | Path, modes: ModeSet | ModalResult) -> None:
