@@ -86,7 +86,8 @@ class ModeSet:
         """
         zeta = ["-"] * self.n_modes if self.damping is None else [
             f"{z:.4f}" for z in self.damping]
-        rows = [[str(j + 1), f"{f:.2f}", z] for j, (f, z) in enumerate(zip(self.frequencies, zeta))]
+        rows = [[str(j + 1), f"{f:.2f}", z]
+                for j, (f, z) in enumerate(zip(self.frequencies, zeta))]
         return table(["mode", "frequency (Hz)", "damping ratio (-)"], rows)
 
     def select(self, dof_labels) -> np.ndarray:
@@ -113,8 +114,9 @@ def mode_set_of(modal: ModalResult) -> ModeSet:
     """The modes of a `ModalResult` at the shaft stations, housing frame.
 
     Nodes are the shaft stations, numbered shaft after shaft from 1 and named
-    ``"<shaft>@<mm>"``, at their reference positions; each has six DOFs (translations, rotations). Damping is
-    None: a `ModalResult` carries frequencies, not damping ratios.
+    ``"<shaft>@<mm>"``, at their reference positions; each has six DOFs
+    (translations, rotations). Damping is None: a `ModalResult` carries
+    frequencies, not damping ratios.
 
     Parameters
     ----------
