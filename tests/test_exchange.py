@@ -301,6 +301,27 @@ def test_bearing_forces_for_a_housing_tool(box, ev, forced, tmp_path):
     assert np.array_equal(back.values["B2.force.x"], forced.bearing_force["B2"][..., 0])
 
 
+def test_bearing_force_sign_is_the_shaft_pushing_on_the_housing(box, tmp_path):
+    """The documented convention, checked by statics (Newton's laws on each shaft): the
+    forces the input shaft exerts on the housing through its bearings add up to the
+    force the mesh exerts on G1, i.e. for a spur pinion of pitch radius r = m z / 2 =
+    20 mm driven by T = 60 N m about +z with G2 at +x, a tangential -T/r = -3000 N
+    along y (against the pitch-point velocity) and a separating -T tan(20 deg)/r along
+    x; the output shaft's bearings carry the opposite (0.5 %: static run, the dynamic
+    part is below 1e-9 of it)."""
+    with pytest.warns(dm.errors.ResolutionWarning):
+        run = dm.simulate(box, dm.OperatingPoint(3000 * rpm, 60.0), duration=0.01,
+                          step=2e-5, progress=False)
+    exchange.write_bearing_forces(tmp_path / "b.csv", run, box)
+    names, _, data = exchange.signals_io.read_csv_table(tmp_path / "b.csv")
+    mean = dict(zip(names, data.mean(axis=0)))
+    tangential, radial = 60.0 / 0.020, 60.0 / 0.020 * np.tan(np.radians(20.0))
+    for shafts, sign in ((("B1", "B2"), 1.0), (("B3", "B4"), -1.0)):
+        fx, fy = (sum(mean[f"{b}.force.{a}"] for b in shafts) for a in "xy")
+        assert fy == pytest.approx(-sign * tangential, rel=5e-3)
+        assert fx == pytest.approx(-sign * radial, rel=5e-3)
+
+
 def test_frf_round_trip(tmp_path):
     """FRFs (function type 4) with their references and units: 12 digits."""
     f = np.linspace(0.0, 2000.0, 401)
