@@ -162,6 +162,29 @@ def test_measured_csv_in_ms_with_channel_map(tmp_path):
         unmeasured.order_spectrum("housing:P2.acceleration")
 
 
+def test_measurement_units_become_si(tmp_path):
+    """A European export: semicolons, an accelerometer in g, a tacho in rpm; the
+    signals come in SI (g = 9.80665 m/s^2, rpm = pi/30 rad/s); a speed in another
+    unit is refused."""
+    text = "time;acc;tacho\ns;g;rpm\n" + "\n".join(f"{k * 1e-3};{0.5 * (-1) ** k};3000"
+                                                     for k in range(20))
+    (tmp_path / "eu.csv").write_text(text)
+    m = exchange.read_signals_csv(tmp_path / "eu.csv", delimiter=";",
+                                  channel_map={"acc": "housing:P1.acceleration",
+                                               "tacho": "input.speed"})
+    assert m.units["housing:P1.acceleration"] == "m/s^2"
+    assert m.max("housing:P1.acceleration") == pytest.approx(0.5 * 9.80665, rel=1e-12)
+    assert np.allclose(m.input_speed, 3000 * rpm, rtol=1e-12)
+    (tmp_path / "hz.csv").write_text(text.replace("rpm", "Hz"))
+    with pytest.raises(ModelError) as info:
+        exchange.read_signals_csv(tmp_path / "hz.csv", delimiter=";",
+                                  channel_map={"tacho": "input.speed"})
+    assert info.value.path == f"{tmp_path / 'hz.csv'}:units.input.speed"
+    with pytest.raises(ModelError) as info:
+        exchange.read_signals_csv(tmp_path / "eu.csv", delimiter="|")
+    assert info.value.path == "delimiter"
+
+
 def _foreign_uff58(channels: list[tuple[str, int, int, str, np.ndarray]], dt: float) -> str:
     """Datasets 58 as another program writes them: real single precision (ordinate data
     type 2), even abscissa, 6E13.5 per line, records 1-12 of the UFF 58 layout."""

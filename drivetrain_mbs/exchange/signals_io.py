@@ -4,12 +4,15 @@ channel map from measured channels to model signal names."""
 from __future__ import annotations
 
 import io
+import math
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Literal, get_args
 
 import numpy as np
 
 from drivetrain_base.atomic_files import atomic_write
+from drivetrain_base.validation import check_choice
 
 from ..analyses.time_response import TimeResponse
 from ..errors import ModelError
@@ -29,6 +32,14 @@ DIRECTIONS = {"x": 1, "y": 2, "z": 3}
 
 TIME_UNITS = {"s": 1.0, "ms": 1e-3}
 """Accepted units of a CSV file's time column and their factor to seconds."""
+
+TO_SI = {"g": ("m/s^2", 9.80665), "mm/s^2": ("m/s^2", 1e-3), "mm/s": ("m/s", 1e-3),
+         "mm": ("m", 1e-3), "um": ("m", 1e-6), "kN": ("N", 1e3), "rpm": ("rad/s", math.pi / 30)}
+"""Measurement units the readers convert to the model's SI units: unit -> (SI unit,
+factor); g is standard gravity, 9.80665 m/s^2 (ISO 80000-3). Other units are kept."""
+
+Delimiter = Literal[",", ";", "\t"]
+"""Column separators a CSV file may use."""
 
 
 def write_signals_uff(path: str | Path, run: TimeResponse) -> None:
@@ -61,7 +72,8 @@ def write_signals_uff(path: str | Path, run: TimeResponse) -> None:
 
 def read_signals_uff(path: str | Path, *, channel_map: Mapping[str, str] | None = None,
                      input_speed: float | None = None) -> TimeResponse:
-    """Read the time responses (function type 1) of a UFF 58 file as a `TimeResponse`.
+    """Read the time responses (function type 1) of a UFF 58 file as a `TimeResponse`;
+    units of `TO_SI` are converted to SI.
 
     Parameters
     ----------
@@ -142,7 +154,8 @@ def csv_text(names: list[str], units: list[str], data: np.ndarray) -> str:
     return out.getvalue()
 
 
-def read_csv_table(path: str | Path) -> tuple[list[str], list[str], np.ndarray]:
+def read_csv_table(path: str | Path, *,
+                   delimiter: Delimiter = ",") -> tuple[list[str], list[str], np.ndarray]:
     """Names, units and values of a CSV file with a unit header.
 
     Lines starting with ``#`` are comments; the first other line holds the column
@@ -152,6 +165,8 @@ def read_csv_table(path: str | Path) -> tuple[list[str], list[str], np.ndarray]:
     ----------
     path : str or Path
         The file.
+    delimiter : {",", ";", "\\t"}, optional
+        Column separator.
 
     Returns
     -------
@@ -165,11 +180,12 @@ def read_csv_table(path: str | Path) -> tuple[list[str], list[str], np.ndarray]:
         raise ModelError(f"cannot read the CSV file ({exc})", str(path)) from None
     if len(lines) < 3:
         raise ModelError("needs a name row, a unit row and data", f"{path}:header")
-    names, units = ([c.strip() for c in line.split(",")] for line in lines[:2])
+    check_choice(delimiter, "delimiter", get_args(Delimiter))
+    names, units = ([c.strip() for c in line.split(delimiter)] for line in lines[:2])
     if len(units) != len(names):
         raise ModelError(f"{len(units)} units for {len(names)} columns", f"{path}:units")
     try:
-        data = np.loadtxt(io.StringIO("\n".join(lines[2:])), delimiter=",", ndmin=2)
+        data = np.loadtxt(io.StringIO("\n".join(lines[2:])), delimiter=delimiter, ndmin=2)
     except ValueError as exc:
         raise ModelError(f"non-numeric data ({exc})", f"{path}:data") from None
     if data.shape[1] != len(names):
@@ -178,8 +194,10 @@ def read_csv_table(path: str | Path) -> tuple[list[str], list[str], np.ndarray]:
 
 
 def read_signals_csv(path: str | Path, *, channel_map: Mapping[str, str] | None = None,
-                     input_speed: float | None = None) -> TimeResponse:
-    """Read time signals from CSV with a unit header (first column time, ``s`` or ``ms``).
+                     input_speed: float | None = None,
+                     delimiter: Delimiter = ",") -> TimeResponse:
+    """Read time signals from CSV with a unit header (first column time, ``s`` or ``ms``);
+    units of `TO_SI` are converted to SI.
 
     Parameters
     ----------
@@ -189,13 +207,15 @@ def read_signals_csv(path: str | Path, *, channel_map: Mapping[str, str] | None 
         Column name -> model signal name; when given only mapped columns are kept.
     input_speed : float, optional
         Constant input speed (rad/s) when no column maps to ``"input.speed"``.
+    delimiter : {",", ";", "\\t"}, optional
+        Column separator.
 
     Returns
     -------
     TimeResponse
         Signals with their units.
     """
-    names, units, data = read_csv_table(path)
+    names, units, data = read_csv_table(path, delimiter=delimiter)
     if units[0] not in TIME_UNITS:
         raise ModelError(f"the first column must be time in s or ms, not {units[0]!r}",
                          f"{path}:units[0]")
@@ -209,9 +229,17 @@ def read_signals_csv(path: str | Path, *, channel_map: Mapping[str, str] | None 
 
 
 def _response(time, signals, units, source, input_speed, channel_map) -> TimeResponse:
-    """A `TimeResponse` of read channels; the speed and angle channels become its inputs."""
+    """A `TimeResponse` of read channels in SI; the speed and angle channels become its
+    inputs."""
     if channel_map is not None and not signals:
         raise ModelError("no channel of the file is in the channel map", f"{source}:channel_map")
+    for name in signals:
+        units[name], factor = TO_SI.get(units[name], (units[name], 1.0))
+        signals[name] = signals[name] * factor
+    for name, unit in ((SPEED, "rad/s"), (ANGLE, "rad")):
+        if name in signals and units[name] != unit:
+            raise ModelError(f"{name} must be in {unit} (or rpm), not {units[name]!r}",
+                             f"{source}:units.{name}")
     speed, angle = signals.pop(SPEED, None), signals.pop(ANGLE, None)
     units.pop(SPEED, None), units.pop(ANGLE, None)
     how = "channel"
