@@ -406,8 +406,21 @@ def test_mixed_sampling_and_orphan_nodes_are_refused(tmp_path):
                              node_nums=np.array([1, 7]), r1=np.ones(2), r2=np.zeros(2),
                              r3=np.zeros(2))]
     pyuff.UFF(str(tmp_path / "orphan.uff")).write_sets(sets, mode="overwrite")
-    with pytest.raises(ModelError, match=r"nodes \[7\]"):
+    with pytest.raises(ModelError, match=r"nodes \[7\]") as info:
         exchange.read_modes_uff(tmp_path / "orphan.uff")
+    assert info.value.path == f"{tmp_path / 'orphan.uff'}:datasets[1].node_nums"
+    uneven = tmp_path / "uneven.uff"
+    exchange.uff_files.write_sets(uneven, [exchange.uff_files.function_set(
+        "a", "m/s^2", np.sin(t), t + t ** 2, func_type=1, node=1, direction=1, entity="a",
+        abscissa_label="time", abscissa_unit="s")], description="uneven time")
+    with pytest.raises(ModelError, match="evenly sampled") as info:
+        exchange.read_signals_uff(uneven)
+    assert info.value.path == f"{uneven}:datasets[2].x"  # after the 151 and 164 sets
+    good = tmp_path / "good.uff"
+    good.write_text(_foreign_uff58([("a", 1, 1, "m/s^2", np.sin(t))], 1e-3))
+    with pytest.raises(ModelError) as info:
+        exchange.read_signals_uff(good, input_speed="fast")
+    assert info.value.path == "input_speed"
 
 
 def test_files_in_other_units_are_refused(tmp_path):

@@ -145,13 +145,13 @@ def read_forced_uff(path: str | Path) -> HarmonicAmplitudes:
         raise ModelError("no general-function dataset (58, function type 0)", f"{path}:func_type")
     speeds = abscissa_of(sets[0])
     sources, factors, columns, units = {}, {}, {}, {}
-    for k, s in enumerate(sets):
+    for s in sets:
         name, source = str(s["id1"]).strip(), str(s["id2"]).strip()
-        factors[source] = _factor(s, f"{path}:datasets[{k}].id3")
+        factors[source] = _factor(s, f"{path}:datasets[{s['index']}].id3")
         sources.setdefault(source, len(sources))
         if len(s["data"]) != len(speeds):
             raise ModelError(f"{name!r} has {len(s['data'])} speeds, not {len(speeds)}",
-                             f"{path}:datasets[{k}].data")
+                             f"{path}:datasets[{s['index']}].data")
         columns.setdefault(name, {})[source] = np.asarray(s["data"], dtype=complex)
         units[name] = str(s.get("ordinate_axis_units_lab", "")).strip()
     return _table(speeds, list(sources), factors, columns, units, path)

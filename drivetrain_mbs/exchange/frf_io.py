@@ -88,7 +88,7 @@ def read_frf_uff(path: str | Path, *,
         raise ModelError("no FRF dataset (58, function type 4)", f"{path}:func_type")
     frequency = abscissa_of(sets[0])
     values, units, refs = {}, {}, {}
-    for k, s in enumerate(sets):
+    for s in sets:
         label = str(s.get("id1", "")).strip() or f"{s.get('rsp_node')}:{s.get('rsp_dir')}"
         name = label if channel_map is None else channel_map.get(
             label, channel_map.get(f"{s.get('rsp_node')}:{s.get('rsp_dir')}"))
@@ -97,7 +97,7 @@ def read_frf_uff(path: str | Path, *,
         if len(s["data"]) != len(frequency) or not np.allclose(abscissa_of(s), frequency,
                                                                 rtol=1e-9):
             raise ModelError(f"FRF {name!r} is on another frequency grid",
-                             f"{path}:datasets[{k}].x")
+                             f"{path}:datasets[{s['index']}].x")
         values[name] = np.asarray(s["data"], dtype=complex)
         units[name] = str(s.get("ordinate_axis_units_lab", "")).strip()
         refs[name] = str(s.get("id3", "")).strip() or f"{s.get('ref_node')}:{s.get('ref_dir')}"

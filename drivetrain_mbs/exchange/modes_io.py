@@ -275,18 +275,19 @@ def read_modes_uff(path: str | Path) -> ModeSet:
 def _modes_of(shapes: list[dict], known: set, path) -> tuple:
     """Frequencies, damping ratios, shape columns and DOF labels of datasets 55."""
     freqs, damping, columns, labels = [], [], [], None
-    for k, s in enumerate(shapes):
+    for s in shapes:
         f, zeta = _frequency(s)
         nodes = np.asarray(s["node_nums"], dtype=int)
         unknown = sorted(set(nodes.tolist()) - known)
         if unknown:
             raise ModelError(f"nodes {unknown[:5]} are not in dataset 15",
-                             f"{path}:datasets 55[{k}].node_nums")
+                             f"{path}:datasets[{s['index']}].node_nums")
         per_node = int(s.get("n_data_per_node", 3))
         rows = np.column_stack([s[f"r{i + 1}"] for i in range(per_node)])
         these = [f"{n}:{AXES[i]}" for n in nodes for i in range(per_node)]
         if labels is not None and these != labels:
-            raise ModelError("modes are given at different nodes", f"{path}:datasets 55[{k}]")
+            raise ModelError("modes are given at different nodes",
+                             f"{path}:datasets[{s['index']}].node_nums")
         labels = these
         freqs.append(f), damping.append(zeta), columns.append(rows.reshape(-1))
     return np.array(freqs), np.array(damping), columns, labels

@@ -12,11 +12,11 @@ from typing import Literal, get_args
 import numpy as np
 
 from drivetrain_base.atomic_files import atomic_write
-from drivetrain_base.validation import check_choice
+from drivetrain_base.validation import check_choice, check_real
 
 from ..analyses.time_response import TimeResponse
 from ..errors import ModelError
-from .uff_files import abscissa_of, function_set, read_sets, write_sets
+from .uff_files import abscissa_of, function_set, is_uniform, read_sets, write_sets
 
 SCHEMA_VERSION = 1
 """Version of the library's CSV signal layout (comment line 1)."""
@@ -97,17 +97,28 @@ def read_signals_uff(path: str | Path, *, channel_map: Mapping[str, str] | None 
     if not sets:
         raise ModelError("no time-response dataset (58, function type 1)", f"{path}:func_type")
     time = abscissa_of(sets[0])
+    if not is_uniform(time):
+        raise ModelError("time signals must be evenly sampled",
+                         f"{path}:datasets[{sets[0]['index']}].x")
     signals, units = {}, {}
-    for k, s in enumerate(sets):
+    for s in sets:
         name = _mapped(s, channel_map)
-        if name is None:
-            continue
-        if len(s["data"]) != len(time) or not np.allclose(abscissa_of(s), time, rtol=1e-9):
-            raise ModelError(f"channel {name!r} is sampled differently from the first",
-                             f"{path}:datasets[{k}].x")
-        signals[name] = np.real(np.asarray(s["data"])).astype(float)
-        units[name] = str(s.get("ordinate_axis_units_lab", "")).strip()
+        if name is not None:
+            signals[name] = _samples(s, time, path)
+            units[name] = str(s.get("ordinate_axis_units_lab", "")).strip()
     return _response(time, signals, units, str(path), input_speed, channel_map)
+
+
+def _samples(dataset: dict, time: np.ndarray, path) -> np.ndarray:
+    """Real samples of a time-response dataset on the shared time grid."""
+    where = f"{path}:datasets[{dataset['index']}]"
+    if len(dataset["data"]) != len(time) or not np.allclose(abscissa_of(dataset), time,
+                                                             rtol=1e-9):
+        raise ModelError("channel sampled differently from the first", f"{where}.x")
+    data = np.asarray(dataset["data"])
+    if np.iscomplexobj(data) and np.any(data.imag != 0):
+        raise ModelError("a time response with complex samples", f"{where}.data")
+    return data.real.astype(float)
 
 
 def write_signals_csv(path: str | Path, run: TimeResponse) -> None:
@@ -233,6 +244,8 @@ def _response(time, signals, units, source, input_speed, channel_map) -> TimeRes
     inputs."""
     if channel_map is not None and not signals:
         raise ModelError("no channel of the file is in the channel map", f"{source}:channel_map")
+    if input_speed is not None:
+        check_real(input_speed, "input_speed", unit="rad/s")
     for name in signals:
         units[name], factor = TO_SI.get(units[name], (units[name], 1.0))
         signals[name] = signals[name] * factor

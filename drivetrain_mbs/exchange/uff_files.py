@@ -39,7 +39,8 @@ def import_pyuff():
 
 
 def read_sets(path: str | Path) -> list[dict]:
-    """Every dataset of a Universal File.
+    """Every dataset of a Universal File (each with its position in the file as
+    ``"index"``, for error messages).
 
     Parameters
     ----------
@@ -60,6 +61,7 @@ def read_sets(path: str | Path) -> list[dict]:
     except Exception as exc:  # pyuff raises bare Exceptions on malformed files
         raise ModelError(f"not a readable Universal File ({exc})", str(path)) from None
     sets = [sets] if isinstance(sets, dict) else list(sets)
+    sets = [dict(s, index=k) for k, s in enumerate(sets)]
     _check_units(sets, path)
     return sets
 
@@ -153,7 +155,7 @@ def function_set(name: str, unit: str, data: np.ndarray, abscissa: np.ndarray, *
         The dataset.
     """
     x = np.asarray(abscissa, dtype=float)
-    even = _uniform(x)
+    even = is_uniform(x)
     exact = f"{EXACT_TAG} {float(x[0])!r} {float(x[1] - x[0])!r}" if even else ""
     out = dict(type=58, binary=0, func_type=func_type, func_id=1, ver_num=0, load_case_id=0,
                id1=name[:80], id2=note[:80], id3="", id4=unit[:80], id5=exact,
@@ -200,8 +202,19 @@ def abscissa_of(dataset: dict) -> np.ndarray:
     return x
 
 
-def _uniform(x: np.ndarray) -> bool:
-    """The abscissae are evenly spaced (1e-9 of the step)."""
+def is_uniform(x: np.ndarray) -> bool:
+    """Whether abscissae are increasing and evenly spaced (to 1e-9 of the step).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Abscissae (any unit), at least two.
+
+    Returns
+    -------
+    bool
+        True if evenly spaced.
+    """
     if len(x) < 2:
         raise ModelError("a function needs at least two abscissae", "abscissa")
     d = np.diff(x)
