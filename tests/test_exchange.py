@@ -45,7 +45,7 @@ def run(ev):
 @pytest.fixture(scope="module")
 def forced(box):
     return dm.forced_response(box, torque=60.0, speeds=np.linspace(100.0, 400.0, 7),
-                              harmonics=2, points=[("in", 0.05)])
+                              harmonics=2, stations=[("in", 0.05)])
 
 
 def _relative_error(a: dict, b: dict, units: dict) -> float:

@@ -43,6 +43,9 @@ NOT_RESULTS = {
     "ShaftModel", "ModelFrame",
     # a parsed signal name (drivetrain_mbs.signal_names), a value type of the API
     "SignalName",
+    # data-exchange containers (drivetrain_mbs.exchange): the content of a file read or
+    # about to be written, converted to and from the results above
+    "FrequencyFunctions", "HarmonicAmplitudes", "ModeSet",
     # exceptions built by error helpers
     "ModelError",
     # the built model and its registry (exudyn_model), solver internals and intermediates

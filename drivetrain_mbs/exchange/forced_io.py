@@ -13,6 +13,7 @@ from drivetrain_base.atomic_files import atomic_write
 from ..analyses.forced_response import ForcedResponse
 from ..analyses.time_response import TimeResponse
 from ..errors import ModelError
+from ..gearbox import Gearbox
 from .signals_io import csv_text, read_csv_table
 from .uff_files import abscissa_of, function_set, read_sets, write_sets
 
@@ -248,7 +249,7 @@ def read_forced_csv(path: str | Path) -> HarmonicAmplitudes:
     return HarmonicAmplitudes(speeds, tuple(sources), factors, values, out_units)
 
 
-def bearing_points(box) -> dict:
+def bearing_points(box: Gearbox) -> dict:
     """Bore centre of every bearing, housing frame: the shaft origin plus the bearing's
     position along the shaft axis.
 
@@ -269,7 +270,8 @@ def bearing_points(box) -> dict:
     return out
 
 
-def write_bearing_forces(path: str | Path, result: TimeResponse | ForcedResponse, box) -> None:
+def write_bearing_forces(path: str | Path, result: TimeResponse | ForcedResponse,
+                         box: Gearbox) -> None:
     """Bearing forces for a housing model, CSV: the force the shaft exerts on the housing
     through each bearing, housing frame, applied at the bore centre.
 

@@ -4,6 +4,7 @@ labels), from a `ModalResult`, and UFF 15 (nodes) + 55 (modes) + 82 (trace lines
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -11,7 +12,7 @@ import numpy as np
 
 from ..analyses.modal import ModalResult
 from ..errors import ModelError
-from ..gearbox.summary import table
+from drivetrain_base.text_table import table
 from .uff_files import read_sets, write_sets
 
 WRITER = "drivetrain_mbs"
@@ -90,7 +91,7 @@ class ModeSet:
                 for j, (f, z) in enumerate(zip(self.frequencies, zeta))]
         return table(["mode", "frequency (Hz)", "damping ratio (-)"], rows)
 
-    def select(self, dof_labels) -> np.ndarray:
+    def select(self, dof_labels: Sequence[str]) -> np.ndarray:
         """Shape rows of some DOFs, in the order given (to pair with another set).
 
         Parameters

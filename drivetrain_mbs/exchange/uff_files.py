@@ -6,6 +6,7 @@ from __future__ import annotations
 import tempfile
 import time
 from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 
@@ -22,7 +23,7 @@ SPEC_DATA_TYPES = {"m": 8, "m/s": 11, "m/s^2": 12, "N": 13, "N m": 13}
 """UFF 58 specific data types of the units the library writes (record 9, field 1)."""
 
 
-def import_pyuff():
+def import_pyuff() -> ModuleType:
     """The pyuff module, or a `ModelError` saying which extra to install.
 
     Returns

@@ -10,7 +10,8 @@ without it.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Literal
+from types import ModuleType
+from typing import Any, Literal
 
 import numpy as np
 
@@ -20,7 +21,7 @@ LineMode = Literal["lines", "markers", "lines+markers"]
 """How the samples of one line are drawn."""
 
 
-def plotly_module():
+def plotly_module() -> ModuleType:
     """The ``plotly.graph_objects`` module, or a ModelError naming the extra.
 
     Returns
@@ -38,7 +39,7 @@ def plotly_module():
 
 def line_panels(x: np.ndarray, panels: Sequence[tuple[str, Sequence[tuple[str, np.ndarray]]]],
                 *, title: str, x_label: str, y_label: str, mode: LineMode = "lines",
-                x_text: Sequence[str] | None = None):
+                x_text: Sequence[str] | None = None) -> Any:
     """Lines over a common x, one subplot per panel, the same legend for all.
 
     Parameters

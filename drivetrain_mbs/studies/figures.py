@@ -284,7 +284,7 @@ def trend_figure(da: xr.DataArray, study_dims: tuple) -> Figure | None:
     return fig
 
 
-def panel_lines(da, study_dims: tuple, x_dim: str) -> list[tuple[str, list, list]]:
+def panel_lines(da: xr.DataArray, study_dims: tuple, x_dim: str) -> list[tuple[str, list, list]]:
     """The panels and lines that `curve_figure` and `trend_figure` draw, as data.
 
     For figure builders other than matplotlib (the HTML report's plotly

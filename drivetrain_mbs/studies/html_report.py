@@ -24,6 +24,7 @@ import json
 import platform
 from importlib import metadata
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -35,6 +36,10 @@ from .collect import table_variables
 from .figures import panel_lines
 from .reports import damping_study_of
 
+if TYPE_CHECKING:
+    import xarray as xr
+    from .study import Study
+
 REPORT_SCHEMA = 1
 """Version of the page's layout (``<meta name="drivetrain-mbs-report-schema">``)."""
 
@@ -43,7 +48,7 @@ _DAMPING_HEAD = ("damping", "gear pair", "undamped (article grid)", "damped (res
                  "damped (grid only)", "peak speed (rpm)", "absolute reduction", "reduction %")
 
 
-def write_html_report(study, path: str | Path) -> Path:
+def write_html_report(study: Study, path: str | Path) -> Path:
     """Write the study's HTML report (atomically).
 
     Parameters
@@ -64,7 +69,7 @@ def write_html_report(study, path: str | Path) -> Path:
     return path
 
 
-def report_html(study) -> str:
+def report_html(study: Study) -> str:
     """The study's report as the text of one self-contained HTML page.
 
     Parameters
@@ -90,7 +95,7 @@ def report_html(study) -> str:
     return _page(study.name, "\n".join(body))
 
 
-def report_figures(study, ds) -> list[tuple[str, str, object]]:
+def report_figures(study: Study, ds: xr.Dataset) -> list[tuple[str, str, object]]:
     """One plotly figure per numeric table variable, with its caption.
 
     Parameters
@@ -145,7 +150,7 @@ def _draw(da, dims, x_dim, x, x_label, mode, text):
     return caption, fig
 
 
-def report_metadata(study, ds) -> dict[str, str]:
+def report_metadata(study: Study, ds: xr.Dataset) -> dict[str, str]:
     """What was studied, with what, when: the report's first table.
 
     Parameters
@@ -178,7 +183,7 @@ def report_metadata(study, ds) -> dict[str, str]:
     return meta
 
 
-def computation_notes(study, ds) -> list[str]:
+def computation_notes(study: Study, ds: xr.Dataset) -> list[str]:
     """How the report's numbers were computed, one sentence each.
 
     Parameters
