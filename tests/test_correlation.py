@@ -25,6 +25,7 @@ import pytest
 import drivetrain_mbs as dm
 import housing_models
 from drivetrain_mbs.analyses.time_response import TimeResponse
+from drivetrain_mbs.exchange import read_signals_uff, write_signals_uff
 from drivetrain_mbs.correlation import compare_modes, correlate, estimate_frf, mac
 from drivetrain_mbs.errors import ModelError
 from housing_integration import respond
@@ -219,3 +220,16 @@ def test_bad_input_names_the_field():
         with pytest.raises(ModelError) as err:
             call()
         assert err.value.path == path
+
+
+def test_the_synthetic_measurement_read_from_a_universal_file(synthetic_test, tmp_path):
+    """The same Table 4 when the test 'measurement' comes as a UFF 58 file (pyuff)."""
+    s = synthetic_test
+    path = tmp_path / "bench.uff"
+    write_signals_uff(path, s.meas)
+    measured = read_signals_uff(path)
+    pairs = {f"housing:{p}.acceleration": f"acc{k + 1}:+Z" for k, p in enumerate(POINTS)}
+    direct = correlate(s.sim, s.meas, pairs=pairs).to_arrays().data
+    from_file = correlate(s.sim, measured, pairs=pairs).to_arrays().data
+    for key in ("rms_measured", "max_measured", "rms_error", "max_error"):
+        np.testing.assert_allclose(from_file[key][1], direct[key][1], rtol=1e-9)
