@@ -241,6 +241,24 @@ def test_modes_through_uff55_give_mac_one(box, speed, tmp_path):
     assert np.iscomplexobj(back.shapes) == (speed != 0.0)
 
 
+@pytest.mark.parametrize("speed", [0.0, 3000 * rpm], ids=["standstill", "spinning"])
+def test_modes_through_csv_are_exact(box, speed, tmp_path):
+    """Model modes written to CSV and read back: shapes, frequencies and coordinates bit
+    for bit (17 digits), complex whirling shapes included; a file without its frequency
+    line is refused naming the field."""
+    ours = exchange.mode_set_of(dm.modal(box, dm.OperatingPoint(speed, 60.0)))
+    exchange.write_modes_csv(tmp_path / "modes.csv", ours)
+    back = exchange.read_modes_csv(tmp_path / "modes.csv")
+    assert back.dof_labels == tuple(ours.dof_labels)
+    assert np.array_equal(back.shapes, ours.shapes)
+    assert np.array_equal(back.frequencies, ours.frequencies)
+    assert np.array_equal(back.coordinates, ours.coordinates) and back.damping is None
+    text = (tmp_path / "modes.csv").read_text().splitlines()
+    (tmp_path / "bad.csv").write_text("\n".join(text[1:]))
+    with pytest.raises(ModelError, match="frequencies"):
+        exchange.read_modes_csv(tmp_path / "bad.csv")
+
+
 def test_mode_set_of_a_modal_result_is_the_station_motion(box):
     """The rows of the mode set are the stations' coordinates of the full shapes, in
     the housing frame (independent path: `Linearization.station_rows`)."""

@@ -12,7 +12,9 @@ import numpy as np
 
 from ..analyses.modal import ModalResult
 from ..errors import ModelError
+from drivetrain_base.atomic_files import atomic_write
 from drivetrain_base.text_table import table
+from .signals_io import csv_text, read_csv_table
 from .uff_files import read_sets, write_sets
 
 WRITER = "drivetrain_mbs"
@@ -179,6 +181,73 @@ def write_modes_uff(path: str | Path, modes: ModeSet | ModalResult) -> None:
     for j in range(modes.n_modes):
         sets.append(_mode_set(modes, shapes[:, j], table, j, complex_shapes))
     write_sets(path, sets, description="mode set: nodes, trace lines, modes")
+
+
+def write_modes_csv(path: str | Path, modes: ModeSet | ModalResult) -> None:
+    """Write a mode set as CSV with a unit header: one row per DOF, two columns per mode.
+
+    Columns: ``node``, ``axis`` (1..6 for x, y, z, rx, ry, rz), the node's ``x``, ``y``,
+    ``z`` (m, housing frame), then ``mode<k>.re`` and ``mode<k>.im`` (m or rad) of every
+    mode. The frequencies (Hz) and damping ratios (-, empty when unknown) stand in two
+    comment lines with 17 digits, so the file round-trips exactly.
+
+    Parameters
+    ----------
+    path : str or Path
+        Target file, replaced atomically.
+    modes : ModeSet or ModalResult
+        The modes.
+    """
+    modes = mode_set_of(modes) if isinstance(modes, ModalResult) else modes
+    where = {int(n): i for i, n in enumerate(modes.nodes)}
+    node_axis = [label.split(":") for label in modes.dof_labels]
+    nodes = np.array([int(n) for n, _ in node_axis])
+    rows = np.column_stack([nodes, [AXES.index(a) + 1 for _, a in node_axis],
+                            np.asarray(modes.coordinates, float)[[where[n] for n in nodes]]])
+    shapes = np.asarray(modes.shapes, dtype=complex)
+    values = np.column_stack([rows] + [np.column_stack([shapes[:, j].real, shapes[:, j].imag])
+                                       for j in range(modes.n_modes)])
+    names = ["node", "axis", "x", "y", "z"] + [f"mode{j + 1}.{part}"
+                                              for j in range(modes.n_modes)
+                                              for part in ("re", "im")]
+    units = ["-", "-", "m", "m", "m"] + ["m or rad"] * (2 * modes.n_modes)
+    damping = "" if modes.damping is None else " ".join(f"{z:.17g}" for z in modes.damping)
+    head = (f"# frequencies (Hz): {' '.join(f'{f:.17g}' for f in modes.frequencies)}\n"
+            f"# damping ratios (-): {damping}\n")
+    atomic_write(path, (head + csv_text(names, units, values)).encode())
+
+
+def read_modes_csv(path: str | Path) -> ModeSet:
+    """Read a mode set written by `write_modes_csv` (or laid out the same way).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+
+    Returns
+    -------
+    ModeSet
+        The modes; nodes and coordinates from the DOF rows.
+    """
+    names, _, values = read_csv_table(path)
+    comments = dict(line[1:].split(":", 1) for line in Path(path).read_text().splitlines()
+                    if line.startswith("# ") and ":" in line)
+    try:
+        frequencies = np.array(comments[" frequencies (Hz)"].split(), dtype=float)
+        damping_text = comments.get(" damping ratios (-)", "").split()
+    except (KeyError, ValueError):
+        raise ModelError("needs a '# frequencies (Hz): ...' comment line",
+                         f"{path}:frequencies") from None
+    if names[:5] != ["node", "axis", "x", "y", "z"] or len(names) != 5 + 2 * len(frequencies):
+        raise ModelError(f"columns {names[:6]}... do not match {len(frequencies)} modes",
+                         f"{path}:header")
+    nodes, first = np.unique(values[:, 0].astype(int), return_index=True)
+    labels = tuple(f"{int(n)}:{AXES[int(a) - 1]}" for n, a in values[:, :2])
+    shapes = values[:, 5::2] + 1j * values[:, 6::2]
+    shapes = shapes.real if not np.any(shapes.imag) else shapes
+    return ModeSet(frequencies, shapes, labels, nodes, values[first, 2:5],
+                   np.array(damping_text, dtype=float) if damping_text else None)
 
 
 def real_shapes(shapes: np.ndarray, tolerance: float = 1e-6) -> np.ndarray | None:
