@@ -19,7 +19,7 @@ from .components import (AngularContactBallBearing, CompactStiffness, Cylindrica
                          DeepGrooveBallBearing, DiagonalStiffness, PowerLaw, PowerLawStiffness,
                          RollingBearing, StiffnessTable, TaperedRollerBearing, rolling_bearing)
 from .components import (ISO6336Result, ISO6336Stiffness, MeshDamping, MeshDampingCurve,
-                         MeshStiffness, MeshStiffnessModel, PairModifications,
+                         MeshStiffness, MeshStiffnessModel, Misalignment, PairModifications,
                          PotentialEnergyStiffness, TableStiffness, ToothModification,
                          ToothPairStiffness, TransmissionError, iso6336_stiffness,
                          mesh_damping, mesh_stiffness, tooth_pair_stiffness,
@@ -60,7 +60,7 @@ __all__ = [
     "SolverError", "__version__", "examples", "units",
     # mesh stiffness, transmission error and mesh damping (issue 3)
     "ISO6336Result", "ISO6336Stiffness", "MeshDamping", "MeshDampingCurve", "MeshStiffness",
-    "MeshStiffnessModel", "PairModifications", "PotentialEnergyStiffness", "TableStiffness",
+    "MeshStiffnessModel", "Misalignment", "PairModifications", "PotentialEnergyStiffness", "TableStiffness",
     "ToothModification", "ToothPairStiffness", "TransmissionError", "iso6336_stiffness",
     "mesh_damping", "mesh_stiffness", "tooth_pair_stiffness", "transmission_error",
     # housing on elastic mounts (issue 8)

@@ -16,8 +16,8 @@ from .bearings import (AngularContactBallBearing, BallGeometry, Bearing, Bearing
 from .bearings.bearing_types import rolling_bearing
 from .excitation import EngineExcitation, OperatingPoint
 from .gearing import (Gear, GearPair, ISO6336Result, ISO6336Stiffness, MeshDamping,
-                      MeshDampingCurve, MeshStiffness, MeshStiffnessModel, PairModifications,
-                      PotentialEnergyStiffness, TableStiffness, ToothModification,
+                      MeshDampingCurve, MeshStiffness, MeshStiffnessModel, Misalignment,
+                      PairModifications, PotentialEnergyStiffness, TableStiffness, ToothModification,
                       ToothPairStiffness, TransmissionError, iso6336_stiffness,
                       tooth_pair_stiffness)
 from .gearing.mesh_damping import mesh_damping
@@ -33,7 +33,7 @@ __all__ = [
     "CylindricalRollerBearing", "DeepGrooveBallBearing", "DiagonalStiffness", "Disk",
     "EngineExcitation", "Gear", "GearPair", "ISO6336Result", "ISO6336Stiffness",
     "LoadDistribution", "Material", "MeshDamping", "MeshDampingCurve", "MeshStiffness",
-    "MeshStiffnessModel", "OperatingPoint", "PairModifications", "PotentialEnergyStiffness",
+    "MeshStiffnessModel", "Misalignment", "OperatingPoint", "PairModifications", "PotentialEnergyStiffness",
     "PowerLaw", "PowerLawStiffness", "ROLLING_TYPES", "RollerGeometry", "RollingBearing",
     "Shaft", "ShaftSegment", "StiffnessCurve", "StiffnessTable", "TableStiffness",
     "TaperedRollerBearing", "ToothModification", "ToothPairStiffness", "TransmissionError",

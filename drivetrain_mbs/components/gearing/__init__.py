@@ -5,7 +5,8 @@ Layout:
 
 - Geometry: `gear` (`Gear`), `gear_pair` (`GearPair`), `involute` (the involute
   function and roll lengths), `tooth_profile`, `microgeometry` (tooth
-  modifications, `PairModifications`).
+  modifications, `PairModifications`), `misalignment` (`Misalignment`, the
+  mesh misalignment F_beta_x as a gap across the face).
 - The models a pair carries: `mesh_models` (stiffness models `ISO6336Stiffness`,
   `PotentialEnergyStiffness`, `TableStiffness`, and the `MeshDamping` spec),
   checked against the pair in `gear_pair`.
@@ -28,13 +29,14 @@ from .mesh_models import (ISO6336Stiffness, MeshDamping, MeshStiffnessModel,
                           PotentialEnergyStiffness, TableStiffness)
 from .mesh_stiffness import MeshStiffness
 from .microgeometry import PairModifications, ToothModification
+from .misalignment import Misalignment
 from .periodic import PeriodicCurve
 from .tooth_compliance import ToothPairStiffness, tooth_pair_stiffness
 from .transmission_error import TransmissionError
 
 __all__ = [
     "Gear", "GearPair", "ISO6336Result", "ISO6336Stiffness", "MeshDamping", "MeshDampingCurve",
-    "MeshStiffness", "MeshStiffnessModel", "PairModifications", "PeriodicCurve",
+    "MeshStiffness", "MeshStiffnessModel", "Misalignment", "PairModifications", "PeriodicCurve",
     "PotentialEnergyStiffness", "TableStiffness", "ToothModification", "ToothPairStiffness",
     "TransmissionError", "iso6336_stiffness", "tooth_pair_stiffness",
 ]

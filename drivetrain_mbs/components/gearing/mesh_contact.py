@@ -36,6 +36,7 @@ import numpy as np
 
 from .gear_pair import GearPair
 from .microgeometry import PairModifications, flank_gap
+from .misalignment import Misalignment
 from .tooth_compliance import ToothCompliance, hertz_compliance
 
 
@@ -189,8 +190,9 @@ def build_grid(pair: GearPair, slices: int, points: int, plane_strain: bool = Fa
                     coupling_length=float(coupling_length))
 
 
-def cell_gaps(pair: GearPair, grid: MeshGrid, mods: PairModifications | None) -> np.ndarray:
-    """Gap of every cell from both gears' microgeometry (m), 0 without modifications.
+def cell_gaps(pair: GearPair, grid: MeshGrid, mods: PairModifications | None,
+              misalignment: Misalignment | None = None) -> np.ndarray:
+    """Gap of every cell from both gears' microgeometry and the misalignment (m).
 
     Parameters
     ----------
@@ -200,20 +202,25 @@ def cell_gaps(pair: GearPair, grid: MeshGrid, mods: PairModifications | None) ->
         Its cells.
     mods : PairModifications or None
         The modifications.
+    misalignment : Misalignment, optional
+        Mesh misalignment F_beta_x (`Misalignment.gap`); None for an aligned pair.
 
     Returns
     -------
     numpy.ndarray, shape (P, K, S)
-        Gap along the line of action (m).
+        Gap along the line of action (m); 0 for an aligned pair without modifications.
     """
+    tilt = np.zeros_like(grid.roll_a)
+    if misalignment is not None:
+        tilt = tilt + misalignment.gap(np.broadcast_to(grid.axial, tilt.shape), pair.face_width)
     if mods is None:
-        return np.zeros_like(grid.roll_a)
+        return tilt
     path = contact_path(pair)
     s_a = grid.roll_a
     z = np.broadcast_to(grid.axial, s_a.shape)
     active_a = (path["start"], path["end"])
     active_b = (path["length"] - path["end"], path["length"] - path["start"])
-    return (flank_gap(mods.gear_a, pair.gear_a, s_a, z, active_a, pair.face_width)
+    return (tilt + flank_gap(mods.gear_a, pair.gear_a, s_a, z, active_a, pair.face_width)
             + flank_gap(mods.gear_b, pair.gear_b, path["length"] - s_a, z, active_b,
                         pair.face_width))
 

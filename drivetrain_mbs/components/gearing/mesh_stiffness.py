@@ -33,7 +33,9 @@ from .iso6336 import iso6336_stiffness
 from .mesh_contact import build_grid, cell_gaps, contact_cells
 from .mesh_models import (ISO6336Stiffness, MeshStiffnessModel, PotentialEnergyStiffness,
                           TableStiffness)
+from .misalignment import Misalignment
 from .periodic import PeriodicCurve
+from ...errors import ModelError
 
 
 @dataclass(frozen=True, eq=False)
@@ -89,7 +91,8 @@ def normal_force(pair: GearPair, torque: float) -> float:
 
 
 def mesh_stiffness(pair: GearPair, torque: float | None = None, points: int = 360,
-                   model: MeshStiffnessModel | None = None) -> MeshStiffness:
+                   model: MeshStiffnessModel | None = None, *,
+                   misalignment: Misalignment | None = None) -> MeshStiffness:
     """Mesh stiffness of a gear pair over one mesh period.
 
     Parameters
@@ -105,6 +108,9 @@ def mesh_stiffness(pair: GearPair, torque: float | None = None, points: int = 36
     model : MeshStiffnessModel, optional
         Model to use instead of the pair's own (``pair.stiffness``; None
         there means `ISO6336Stiffness`).
+    misalignment : Misalignment, optional
+        Mesh misalignment F_beta_x across the face (loaded potential-energy
+        stiffness only); default aligned.
 
     Returns
     -------
@@ -126,8 +132,13 @@ def mesh_stiffness(pair: GearPair, torque: float | None = None, points: int = 36
     spec = pair.stiffness if model is None else model
     spec = ISO6336Stiffness() if spec is None else spec
     check_instance(spec, "model", MeshStiffnessModel, "a mesh stiffness model")
+    if misalignment is not None:
+        check_instance(misalignment, "misalignment", Misalignment, "a Misalignment")
+        if torque is None or not isinstance(spec, PotentialEnergyStiffness):
+            raise ModelError("a misalignment changes the stiffness through the loaded contact: it "
+                             "needs a torque and the potential-energy model", "misalignment")
     if isinstance(spec, PotentialEnergyStiffness):
-        return _potential_energy(pair, spec, torque, points)
+        return _potential_energy(pair, spec, torque, points, misalignment)
     cells = contact_cells(pair, 1 if pair.overlap_ratio == 0.0 else 40, points)
     contact = cells["fraction"].sum(axis=(1, 2)) / cells["axial"].size
     if isinstance(spec, TableStiffness):
@@ -142,13 +153,14 @@ def mesh_stiffness(pair: GearPair, torque: float | None = None, points: int = 36
     return MeshStiffness(angle, k, pair.gear_a.teeth, contact, spec.kind, torque, spec.kind)
 
 
-def _potential_energy(pair, spec: PotentialEnergyStiffness, torque, points) -> MeshStiffness:
+def _potential_energy(pair, spec: PotentialEnergyStiffness, torque, points,
+                      misalignment=None) -> MeshStiffness:
     grid = build_grid(pair, spec.slices, points, spec.plane_strain, spec.coupling_length)
     contact = grid.fraction.sum(axis=(1, 2)) / spec.slices
     if torque is None:
         k = unloaded_stiffness(grid)
     else:
-        gaps = cell_gaps(pair, grid, pair.modifications)
+        gaps = cell_gaps(pair, grid, pair.modifications, misalignment)
         k = solve_period(grid, gaps, normal_force(pair, torque)).stiffness
     return MeshStiffness(grid.angle, k, pair.gear_a.teeth, contact, spec.kind, torque,
                          f"potential energy, {spec.slices} slices")

@@ -29,6 +29,7 @@ from .mesh_contact import build_grid, cell_gaps
 from .mesh_models import PotentialEnergyStiffness
 from .mesh_stiffness import normal_force
 from .microgeometry import PairModifications
+from .misalignment import Misalignment
 from .periodic import PeriodicCurve
 
 
@@ -87,7 +88,8 @@ class TransmissionError(PeriodicCurve):
 
 def transmission_error(pair: GearPair, torque: float,
                        modifications: PairModifications | None = None, points: int = 360,
-                       model: PotentialEnergyStiffness | None = None) -> TransmissionError:
+                       model: PotentialEnergyStiffness | None = None, *,
+                       misalignment: Misalignment | None = None) -> TransmissionError:
     """Loaded static transmission error of a gear pair over one mesh period.
 
     Parameters
@@ -104,6 +106,8 @@ def transmission_error(pair: GearPair, torque: float,
     model : PotentialEnergyStiffness, optional
         Tooth compliance model; default the pair's potential-energy model,
         else `PotentialEnergyStiffness()`.
+    misalignment : Misalignment, optional
+        Mesh misalignment F_beta_x across the face (`Misalignment`); default aligned.
 
     Returns
     -------
@@ -128,9 +132,11 @@ def transmission_error(pair: GearPair, torque: float,
         model = (pair.stiffness if isinstance(pair.stiffness, PotentialEnergyStiffness)
                  else PotentialEnergyStiffness())
     check_instance(model, "model", PotentialEnergyStiffness, "a PotentialEnergyStiffness")
+    if misalignment is not None:
+        check_instance(misalignment, "misalignment", Misalignment, "a Misalignment")
     grid = build_grid(pair, model.slices, points, model.plane_strain, model.coupling_length)
     force = normal_force(pair, torque)
-    sol = solve_period(grid, cell_gaps(pair, grid, mods), force)
+    sol = solve_period(grid, cell_gaps(pair, grid, mods, misalignment), force)
     return TransmissionError(grid.angle, sol.approach, pair.gear_a.teeth, sol.no_load,
                              sol.stiffness, sol.loads, grid.axial, abs(torque), force,
                              f"STE at {abs(torque):g} N m")
