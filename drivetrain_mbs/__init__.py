@@ -18,11 +18,11 @@ from .components import (Bearing, BearingCatalog, BearingDamping, BearingStiffne
 from .components import (AngularContactBallBearing, CompactStiffness, CylindricalRollerBearing,
                          DeepGrooveBallBearing, DiagonalStiffness, PowerLaw, PowerLawStiffness,
                          RollingBearing, StiffnessTable, TaperedRollerBearing, rolling_bearing)
-from .components import (ISO6336Result, ISO6336Stiffness, MeshDamping, MeshDampingCurve,
+from .components import (FaceLoadDistribution, ISO6336Result, ISO6336Stiffness, MeshDamping, MeshDampingCurve,
                          MeshStiffness, MeshStiffnessModel, Misalignment, PairModifications,
                          PotentialEnergyStiffness, TableStiffness, ToothModification,
                          ToothPairStiffness, TransmissionError, iso6336_stiffness,
-                         mesh_damping, mesh_stiffness, tooth_pair_stiffness,
+                         load_distribution, mesh_damping, mesh_stiffness, tooth_pair_stiffness,
                          transmission_error)
 from .components import HousingMounts, Mount
 from .errors import ModelError, ResolutionWarning, SolverError
@@ -63,6 +63,8 @@ __all__ = [
     "MeshStiffnessModel", "Misalignment", "PairModifications", "PotentialEnergyStiffness", "TableStiffness",
     "ToothModification", "ToothPairStiffness", "TransmissionError", "iso6336_stiffness",
     "mesh_damping", "mesh_stiffness", "tooth_pair_stiffness", "transmission_error",
+    # load distribution over the face, K_Hbeta, flank pressure (issue 22)
+    "FaceLoadDistribution", "load_distribution",
     # housing on elastic mounts (issue 8)
     "HousingMounts", "Mount",
     # studies (issue 10)

@@ -51,7 +51,7 @@ NOT_RESULTS = {
     # the built model and its registry (exudyn_model), solver internals and intermediates
     "BuiltModel", "Station", "HousingEntry", "MountedHousingEntry", "StaticSolution",
     "TransientSolution", "Linearization", "ContactSolution", "PeriodSolution",
-    "ToothPairStiffness", "StepChoice", "Refinement",
+    "ToothPairStiffness", "StepChoice", "Refinement", "LoadedContact",
     # items inside a result (a peak, a crossing), shown by the result's own table
     "Peak", "ResolvedPeak", "Crossing",
     # the study machinery: a study (its `results()` is an xarray Dataset), its cases, report
@@ -64,11 +64,11 @@ EXPECTED = {
     "TimeResponse", "Comparison", "ErpSpectrum", "ErpHistory", "ErpField", "HousingResponse",
     "LoadDistribution", "StiffnessCurve", "ISO6336Result", "MeshDampingCurve", "MeshStiffness",
     "TransmissionError", "CompactError", "StepConvergence", "Spectrum", "Waterfall",
-    "Correlation", "FRFEstimate", "ModeComparison",
+    "Correlation", "FRFEstimate", "ModeComparison", "FaceLoadDistribution",
 }
 """Results the issue names (and those found today): the search must find at least these."""
 
-SAVED = {"LoadDistribution", "StiffnessCurve", "ISO6336Result", "MeshDampingCurve",
+SAVED = {"LoadDistribution", "FaceLoadDistribution", "StiffnessCurve", "ISO6336Result", "MeshDampingCurve",
          "MeshStiffness", "TransmissionError", "CompactError", "StepConvergence", "Spectrum",
          "Waterfall", "TimeResponse"}
 """Results that are plain data and round-trip through a file (`SavedResult`)."""
@@ -165,6 +165,8 @@ def _component_results(ev):
         "StiffnessCurve": law.stiffness_curve([1e3, 4e3], [0.0, 6000 * rpm]),
         "LoadDistribution": law.load_distribution([4e3, 0.0, 0.0, 0.0, 0.0]),
         "CompactError": law.compact_error(),
+        "FaceLoadDistribution": dm.load_distribution(pair, 200.0, points=24,
+                                                     misalignment=dm.Misalignment(8e-6)),
     }
 
 

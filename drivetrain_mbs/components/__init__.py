@@ -15,11 +15,12 @@ from .bearings import (AngularContactBallBearing, BallGeometry, Bearing, Bearing
                        StiffnessTable, TaperedRollerBearing)
 from .bearings.bearing_types import rolling_bearing
 from .excitation import EngineExcitation, OperatingPoint
-from .gearing import (Gear, GearPair, ISO6336Result, ISO6336Stiffness, MeshDamping,
+from .gearing import (FaceLoadDistribution, Gear, GearPair, ISO6336Result, ISO6336Stiffness, MeshDamping,
                       MeshDampingCurve, MeshStiffness, MeshStiffnessModel, Misalignment,
                       PairModifications, PotentialEnergyStiffness, TableStiffness, ToothModification,
                       ToothPairStiffness, TransmissionError, iso6336_stiffness,
                       tooth_pair_stiffness)
+from .gearing.load_distribution import load_distribution
 from .gearing.mesh_damping import mesh_damping
 from .gearing.mesh_stiffness import mesh_stiffness
 from .gearing.transmission_error import transmission_error
@@ -31,13 +32,13 @@ __all__ = [
     "AngularContactBallBearing", "BallGeometry", "Bearing", "BearingCatalog", "BearingDamping",
     "BearingStiffness", "CompactError", "CompactStiffness", "ConstantStiffness",
     "CylindricalRollerBearing", "DeepGrooveBallBearing", "DiagonalStiffness", "Disk",
-    "EngineExcitation", "Gear", "GearPair", "ISO6336Result", "ISO6336Stiffness",
+    "EngineExcitation", "FaceLoadDistribution", "Gear", "GearPair", "ISO6336Result", "ISO6336Stiffness",
     "LoadDistribution", "Material", "MeshDamping", "MeshDampingCurve", "MeshStiffness",
     "MeshStiffnessModel", "Misalignment", "OperatingPoint", "PairModifications", "PotentialEnergyStiffness",
     "PowerLaw", "PowerLawStiffness", "ROLLING_TYPES", "RollerGeometry", "RollingBearing",
     "Shaft", "ShaftSegment", "StiffnessCurve", "StiffnessTable", "TableStiffness",
     "TaperedRollerBearing", "ToothModification", "ToothPairStiffness", "TransmissionError",
-    "iso6336_stiffness", "mesh_damping", "mesh_stiffness", "rolling_bearing",
+    "iso6336_stiffness", "load_distribution", "mesh_damping", "mesh_stiffness", "rolling_bearing",
     "tooth_pair_stiffness", "transmission_error",
     "HousingMounts", "Mount",
 ]

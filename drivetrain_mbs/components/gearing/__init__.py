@@ -13,17 +13,19 @@ Layout:
 - Mesh physics: `iso6336` (ISO 6336-1 method B), `tooth_compliance` (the
   potential-energy tooth pair), `mesh_contact` and `contact_solver` (the loaded
   contact over the face), `mesh_stiffness` (k(phi)), `mesh_damping` (c(phi)),
-  `transmission_error` (the static transmission error), `periodic` (curves over
-  one mesh period).
+  `transmission_error` (the static transmission error), `load_distribution` (the
+  line load along the face, K_Hbeta and the flank pressure), `periodic` (curves
+  over one mesh period).
 
 The functions named like their modules (`mesh_damping`, `mesh_stiffness`,
-`transmission_error`) are exported by `drivetrain_mbs.components`, not here, so
+`transmission_error`, `load_distribution`) are exported by `drivetrain_mbs.components`, not here, so
 that ``gearing.mesh_damping`` and the others stay the modules.
 """
 
 from .gear import Gear
 from .gear_pair import GearPair
 from .iso6336 import ISO6336Result, iso6336_stiffness
+from .load_distribution import FaceLoadDistribution
 from .mesh_damping import MeshDampingCurve
 from .mesh_models import (ISO6336Stiffness, MeshDamping, MeshStiffnessModel,
                           PotentialEnergyStiffness, TableStiffness)
@@ -35,7 +37,7 @@ from .tooth_compliance import ToothPairStiffness, tooth_pair_stiffness
 from .transmission_error import TransmissionError
 
 __all__ = [
-    "Gear", "GearPair", "ISO6336Result", "ISO6336Stiffness", "MeshDamping", "MeshDampingCurve",
+    "FaceLoadDistribution", "Gear", "GearPair", "ISO6336Result", "ISO6336Stiffness", "MeshDamping", "MeshDampingCurve",
     "MeshStiffness", "MeshStiffnessModel", "Misalignment", "PairModifications", "PeriodicCurve",
     "PotentialEnergyStiffness", "TableStiffness", "ToothModification", "ToothPairStiffness",
     "TransmissionError", "iso6336_stiffness", "tooth_pair_stiffness",

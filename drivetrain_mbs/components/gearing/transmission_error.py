@@ -23,9 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from drivetrain_base.validation import check_instance, check_int, check_real
-from .contact_solver import solve_period
+from .contact_solver import PeriodSolution, solve_period
 from .gear_pair import GearPair
-from .mesh_contact import build_grid, cell_gaps
+from .mesh_contact import MeshGrid, build_grid, cell_gaps
 from .mesh_models import PotentialEnergyStiffness
 from .mesh_stiffness import normal_force
 from .microgeometry import PairModifications
@@ -122,6 +122,66 @@ def transmission_error(pair: GearPair, torque: float,
     >>> 0.0 < ste.peak_to_peak < 2e-6
     True
     """
+    contact = loaded_contact(pair, torque, modifications, points, model,
+                             misalignment=misalignment)
+    sol = contact.solution
+    return TransmissionError(contact.grid.angle, sol.approach, pair.gear_a.teeth, sol.no_load,
+                             sol.stiffness, sol.loads, contact.grid.axial, contact.torque,
+                             contact.force, f"STE at {contact.torque:g} N m")
+
+
+@dataclass(frozen=True)
+class LoadedContact:
+    """The loaded contact of a pair over one mesh period: cells and their solution.
+
+    Attributes
+    ----------
+    grid : MeshGrid
+        The contact cells (angle, tooth pair, slice).
+    gaps : numpy.ndarray, shape (P, K, S)
+        Gap of every cell from the microgeometry and the misalignment (m).
+    solution : PeriodSolution
+        Approach, loads and tangent stiffness at every angle.
+    torque : float
+        Torque on gear A, magnitude (N m).
+    force : float
+        Normal mesh force along the line of action (N).
+    """
+
+    grid: MeshGrid
+    gaps: np.ndarray
+    solution: PeriodSolution
+    torque: float
+    force: float
+
+
+def loaded_contact(pair: GearPair, torque: float,
+                   modifications: PairModifications | None = None, points: int = 360,
+                   model: PotentialEnergyStiffness | None = None, *,
+                   misalignment: Misalignment | None = None) -> LoadedContact:
+    """Validate the inputs and solve the loaded contact of a pair over one mesh period.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair.
+    torque : float
+        Torque on gear A (N m); its sign is ignored.
+    modifications : PairModifications, optional
+        Microgeometry of both gears; default the pair's own (none if unset).
+    points : int, optional
+        Samples over the mesh period (-).
+    model : PotentialEnergyStiffness, optional
+        Tooth compliance model; default the pair's potential-energy model,
+        else `PotentialEnergyStiffness()`.
+    misalignment : Misalignment, optional
+        Mesh misalignment F_beta_x across the face; default aligned.
+
+    Returns
+    -------
+    LoadedContact
+        The cells, their gaps and the load sharing at every angle.
+    """
     check_instance(pair, "pair", GearPair, "a GearPair")
     torque = check_real(torque, "torque", unit="N m")
     points = check_int(points, "points", minimum=8, maximum=100_000)
@@ -136,7 +196,5 @@ def transmission_error(pair: GearPair, torque: float,
         check_instance(misalignment, "misalignment", Misalignment, "a Misalignment")
     grid = build_grid(pair, model.slices, points, model.plane_strain, model.coupling_length)
     force = normal_force(pair, torque)
-    sol = solve_period(grid, cell_gaps(pair, grid, mods, misalignment), force)
-    return TransmissionError(grid.angle, sol.approach, pair.gear_a.teeth, sol.no_load,
-                             sol.stiffness, sol.loads, grid.axial, abs(torque), force,
-                             f"STE at {abs(torque):g} N m")
+    gaps = cell_gaps(pair, grid, mods, misalignment)
+    return LoadedContact(grid, gaps, solve_period(grid, gaps, force), abs(torque), force)
