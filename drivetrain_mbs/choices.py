@@ -38,6 +38,9 @@ Phase = Literal["static", "dynamic", "transient"]
 """Set-ups of a built model: statics, linearization (dynamic) and time integration."""
 GearHand = Literal["right", "left"]
 """Helix hand of a gear."""
+ReliefShape = Literal["linear", "arc"]
+"""Shape of an end relief across the face: straight, or a circular arc tangent to the
+unmodified flank at the start of the relief."""
 DriveRole = Literal["input", "output"]
 """The two drive stations of a gearbox."""
 ResponseMethod = Literal["modal", "direct"]

@@ -430,7 +430,7 @@ def _check_mesh_options(pair: GearPair, base: str) -> None:
 
 
 def _check_modifications(pair: GearPair, mods: PairModifications, base: str) -> None:
-    """Check the tip-relief start diameters against the gears of a pair.
+    """Check the tip-relief start diameters and end-relief lengths against a pair.
 
     Parameters
     ----------
@@ -443,6 +443,11 @@ def _check_modifications(pair: GearPair, mods: PairModifications, base: str) -> 
     """
     for key, gear in (("gear_a", pair.gear_a), ("gear_b", pair.gear_b)):
         mod = getattr(mods, key)
+        if sum(mod.end_relief_length) > pair.face_width:
+            raise ModelError(
+                f"end relief lengths {mod.end_relief_length[0] * 1e3:g} + "
+                f"{mod.end_relief_length[1] * 1e3:g} mm exceed the common face width "
+                f"{pair.face_width * 1e3:g} mm", f"{base}.modifications.{key}.end_relief_length")
         start = mod.tip_relief_start
         if start is None:
             continue
