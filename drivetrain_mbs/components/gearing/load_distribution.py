@@ -239,7 +239,7 @@ def load_distribution(pair: GearPair, torque: float, *, misalignment: Misalignme
         stiff / grid.slice_width, contact.solution.stiffness, roll, flank_load, pressure,
         pair.gear_a.teeth, pair.face_width, contact.torque, contact.force,
         0.0 if misalignment is None else misalignment.in_plane,
-        f"{contact.torque:g} N m" + _tilt_label(misalignment))
+        f"{contact.torque:.4g} N m" + _tilt_label(misalignment))
 
 
 def _tilt_label(misalignment: Misalignment | None) -> str:
