@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from drivetrain_base.validation import check_real
 from ...errors import ModelError
 from ...plotting.contact_plots import plot_face_load
 from ...results import Arrays, FieldsFile, Tabulated
@@ -226,10 +227,10 @@ def load_distribution(pair: GearPair, torque: float, *, misalignment: Misalignme
     >>> tilted.face_load_factor > 1.1 and tilted.mean_load_centre > 0.0
     True
     """
+    if check_real(torque, "torque", unit="N m") == 0.0:
+        raise ModelError("a load distribution needs a torque other than zero", "torque")
     contact = loaded_contact(pair, torque, modifications, points, model,
                              misalignment=misalignment)
-    if contact.force == 0.0:
-        raise ModelError("a load distribution needs a torque other than zero", "torque")
     grid = contact.grid
     loads = contact.solution.loads
     stiff = np.where(loads > 0.0, 1.0 / (grid.tooth + grid.hertz), 0.0).sum(axis=1)
