@@ -335,9 +335,11 @@ def test_new_modifications_round_trip_through_model_files(tmp_path):
     assert info.value.path == "meshes.G1-G2.modifications.gear_a.end_relief_length[0]"
 
 
-def test_result_arrays_and_load_centre():
+def test_result_arrays_load_centre_and_face_stiffness():
     """The arrays carry the distributions with units; the load centre is the first moment of
-    the line load, and F_beta_x > 0 moves it towards +b/2."""
+    the line load, and F_beta_x > 0 moves it towards +b/2; with the whole face in contact the
+    slices' stiffness per width is the unloaded mesh stiffness / b and the tangent stiffness
+    the unloaded one (independent slices, no modifications)."""
     pair = spur_pair()
     dist = dm.load_distribution(pair, TORQUE, misalignment=dm.Misalignment(5 * um),
                                 modifications=NONE, points=16)
@@ -350,3 +352,8 @@ def test_result_arrays_and_load_centre():
     centre = (dist.line_load * dist.axial).sum(axis=1) / dist.line_load.sum(axis=1)
     assert np.allclose(dist.load_centre, centre) and np.all(dist.load_centre > 0)
     assert "face_load_factor" in dist.table()
+    # the whole face carries: every slice's springs are the unloaded mesh stiffness per width
+    unloaded = dm.mesh_stiffness(pair, points=16, model=dm.PotentialEnergyStiffness())
+    assert np.allclose(dist.face_stiffness, unloaded.stiffness[:, None] / pair.face_width,
+                       rtol=1e-12)
+    assert np.allclose(dist.stiffness, unloaded.stiffness, rtol=1e-12)
