@@ -145,8 +145,8 @@ def test_helical_ev_pairs_follow_iso_over_the_mesh_period(mesh):
 
 def test_a_helix_slope_equal_to_the_misalignment_centres_the_load():
     """f_Hbeta = F_beta_x cancels the tilt exactly (on gear A, on gear B, or half on each):
-    the loads are the aligned pair's (K_Hbeta = 1, load centre in the middle) to rounding;
-    the opposite sign doubles the misalignment."""
+    the loads are the aligned pair's (K_Hbeta = 1, load centre in the middle) to rounding, and
+    so are its STE and loaded stiffness; the opposite sign doubles the misalignment."""
     pair, tilt = spur_pair(), 10 * um
     tilted = dm.Misalignment(tilt)
     aligned = dm.load_distribution(pair, TORQUE, modifications=NONE, points=24)
@@ -161,6 +161,11 @@ def test_a_helix_slope_equal_to_the_misalignment_centres_the_load():
                                      points=24)
         assert np.abs(fixed.line_load - aligned.line_load).max() < 1e-9 * scale
         assert abs(fixed.mean_load_centre) < 1e-9 * pair.face_width
+    ste = dm.transmission_error(pair, TORQUE, modifications=cases[0], points=24,
+                                misalignment=tilted)
+    plain = dm.transmission_error(pair, TORQUE, modifications=NONE, points=24)
+    assert np.abs(ste.value - plain.value).max() < 1e-9 * plain.value.max()
+    assert np.allclose(ste.stiffness, plain.stiffness, rtol=1e-9)
     wrong = dm.PairModifications(gear_a=dm.ToothModification(helix_slope=-tilt))
     doubled = dm.load_distribution(pair, TORQUE, misalignment=tilted, modifications=wrong,
                                    points=24)
