@@ -362,3 +362,22 @@ def test_result_arrays_load_centre_and_face_stiffness():
     assert np.allclose(dist.face_stiffness, unloaded.stiffness[:, None] / pair.face_width,
                        rtol=1e-12)
     assert np.allclose(dist.stiffness, unloaded.stiffness, rtol=1e-12)
+
+
+@pytest.mark.parametrize("gear, sign", [("gear_a", 1.0), ("gear_b", -1.0)])
+def test_profile_slope_gives_the_kinematic_transmission_error_of_a_turned_profile(gear, sign):
+    """Rigid teeth (no load), f_Halpha = 4 um on one gear: in single tooth contact the
+    unloaded transmission error is that tooth's gap, rising along its roll length at
+    f_Halpha / (eps_alpha p_bt) (the active profile of a standard pair is the path of contact,
+    eps_alpha p_bt long), so per angle step r_bA dphi f_Halpha / (eps_alpha p_bt); gear B's
+    roll length falls as gear A turns (sign -1). Rounding only (1e-9 relative)."""
+    pair, slope = spur_pair(), 4 * um
+    mods = dm.PairModifications(**{gear: dm.ToothModification(profile_slope=slope)})
+    ste = dm.transmission_error(pair, 0.0, modifications=mods, points=120)
+    single = dm.mesh_stiffness(pair, points=120).pairs_in_contact == 1.0
+    step = pair.gear_a.base_diameter / 2 * (ste.angle[1] - ste.angle[0])
+    expected = sign * slope * step / (pair.transverse_contact_ratio * pair.base_pitch)
+    pairs = single[:-1] & single[1:]
+    assert pairs.sum() > 10
+    assert np.allclose(np.diff(ste.no_load)[pairs], expected, rtol=1e-9)
+    assert np.abs(ste.no_load).max() <= slope / 2 * (1 + 1e-12)
