@@ -4,8 +4,9 @@ Result objects delegate their ``plot()`` here, so nothing else imports
 matplotlib. The package imports no analysis or result module: every function
 takes arrays or a result duck-typed by the attributes it reads. Model layout,
 static, modal, Campbell, forced-response and damping-study figures are here;
-`erp_plots` (housing noise), `time_plots` (time histories, waterfalls) and
-`bearing_plots` (stiffness curves, load distributions) hold the others, `axes`
+`erp_plots` (housing noise), `time_plots` (time histories, waterfalls),
+`bearing_plots` (stiffness curves, load distributions), `contact_plots` (gear
+flank pressure and the line load along the face) hold the others, and `axes`
 the choice between the caller's axes and a new figure.
 """
 
