@@ -20,7 +20,9 @@ from .gearing import (Gear, GearPair, ISO6336Result, ISO6336Stiffness, MeshDampi
                       PairModifications, PotentialEnergyStiffness, TableStiffness, ToothModification,
                       ToothPairStiffness, TransmissionError, iso6336_stiffness,
                       tooth_pair_stiffness)
+from .gearing.flank_friction import FlankFriction, flank_friction
 from .gearing.mesh_damping import mesh_damping
+from .gearing.mesh_models import MeshFriction
 from .gearing.mesh_stiffness import mesh_stiffness
 from .gearing.transmission_error import transmission_error
 from drivetrain_base.material import Material
@@ -40,4 +42,5 @@ __all__ = [
     "iso6336_stiffness", "mesh_damping", "mesh_stiffness", "rolling_bearing",
     "tooth_pair_stiffness", "transmission_error",
     "HousingMounts", "Mount",
+    "FlankFriction", "MeshFriction", "flank_friction",
 ]

@@ -16,7 +16,7 @@ Layout (all values SI: m, kg, s, N, rad, Pa)::
     [gears.<name>]         shaft, position, teeth, normal_module, ...
     [meshes."<a>-<b>"]     gear_a, gear_b, center_distance, backlash, [.stiffness]
                            type = "iso6336" | "potential_energy" | "table",
-                           [.modifications.gear_a/gear_b], [.damping]
+                           [.modifications.gear_a/gear_b], [.damping], [.friction]
     [bearings.<name>]      shaft, position, [bore], [.stiffness] type = "constant" (or any law's
                            kind, nested curves as sub-tables), [.catalog], [.damping]
     [disks.<name>]         shaft, position, mass, polar_inertia, diametral_inertia
@@ -61,7 +61,7 @@ from ..components.gearing.gear import Gear
 from ..components.gearing.gear_pair import GearPair
 from drivetrain_base.material import Material
 from ..components.gearing.mesh_damping import MeshDamping
-from ..components.gearing.mesh_models import MeshStiffnessModel
+from ..components.gearing.mesh_models import MeshFriction, MeshStiffnessModel
 from ..components.gearing.microgeometry import PairModifications, ToothModification
 from ..components.mounts import HousingMounts, Mount
 from ..components.shaft import Disk, Shaft, ShaftSegment
@@ -275,10 +275,11 @@ def _mesh(name: str, table: Mapping, gears: dict[str, Gear]) -> GearPair:
                 gear, f"{path}.modifications.{key}", ToothModification, exclude=()),
                 f"{path}.modifications.{key}")
         kwargs["modifications"] = _build(PairModifications, mods, f"{path}.modifications")
-    if "damping" in kwargs:
-        sub = _as_table(kwargs["damping"], f"{path}.damping")
-        kwargs["damping"] = _build(MeshDamping, _fields_of(sub, f"{path}.damping", MeshDamping,
-                                                           exclude=()), f"{path}.damping")
+    for key, cls in (("damping", MeshDamping), ("friction", MeshFriction)):
+        if key in kwargs:
+            sub = _as_table(kwargs[key], f"{path}.{key}")
+            kwargs[key] = _build(cls, _fields_of(sub, f"{path}.{key}", cls, exclude=()),
+                                 f"{path}.{key}")
     return _build(GearPair, kwargs, path, named=True)
 
 

@@ -19,7 +19,7 @@ from drivetrain_base.validation import check_instance, check_real
 from ...errors import ModelError
 from .gear import Gear
 from .involute import inv, inv_inverse, roll_length
-from .mesh_models import MeshDamping, MeshStiffnessModel, TableStiffness
+from .mesh_models import MeshDamping, MeshFriction, MeshStiffnessModel, TableStiffness
 from .microgeometry import PairModifications
 
 CENTER_DISTANCE_TOLERANCE = 1e-5
@@ -57,6 +57,9 @@ class GearPair:
         (default) keeps the drive flanks in contact, a linear mesh. Linear
         analyses (modes, forced response) linearize about drive-flank contact
         either way.
+    friction : MeshFriction or None, optional
+        Coulomb friction on the flanks (`flank_friction`: the forces across the line
+        of action and the friction torques); None for frictionless flanks.
 
     Examples
     --------
@@ -73,6 +76,7 @@ class GearPair:
     modifications: PairModifications | None = None
     damping: MeshDamping | None = None
     backlash: float | None = None
+    friction: MeshFriction | None = None
 
     def __post_init__(self) -> None:
         a = check_instance(self.gear_a, "meshes.gear_a", Gear, "a Gear")
@@ -427,6 +431,8 @@ def _check_mesh_options(pair: GearPair, base: str) -> None:
         _check_modifications(pair, pair.modifications, base)
     if pair.damping is not None:
         check_instance(pair.damping, f"{base}.damping", MeshDamping, "a MeshDamping")
+    if pair.friction is not None:
+        check_instance(pair.friction, f"{base}.friction", MeshFriction, "a MeshFriction")
 
 
 def _check_modifications(pair: GearPair, mods: PairModifications, base: str) -> None:

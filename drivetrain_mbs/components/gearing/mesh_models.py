@@ -197,3 +197,31 @@ class MeshDamping:
                 object.__setattr__(self, key, check_real(
                     getattr(self, key), key, unit="kg m^2", minimum=0.0, strict_minimum=True,
                     plausible=(1e-9, 1e5)))
+
+
+@dataclass(frozen=True)
+class MeshFriction:
+    """Coulomb friction on the loaded flanks of a gear pair, as stored in `GearPair.friction`.
+
+    The friction force on a contact line is ``coefficient`` times its normal load,
+    against the sliding; its effect over the mesh period is `flank_friction`.
+
+    Parameters
+    ----------
+    coefficient : float
+        Coulomb friction coefficient mu of the flanks (-), 0 < mu <= 0.5; lubricated
+        steel gears run at about 0.02 to 0.1.
+
+    Examples
+    --------
+    >>> from drivetrain_mbs import MeshFriction
+    >>> MeshFriction(0.05).coefficient
+    0.05
+    """
+
+    coefficient: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "coefficient", check_real(
+            self.coefficient, "coefficient", unit="-", minimum=0.0, strict_minimum=True,
+            maximum=0.5))
