@@ -31,6 +31,7 @@ from .ground import Ground
 from .housing import add_flexible_housing, add_static_housing, load_housing, series_gearbox
 from .kinematics import mesh_coefficients, shaft_transform
 from .laws import bearing_damping_6x6, bearing_stiffness_6x6
+from .mesh_friction import add_mesh_friction
 from .mesh_law import mesh_law_for
 from .model import BuiltModel
 from .options import BuildOptions
@@ -82,6 +83,7 @@ def build(box: Gearbox, operating: OperatingPoint | None = None,
         reg.bearings[bearing.name] = _add_bearing(mbs, ground, bearing, reg, speed)
     for name, pair in box.meshes.items():
         reg.meshes[name] = _add_mesh(mbs, ground, pair, state.meshes[name], reg, frame, options)
+        add_mesh_friction(mbs, box, state, reg, frame, options, name)
     _add_drives(mbs, ground, box, reg, options)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)

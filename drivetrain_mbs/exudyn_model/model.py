@@ -21,6 +21,7 @@ from .containers import matrix
 from .damping import damped_law, set_bearing_damping, set_housing_damping, shaft_damping_block
 from .frame import ModelFrame
 from .matrices import ModelMatrices
+from .mesh_friction import set_friction_load
 from .mesh_law import MeshLaw
 from .options import BuildOptions
 from .phase import PHASES, Phase, TransientSetup
@@ -356,8 +357,10 @@ class BuiltModel(ModelMatrices):
             self.mbs.SetObjectParameter(entry.lumped, "dampingMatrix", matrix(block))
 
     def _set_mesh_laws(self, phase: Phase) -> None:
-        """Nonlinear mesh model: the native MeshLaw in time integration, k_0 otherwise."""
+        """Nonlinear mesh model: the native MeshLaw in time integration, k_0 otherwise; flank
+        friction (`mesh_friction`) in time integration only."""
         for name, mesh in self.registry.meshes.items():
+            set_friction_load(self, name, self._ramped_law(name) if phase == "transient" else None)
             if mesh.spring is None:
                 continue
             uf = self._mesh_function(name, mesh.spring) if phase == "transient" else 0

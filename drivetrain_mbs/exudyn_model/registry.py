@@ -10,6 +10,7 @@ import numpy as np
 from ..components.shaft_fe import ShaftModel
 from ..components.gearing.transmission_error import TransmissionError
 from .housing_items import HousingEntry
+from .mesh_friction import FrictionEntry
 from .mesh_law import MeshLaw
 
 
@@ -130,6 +131,8 @@ class MeshEntry:
         Node of the auxiliary mesh coordinate (nonlinear model), else None.
     transmission_error : TransmissionError or None
         Loaded static transmission error at the static torque, if computed.
+    friction : FrictionEntry or None
+        Flank friction load of a pair with `GearPair.friction` (`mesh_friction`).
     """
 
     name: str
@@ -142,6 +145,7 @@ class MeshEntry:
     spring: int | None = None
     coordinate_node: int | None = None
     transmission_error: TransmissionError | None = None
+    friction: FrictionEntry | None = None
 
 
 @dataclass
