@@ -64,11 +64,11 @@ EXPECTED = {
     "TimeResponse", "Comparison", "ErpSpectrum", "ErpHistory", "ErpField", "HousingResponse",
     "LoadDistribution", "StiffnessCurve", "ISO6336Result", "MeshDampingCurve", "MeshStiffness",
     "TransmissionError", "CompactError", "StepConvergence", "Spectrum", "Waterfall",
-    "Correlation", "FRFEstimate", "ModeComparison",
+    "Correlation", "FRFEstimate", "ModeComparison", "FlankFriction",
 }
 """Results the issue names (and those found today): the search must find at least these."""
 
-SAVED = {"LoadDistribution", "StiffnessCurve", "ISO6336Result", "MeshDampingCurve",
+SAVED = {"FlankFriction", "LoadDistribution", "StiffnessCurve", "ISO6336Result", "MeshDampingCurve",
          "MeshStiffness", "TransmissionError", "CompactError", "StepConvergence", "Spectrum",
          "Waterfall", "TimeResponse"}
 """Results that are plain data and round-trip through a file (`SavedResult`)."""
@@ -162,6 +162,7 @@ def _component_results(ev):
         "MeshDampingCurve": dm.mesh_damping(pair, "proportional", damping_ratio=0.07,
                                             points=36),
         "TransmissionError": dm.transmission_error(pair, 200.0, points=24),
+        "FlankFriction": dm.flank_friction(pair, 200.0, friction=0.05, points=24),
         "StiffnessCurve": law.stiffness_curve([1e3, 4e3], [0.0, 6000 * rpm]),
         "LoadDistribution": law.load_distribution([4e3, 0.0, 0.0, 0.0, 0.0]),
         "CompactError": law.compact_error(),
