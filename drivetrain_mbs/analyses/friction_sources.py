@@ -25,6 +25,7 @@ import numpy as np
 from .harmonic_solver import ZERO_HARMONIC, Source
 
 if TYPE_CHECKING:
+    from ..exudyn_model.model import BuiltModel
     from .linearization import Linearization
 
 
@@ -66,7 +67,7 @@ def friction_sources(lin: Linearization, harmonics: int) -> list[Source]:
     return out
 
 
-def friction_loads(model, name: str) -> np.ndarray:
+def friction_loads(model: BuiltModel, name: str) -> np.ndarray:
     """The friction load vectors g_j of a mesh in the model's full coordinates.
 
     Parameters

@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import exudyn as exu
 import exudyn.itemInterface as ii
@@ -42,6 +43,14 @@ from ..components.gearing.transmission_error import transmission_error
 from ..gearbox.checks import mesh_frame
 from .kinematics import mesh_coefficients
 from .mesh_law import MeshLaw
+
+if TYPE_CHECKING:  # annotations only (the registry and the model import this module)
+    from ..gearbox import Gearbox
+    from ..gearbox.operating_state import OperatingState
+    from .frame import ModelFrame
+    from .model import BuiltModel
+    from .options import BuildOptions
+    from .registry import Registry
 
 
 @dataclass(frozen=True, eq=False)
@@ -121,7 +130,9 @@ def friction_vectors(line_of_action: np.ndarray, axis: np.ndarray, contact: np.n
     return np.vstack([force, pitch, tilt])
 
 
-def add_mesh_friction(mbs, box, state, reg, frame, options, name: str) -> FrictionEntry | None:
+def add_mesh_friction(mbs: exu.MainSystem, box: Gearbox, state: OperatingState, reg: Registry,
+                      frame: ModelFrame, options: BuildOptions,
+                      name: str) -> FrictionEntry | None:
     """Add the friction element of a mesh with `GearPair.friction` (None without, or unloaded).
 
     Parameters
@@ -220,7 +231,7 @@ def friction_function(entry: FrictionEntry, law: MeshLaw, mesh_row: np.ndarray) 
     return force
 
 
-def set_friction_load(model, name: str, law: MeshLaw | None) -> None:
+def set_friction_load(model: BuiltModel, name: str, law: MeshLaw | None) -> None:
     """Set (a run's law) or remove (None) the friction force function of a mesh.
 
     Parameters
