@@ -40,7 +40,7 @@ NOT_RESULTS = {
     "RollingBearing", "CompactStiffness", "Mount", "ShaftSegment", "BallGeometry",
     "RollerGeometry", "PointContact", "Source", "MeshLaw", "MeshGrid", "Topology",
     "OperatingState", "BearingDamping", "Material", "Region", "ToothProfile", "ToothCompliance",
-    "ShaftModel", "ModelFrame",
+    "ShaftModel", "ModelFrame", "FrictionEntry",
     # a parsed signal name (drivetrain_mbs.signal_names), a value type of the API
     "SignalName",
     # data-exchange containers (drivetrain_mbs.exchange): the content of a file read or

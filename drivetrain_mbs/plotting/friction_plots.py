@@ -42,12 +42,12 @@ def plot_flank_friction(result: FlankFriction, axes: Sequence[Axes] | None = Non
     bound = result.coefficient * result.normal_force
     for level in (bound, -bound):
         top.axhline(level, color="0.5", ls=":", lw=0.8)
-    top.set(ylabel="friction force across the line of action (N)",
+    top.set(ylabel="force across line of action (N)",
             title=f"flank friction, {result.label}")
-    bottom.plot(x, closed(result.torque_a), label="gear A")
-    bottom.plot(x, closed(result.torque_b), label="gear B")
+    bottom.plot(x, closed(result.torque_a), label="on gear A, in its sense of rotation")
+    bottom.plot(x, closed(result.torque_b), label="on gear B, in its sense of rotation")
     bottom.set(xlabel="rotation of gear A (mesh periods)",
-               ylabel="friction torque in the sense of rotation (N m)", xlim=(0.0, 1.0))
+               ylabel="friction torque (N m)", xlim=(0.0, 1.0))
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend()
