@@ -19,10 +19,12 @@ import numpy as np
 import pytest
 
 import drivetrain_mbs as dm
-from drivetrain_mbs.components.gearing.flank_friction import ohlendorf_loss_factor
+from drivetrain_mbs.components.gearing.flank_friction import (FRICTION_QUANTITIES,
+                                                              ohlendorf_loss_factor)
 from drivetrain_mbs.components.gearing.mesh_contact import contact_cells, contact_path
 from drivetrain_mbs.errors import ModelError
 from drivetrain_mbs.exudyn_model import BuildOptions, build
+from drivetrain_mbs.gearbox.checks import mesh_frame
 from drivetrain_mbs.exudyn_model.mesh_friction import friction_function
 from drivetrain_mbs.exudyn_model.mesh_law import MeshLaw
 from drivetrain_mbs.units import deg, mm, rpm
@@ -230,3 +232,28 @@ def test_time_domain_friction_load_is_the_mesh_force_times_the_contact_ratios():
     assert out[:12] == pytest.approx(normal * ratios @ entry.vectors, rel=1e-12)
     assert out[12] == 0.0
     assert np.linalg.norm(out[:3] + out[6:9]) <= 1e-12 * np.linalg.norm(out[:3])
+
+
+def test_model_load_vectors_give_the_friction_torques_about_both_gear_axes():
+    """Assembled in the model frame, the unit loads reproduce the component's torques
+    about each gear's axis (in the sense of its spin) and the force along the flanks'
+    motion: the pitch-point force and the pitch moment carry the base-circle arms."""
+    box = _friction_box()
+    model = build(box, dm.OperatingPoint(1000 * rpm, 60.0))
+    mesh = model.registry.meshes["G1-G2"]
+    entry, curve = mesh.friction, mesh.friction.curve
+    pair = box.meshes["G1-G2"]
+    axis = model.frame.to_model(mesh_frame(box, pair)["axis"])
+    spins = [np.sign(model.state.shaft_speed[box.gears[g].shaft]) for g in mesh.gears]
+    per_unit = np.column_stack([getattr(curve, k) for k in FRICTION_QUANTITIES]) / curve.normal_force
+    loads = per_unit @ entry.vectors * curve.normal_force             # (P, 12)
+    assert spins[0] * loads[:, 3:6] @ axis == pytest.approx(curve.torque_a, rel=1e-9,
+                                                             abs=1e-9 * abs(curve.torque_a).max())
+    # both shafts of this gearbox point along the same axis: B's spin sign is about A's axis
+    assert spins[1] * loads[:, 9:12] @ axis == pytest.approx(curve.torque_b, rel=1e-9,
+                                                              abs=1e-9 * abs(curve.torque_b).max())
+    sa = model.registry.gears[mesh.gears[0]].station
+    flank_motion = spins[0] * np.cross(axis, mesh.contact - sa.point)  # gear A's material at C
+    e_m = entry.vectors[0, 6:9]
+    assert e_m @ mesh.line_of_action == pytest.approx(0.0, abs=1e-12)
+    assert e_m @ flank_motion > 0.0 and np.linalg.norm(e_m) == pytest.approx(1.0)
