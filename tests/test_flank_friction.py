@@ -24,7 +24,10 @@ from drivetrain_mbs.components.gearing.flank_friction import (FRICTION_QUANTITIE
 from drivetrain_mbs.components.gearing.mesh_contact import contact_cells, contact_path
 from drivetrain_mbs.errors import ModelError
 from drivetrain_mbs.exudyn_model import BuildOptions, build
+from drivetrain_mbs.gearbox import gearbox_from_dict
 from drivetrain_mbs.gearbox.checks import mesh_frame
+from drivetrain_mbs.gearbox.model_file import gearbox_to_dict
+from drivetrain_mbs.studies.paths import apply_overrides
 from drivetrain_mbs.exudyn_model.mesh_friction import friction_function
 from drivetrain_mbs.exudyn_model.mesh_law import MeshLaw
 from drivetrain_mbs.units import deg, mm, rpm
@@ -163,6 +166,9 @@ def test_model_file_round_trip(tmp_path):
     path.write_text(path.read_text().replace("coefficient = 0.06", "coefficient = -0.1"))
     with pytest.raises(ModelError, match=r"meshes\.G1-G2\.friction\.coefficient"):
         dm.Gearbox.load(path)
+    # a study variant sets it by model path (studies/paths.py), on every mesh with '*'
+    doc = apply_overrides(gearbox_to_dict(box), {"meshes.*.friction": {"coefficient": 0.04}})
+    assert {m.friction for m in gearbox_from_dict(doc).meshes.values()} == {dm.MeshFriction(0.04)}
 
 
 def _friction_box():
