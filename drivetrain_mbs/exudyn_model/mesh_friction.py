@@ -215,20 +215,49 @@ def friction_function(entry: FrictionEntry, law: MeshLaw, mesh_row: np.ndarray) 
         coordinates (N, N m; 0 on the mesh coordinate).
     """
     vectors, size = entry.vectors, 12 + int(entry.mesh_coordinate)
-    orders = np.arange(entry.harmonics.shape[1])
+    series = _Series(law, entry.harmonics)
 
     def force(mbs, t, item, q, q_t):
-        if entry.mesh_coordinate:
-            normal = law.force(t, q[12], q_t[12])
-        else:
+        powers = series.powers(law.phase + t * (law.mesh_frequency + 0.5 * law.acceleration * t))
+        if not entry.mesh_coordinate:
             normal = (law.stiffness * (mesh_row @ np.asarray(q[:12]))
                       + law.damping * (mesh_row @ np.asarray(q_t[:12])))
-        ratios = np.real(entry.harmonics @ np.exp(1j * orders * float(law.angle(t))))
+        elif law.backlash == 0.0:
+            normal = series.contact_force(powers, q[12], q_t[12])
+        else:
+            normal = law.force(t, q[12], q_t[12])
         out = np.zeros(size)
-        out[:12] = normal * (ratios @ vectors)
+        out[:12] = normal * (np.real(entry.harmonics @ powers[:series.orders]) @ vectors)
         return out
 
     return force
+
+
+class _Series:
+    """The Fourier sums of a mesh law and a friction entry from one table of powers.
+
+    `MeshLaw.force` sums each series term by term (about 0.2 ms a call); here
+    exp(i h phi) is computed once per call for every series.
+    """
+
+    def __init__(self, law: MeshLaw, harmonics: np.ndarray) -> None:
+        self.law = law
+        self.orders = harmonics.shape[1]
+        self.k = np.array((law.stiffness,) + law.stiffness_harmonics, dtype=complex)
+        self.e = np.array((0.0,) + law.ste_harmonics, dtype=complex)
+        self.h = np.arange(max(self.orders, len(self.k), len(self.e)))
+
+    def powers(self, angle: float) -> np.ndarray:
+        """exp(i h phi) for h = 0, 1, ... (-)."""
+        return np.exp(1j * angle * self.h)
+
+    def contact_force(self, powers: np.ndarray, delta: float, rate: float) -> float:
+        """k(phi) (delta - e(phi)) + c(phi) delta', the law without backlash (N)."""
+        law = self.law
+        k = float(np.real(self.k @ powers[:len(self.k)]))
+        e = float(np.real(self.e @ powers[:len(self.e)]))
+        c = law.damping * (k / law.stiffness if law.proportional_damping else 1.0)
+        return k * (delta - e) + c * rate
 
 
 def set_friction_load(model: BuiltModel, name: str, law: MeshLaw | None) -> None:
