@@ -263,3 +263,27 @@ def test_model_load_vectors_give_the_friction_torques_about_both_gear_axes():
     e_m = entry.vectors[0, 6:9]
     assert e_m @ mesh.line_of_action == pytest.approx(0.0, abs=1e-12)
     assert e_m @ flank_motion > 0.0 and np.linalg.norm(e_m) == pytest.approx(1.0)
+
+
+def test_helical_slices_lie_on_contact_lines_normal_to_the_line_of_action():
+    """The tilt moment takes the contact solution's slice positions along flank * e_z
+    (`friction_vectors`): checked here, for both EV meshes in their loaded flank, in that
+    the cells of one tooth pair at one angle then lie on a straight contact line
+    perpendicular to the normal force direction (`GearPair.line_of_action`); G1-G2 (left
+    hand) and G3-G4 (right hand) load flank +1 and -1 under drive, the other under coast."""
+    box = dm.examples.ev_two_stage()
+    states = [box.operating_state(dm.OperatingPoint(3000 * rpm, t)) for t in (320.0, -320.0)]
+    for state, (name, pair) in ((st, item) for st in states for item in box.meshes.items()):
+        mesh = state.meshes[name]                                  # drive and coast flanks
+        axis = mesh_frame(box, pair)["axis"]
+        n = mesh.line_of_action
+        n_t = (n - n.dot(axis) * axis) / np.linalg.norm(n - n.dot(axis) * axis)
+        cells = contact_cells(pair, 20, 30)
+        full = cells["fraction"][0] == 1.0                         # (K, S) at angle 0
+        k = int(np.argmax(full.sum(axis=1)))
+        s, z = cells["roll_a"][0, k, full[k]], cells["axial"][full[k]]
+        points = s[:, None] * n_t + mesh.flank * z[:, None] * axis
+        line = points[-1] - points[0]
+        assert abs(line @ n) <= 1e-9 * np.linalg.norm(line), name
+        wrong = s[:, None] * n_t - mesh.flank * z[:, None] * axis
+        assert abs((wrong[-1] - wrong[0]) @ n) > 0.1 * np.linalg.norm(line)

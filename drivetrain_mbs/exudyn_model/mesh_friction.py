@@ -15,7 +15,8 @@ unit load on the 12 coordinates (u, theta) of station A, then B (`friction_vecto
   e_z x n_t the direction in which both flanks move across the transverse line of
   action n_t (e_z gear A's axis);
 - pitch moment: sign(omega_A) e_z on gear B, the opposite on gear A;
-- tilt moment: -sign(omega_A) n_t on gear B, the opposite on gear A.
+- tilt moment: -sign(omega_A) n_t on gear B, the opposite on gear A, with the
+  slices' axial positions taken along flank * e_z (`friction_vectors`).
 
 It is one `ObjectGenericODE2` per mesh on the two stations (and the mesh coordinate
 of the nonlinear model) whose ``forceUserFunction`` is set in time integration only, a Python callback
@@ -96,7 +97,8 @@ class FrictionEntry:
 
 
 def friction_vectors(line_of_action: np.ndarray, axis: np.ndarray, contact: np.ndarray,
-                     center_a: np.ndarray, center_b: np.ndarray, spin: float) -> np.ndarray:
+                     center_a: np.ndarray, center_b: np.ndarray, spin: float,
+                     flank: int = 1) -> np.ndarray:
     """Generalized forces of unit friction loads on the two gear stations (model frame).
 
     Parameters
@@ -111,6 +113,12 @@ def friction_vectors(line_of_action: np.ndarray, axis: np.ndarray, contact: np.n
         Station points of gear A and B (m).
     spin : float
         Sign of gear A's rotation about ``axis`` (-).
+    flank : {1, -1}, optional
+        Loaded flank of gear A (`MeshState.flank`). The contact solution's slice
+        positions z run along ``flank * axis``: on the loaded flank with normal
+        n = cos(beta_b) n_t - flank h_A sin(beta_b) e_z the contact line advances
+        by flank h_A tan(beta_b) per unit of axial length along e_z, the contact
+        solution's stagger is h_A tan(beta_b) z.
 
     Returns
     -------
@@ -126,7 +134,7 @@ def friction_vectors(line_of_action: np.ndarray, axis: np.ndarray, contact: np.n
     force = np.concatenate([-e_m, -np.cross(contact - center_a, e_m),
                             e_m, np.cross(contact - center_b, e_m)])
     pitch = spin * np.concatenate([zero, -e_z, zero, e_z])
-    tilt = spin * np.concatenate([zero, n_t, zero, -n_t])
+    tilt = spin * flank * np.concatenate([zero, n_t, zero, -n_t])
     return np.vstack([force, pitch, tilt])
 
 
@@ -167,7 +175,7 @@ def add_mesh_friction(mbs: exu.MainSystem, box: Gearbox, state: OperatingState, 
     speed = state.shaft_speed[pair.gear_a.shaft] or box.topology.speed_ratio[pair.gear_a.shaft]
     axis = frame.to_model(mesh_frame(box, pair)["axis"])
     vectors = friction_vectors(entry.line_of_action, axis, entry.contact, sa.point, sb.point,
-                               math.copysign(1.0, speed))
+                               math.copysign(1.0, speed), mesh_state.flank)
     nodes = [sa.node, sb.node] + ([entry.coordinate_node] if entry.coordinate_node is not None
                                   else [])
     size = 6 * 2 + len(nodes) - 2
