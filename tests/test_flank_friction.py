@@ -28,6 +28,7 @@ from drivetrain_mbs.gearbox import gearbox_from_dict
 from drivetrain_mbs.gearbox.checks import mesh_frame
 from drivetrain_mbs.gearbox.model_file import gearbox_to_dict
 from drivetrain_mbs.studies.paths import apply_overrides
+from drivetrain_mbs.exudyn_model.kinematics import mesh_coefficients
 from drivetrain_mbs.exudyn_model.mesh_friction import friction_function
 from drivetrain_mbs.exudyn_model.mesh_law import MeshLaw
 from drivetrain_mbs.units import deg, mm, rpm
@@ -287,3 +288,23 @@ def test_helical_slices_lie_on_contact_lines_normal_to_the_line_of_action():
         assert abs(line @ n) <= 1e-9 * np.linalg.norm(line), name
         wrong = s[:, None] * n_t - mesh.flank * z[:, None] * axis
         assert abs((wrong[-1] - wrong[0]) @ n) > 0.1 * np.linalg.norm(line)
+
+
+def test_linear_mesh_element_carries_friction_on_its_own_force():
+    """With the linear mesh element (no mesh coordinate) the friction follows
+    k_0 c.q + c_0 c.q' of the element's 12 station coordinates."""
+    box = _friction_box()
+    model = build(box, dm.OperatingPoint(1000 * rpm, 60.0))
+    mesh = model.registry.meshes["G1-G2"]
+    entry = mesh.friction
+    assert not entry.mesh_coordinate
+    sa, sb = (model.registry.gears[g].station for g in mesh.gears)
+    row = mesh_coefficients(mesh.contact, mesh.line_of_action, sa.point, sb.point)
+    law = dataclasses.replace(mesh.law, damping=900.0)
+    rng = np.random.default_rng(3)
+    q, q_t = rng.normal(size=12) * 1e-6, rng.normal(size=12) * 1e-3
+    t = 3.3e-4
+    out = np.asarray(friction_function(entry, law, row)(model.mbs, t, 0, q, q_t))
+    normal = law.stiffness * row @ q + 900.0 * row @ q_t
+    expected = normal * entry.ratio_at(float(law.angle(t))) @ entry.vectors
+    assert out == pytest.approx(expected, rel=1e-12, abs=1e-12 * np.abs(expected).max())

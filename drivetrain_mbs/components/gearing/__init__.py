@@ -8,13 +8,15 @@ Layout:
   modifications, `PairModifications`), `misalignment` (`Misalignment`, the
   mesh misalignment F_beta_x as a gap across the face).
 - The models a pair carries: `mesh_models` (stiffness models `ISO6336Stiffness`,
-  `PotentialEnergyStiffness`, `TableStiffness`, and the `MeshDamping` spec),
+  `PotentialEnergyStiffness`, `TableStiffness`, the `MeshDamping` and `MeshFriction`
+  specs),
   checked against the pair in `gear_pair`.
 - Mesh physics: `iso6336` (ISO 6336-1 method B), `tooth_compliance` (the
   potential-energy tooth pair), `mesh_contact` and `contact_solver` (the loaded
   contact over the face), `mesh_stiffness` (k(phi)), `mesh_damping` (c(phi)),
-  `transmission_error` (the static transmission error), `periodic` (curves over
-  one mesh period).
+  `transmission_error` (the static transmission error), `flank_friction` (Coulomb
+  friction on the flanks from the loaded contact), `periodic` (curves over one mesh
+  period).
 
 The functions named like their modules (`mesh_damping`, `mesh_stiffness`,
 `transmission_error`) are exported by `drivetrain_mbs.components`, not here, so
