@@ -187,9 +187,10 @@ def test_frequency_and_time_domain_agree_on_the_friction_harmonics():
     sources and a transient run with the friction load (step 1e-5 s, 33 steps per period
     of the 3rd harmonic; halving it moves the 3rd harmonics by 1.7 %, the others by
     < 0.7 %) agree on the first three harmonics of the dynamic mesh force and of the
-    bearing forces within 3 % (measured: <= 2.1 % at 1e-5 s, <= 1.9 % at 5e-6 s; what
+    bearing forces within 3 % in amplitude (measured: <= 2.1 % at 1e-5 s, <= 1.9 % at
+    5e-6 s) and 4 % as complex amplitudes, phase included (measured <= 2.7 %); what
     remains is what the frequency domain leaves out, the mean friction ratio times the
-    dynamic mesh force, `friction_sources`)."""
+    dynamic mesh force (`friction_sources`)."""
     box = _friction_box()
     speed, c = 3000 * rpm, 1500.0
     fr = dm.forced_response(box, speeds=[speed], torque=60.0, harmonics=3,
@@ -211,15 +212,17 @@ def test_frequency_and_time_domain_agree_on_the_friction_harmonics():
         coef = np.linalg.lstsq(basis, y, rcond=None)[0]
         return np.array([coef[2 * h - 1] - 1j * coef[2 * h] for h in (1, 2, 3)])
 
-    mesh = harmonics(run.mesh_forces["G1-G2"][keep])
-    assert np.abs(mesh) == pytest.approx(np.abs(fr.mesh_force["G1-G2"][0, index]), rel=0.03)
+    def agree(measured, expected):
+        assert np.abs(measured) == pytest.approx(np.abs(expected), rel=0.03)
+        assert np.all(np.abs(measured - expected) <= 0.04 * np.abs(expected))  # with phase
+
+    agree(harmonics(run.mesh_forces["G1-G2"][keep]), fr.mesh_force["G1-G2"][0, index])
     for name in ("B1", "B3"):
         loads = model.frame.to_housing(run.bearing_loads[name][keep][:, :3])
         expected = fr.bearing_force[name][0][index]
         for axis in range(3):
             if np.max(np.abs(expected[:, axis])) > 1.0:
-                measured = harmonics(loads[:, axis])
-                assert np.abs(measured) == pytest.approx(np.abs(expected[:, axis]), rel=0.03)
+                agree(harmonics(loads[:, axis]), expected[:, axis])
 
 
 def test_time_domain_friction_load_is_the_mesh_force_times_the_contact_ratios():
