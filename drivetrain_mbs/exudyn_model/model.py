@@ -360,7 +360,9 @@ class BuiltModel(ModelMatrices):
         """Nonlinear mesh model: the native MeshLaw in time integration, k_0 otherwise; flank
         friction (`mesh_friction`) in time integration only."""
         for name, mesh in self.registry.meshes.items():
-            set_friction_load(self, name, self._ramped_law(name) if phase == "transient" else None)
+            if mesh.friction is not None:
+                set_friction_load(self, name,
+                                  self._ramped_law(name) if phase == "transient" else None)
             if mesh.spring is None:
                 continue
             uf = self._mesh_function(name, mesh.spring) if phase == "transient" else 0
