@@ -38,7 +38,7 @@ import exudyn as exu
 import exudyn.itemInterface as ii
 import numpy as np
 
-from ..components.gearing.flank_friction import FRICTION_QUANTITIES, FlankFriction, flank_friction
+from ..components.gearing.flank_friction import FlankFriction, flank_friction
 from ..components.gearing.mesh_models import PotentialEnergyStiffness
 from ..components.gearing.transmission_error import transmission_error
 from ..gearbox.checks import mesh_frame
