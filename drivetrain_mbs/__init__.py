@@ -25,6 +25,7 @@ from .components import (FaceLoadDistribution, ISO6336Result, ISO6336Stiffness, 
                          load_distribution, mesh_damping, mesh_stiffness, tooth_pair_stiffness,
                          transmission_error)
 from .components import HousingMounts, Mount
+from .components import FlankFriction, MeshFriction, flank_friction
 from .errors import ModelError, ResolutionWarning, SolverError
 from .gearbox import Gearbox
 from drivetrain_base.namemap import NameMap
@@ -65,6 +66,8 @@ __all__ = [
     "mesh_damping", "mesh_stiffness", "tooth_pair_stiffness", "transmission_error",
     # load distribution over the face, K_Hbeta, flank pressure (issue 22)
     "FaceLoadDistribution", "load_distribution",
+    # flank friction (issue 22)
+    "FlankFriction", "MeshFriction", "flank_friction",
     # housing on elastic mounts (issue 8)
     "HousingMounts", "Mount",
     # studies (issue 10)

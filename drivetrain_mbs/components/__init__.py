@@ -21,7 +21,9 @@ from .gearing import (FaceLoadDistribution, Gear, GearPair, ISO6336Result, ISO63
                       ToothPairStiffness, TransmissionError, iso6336_stiffness,
                       tooth_pair_stiffness)
 from .gearing.load_distribution import load_distribution
+from .gearing.flank_friction import FlankFriction, flank_friction
 from .gearing.mesh_damping import mesh_damping
+from .gearing.mesh_models import MeshFriction
 from .gearing.mesh_stiffness import mesh_stiffness
 from .gearing.transmission_error import transmission_error
 from drivetrain_base.material import Material
@@ -41,4 +43,5 @@ __all__ = [
     "iso6336_stiffness", "load_distribution", "mesh_damping", "mesh_stiffness", "rolling_bearing",
     "tooth_pair_stiffness", "transmission_error",
     "HousingMounts", "Mount",
+    "FlankFriction", "MeshFriction", "flank_friction",
 ]
