@@ -25,6 +25,7 @@ from .components import (ISO6336Result, ISO6336Stiffness, MeshDamping, MeshDampi
                          mesh_damping, mesh_stiffness, tooth_pair_stiffness,
                          transmission_error)
 from .components import HousingMounts, Mount
+from .components import ErrorExcitation, GearErrors, error_excitation
 from .errors import ModelError, ResolutionWarning, SolverError
 from .gearbox import Gearbox
 from drivetrain_base.namemap import NameMap
@@ -63,6 +64,8 @@ __all__ = [
     "MeshStiffnessModel", "Misalignment", "PairModifications", "PotentialEnergyStiffness", "TableStiffness",
     "ToothModification", "ToothPairStiffness", "TransmissionError", "iso6336_stiffness",
     "mesh_damping", "mesh_stiffness", "tooth_pair_stiffness", "transmission_error",
+    # manufacturing deviations as excitation (issue 22)
+    "ErrorExcitation", "GearErrors", "error_excitation",
     # housing on elastic mounts (issue 8)
     "HousingMounts", "Mount",
     # studies (issue 10)

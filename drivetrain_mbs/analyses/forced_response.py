@@ -21,6 +21,7 @@ from ..results import AXES, DOFS, Arrays, Tabulated, name_labels, speed_coords
 from . import argument_checks as checks
 from .argument_checks import Stations
 from .damping_spec import DampingSpec, _mesh_coefficient
+from .gear_error_sources import gear_error_sources
 from .harmonic_solver import (ModalSolver, Source, direct_solve, engine_sources, mesh_sources,
                               unbalance_sources, zero_sources)
 from .linearization import Linearization, linearize
@@ -407,7 +408,8 @@ def forced_response(box: Gearbox, operating: OperatingPoint | None = None, *,
     harmonics of its loaded static transmission error (`dm.transmission_error`,
     with the pair's microgeometry) and k_m its mean mesh stiffness, at h times
     the mesh frequency of each speed; the operating point's engine orders and
-    given unbalances add their own sources. Speed-dependent bearing stiffness and
+    given unbalances add their own sources, and gears with manufacturing
+    deviations (`Gear.errors`) theirs at rotation orders (`gear_error_sources`). Speed-dependent bearing stiffness and
     the gyroscopic terms follow the speed. With engine orders a speed-driven
     input (the default ``BuildOptions(input_boundary="speed")``) sets the mean
     speed only: its torsion is free in the linear model, so the orders' torque
@@ -464,6 +466,7 @@ def forced_response(box: Gearbox, operating: OperatingPoint | None = None, *,
     lin = linearization if linearization is not None else _linearize(box, operating, torque,
                                                                       speeds, options)
     sources = mesh_sources(lin, harmonics) + engine_sources(lin) + unbalance_sources(lin, unbalance)
+    sources += gear_error_sources(lin, harmonics)  # the gears' deviations (Gear.errors)
     if not sources:
         raise ModelError("nothing excites this gearbox (no loaded mesh, engine order or "
                          "unbalance)", "torque")

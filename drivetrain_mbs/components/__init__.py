@@ -20,6 +20,7 @@ from .gearing import (Gear, GearPair, ISO6336Result, ISO6336Stiffness, MeshDampi
                       PairModifications, PotentialEnergyStiffness, TableStiffness, ToothModification,
                       ToothPairStiffness, TransmissionError, iso6336_stiffness,
                       tooth_pair_stiffness)
+from .gearing import ErrorExcitation, GearErrors, error_excitation
 from .gearing.mesh_damping import mesh_damping
 from .gearing.mesh_stiffness import mesh_stiffness
 from .gearing.transmission_error import transmission_error
@@ -28,6 +29,7 @@ from .mounts import HousingMounts, Mount
 from .shaft import Disk, Shaft, ShaftSegment
 
 __all__ = [
+    "ErrorExcitation", "GearErrors", "error_excitation",  # manufacturing deviations (issue 22)
     "AngularContactBallBearing", "BallGeometry", "Bearing", "BearingCatalog", "BearingDamping",
     "BearingStiffness", "CompactError", "CompactStiffness", "ConstantStiffness",
     "CylindricalRollerBearing", "DeepGrooveBallBearing", "DiagonalStiffness", "Disk",

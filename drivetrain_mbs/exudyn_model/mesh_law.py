@@ -6,7 +6,10 @@ k(phi) (g + b) + c g' <= 0 on the back flank (g < -b). delta is the mesh compres
 `mesh_coefficients`), phi = omega_m t + phi_0 the mesh angle (z_A times the
 nominal rotation of gear A), k(phi) = k_0 + Re sum_h k_h exp(i h phi) the
 mesh stiffness and e(phi) = Re sum_h e_h exp(i h phi) the static transmission
-error. With zero backlash both flanks stay in contact and the law is linear in g.
+error, plus the gears' manufacturing deviations as terms periodic in the gear
+angles, Re c exp(i n phi / z) for order n of a gear of z teeth (its rotation is
+phi / z; `drivetrain_mbs.components.gearing.error_excitation`). With zero backlash
+both flanks stay in contact and the law is linear in g.
 """
 
 from __future__ import annotations
@@ -19,7 +22,8 @@ import exudyn as exu
 import numpy as np
 from numpy.typing import ArrayLike
 
-from drivetrain_base.validation import check_real, check_sequence
+from drivetrain_base.validation import check_int, check_real, check_sequence
+from ..components.gearing.error_excitation import error_excitation
 from ..components.gearing.gear_pair import GearPair
 from ..components.gearing.mesh_damping import mesh_damping
 from ..components.gearing.mesh_models import PotentialEnergyStiffness
@@ -55,6 +59,9 @@ class MeshLaw:
     acceleration : float, optional
         Angular acceleration of the mesh angle (rad/s^2), z_A times that of
         gear A, for speed ramps: phi = phi_0 + omega_m t + acceleration t^2 / 2.
+    error_terms : sequence of (int, int, complex), optional
+        (z, n, c): the term Re(c exp(i n phi / z)) (m) of a gear with z teeth
+        added to e(phi), from its deviations (`ErrorExcitation.terms`).
     """
 
     stiffness: float
@@ -66,6 +73,7 @@ class MeshLaw:
     backlash: float = 0.0
     phase: float = 0.0
     acceleration: float = 0.0
+    error_terms: tuple = ()
 
     def __post_init__(self) -> None:
         check_real(self.stiffness, "stiffness", unit="N/m", minimum=0.0, strict_minimum=True)
@@ -75,6 +83,7 @@ class MeshLaw:
         for key in ("stiffness_harmonics", "ste_harmonics"):
             values = tuple(complex(v) for v in check_sequence(getattr(self, key), key))
             object.__setattr__(self, key, values)
+        object.__setattr__(self, "error_terms", _checked_terms(self.error_terms))
 
     def angle(self, time: ArrayLike) -> float | np.ndarray:
         """Mesh angle phi at a time (rad).
@@ -120,7 +129,26 @@ class MeshLaw:
         float or numpy.ndarray
             Re sum e_h exp(i h phi) (m).
         """
-        return _series(self.ste_harmonics, angle)
+        return _series(self.ste_harmonics, angle) + self.error_at(angle)
+
+    def error_at(self, angle: ArrayLike) -> float | np.ndarray:
+        """The gears' deviation terms of e(phi) (m).
+
+        Parameters
+        ----------
+        angle : float or array_like
+            Mesh angle (rad).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            Re sum c exp(i n phi / z) over `error_terms` (m).
+        """
+        phi = np.asarray(angle, dtype=float)
+        total = np.zeros_like(phi)
+        for z, n, c in self.error_terms:
+            total = total + np.real(c * np.exp(1j * n * phi / z))
+        return float(total) if total.ndim == 0 else total
 
     def force(self, time: float, delta: float, delta_rate: float) -> float:
         """Mesh force in plain Python (the reference for the native form) (N).
@@ -182,11 +210,17 @@ class MeshLaw:
                 out = out + c.real * sym.cos(h * phi) - c.imag * sym.sin(h * phi)
             return out
 
+        def errors(phi):
+            out = sym.Real(0.0)
+            for z, n, c in law.error_terms:
+                out = out + c.real * sym.cos(n / z * phi) - c.imag * sym.sin(n / z * phi)
+            return out
+
         def force(mbs, t, item, delta, delta_t, stiffness, damping, offset):
             phi = law.phase + law.mesh_frequency * t + 0.5 * law.acceleration * t * t
             k = law.stiffness + series(law.stiffness_harmonics, phi)
             c = law.damping * k / law.stiffness if law.proportional_damping else sym.Real(law.damping)
-            g = delta - series(law.ste_harmonics, phi)
+            g = delta - series(law.ste_harmonics, phi) - errors(phi)
             contact = k * g + c * delta_t
             if law.backlash == 0.0:
                 return contact
@@ -196,6 +230,16 @@ class MeshLaw:
                                   sym.IfThenElse(g < -law.backlash, sym.min(back, zero), zero))
 
         return force
+
+
+def _checked_terms(terms) -> tuple:
+    """`MeshLaw.error_terms` as (int, int, complex) with z >= 1 and n >= 1."""
+    out = []
+    for i, term in enumerate(check_sequence(terms, "error_terms")):
+        z, n, c = check_sequence(term, f"error_terms[{i}]")
+        out.append((check_int(z, f"error_terms[{i}][0]", minimum=1),
+                    check_int(n, f"error_terms[{i}][1]", minimum=1), complex(c)))
+    return tuple(out)
 
 
 def _series(harmonics, angle):
@@ -218,7 +262,9 @@ def mesh_law_for(pair: GearPair, mesh_state: MeshState, harmonics: int = 8, poin
     The damping follows `GearPair.damping` (`mesh_damping`): constant or
     proportional to the mean stiffness -> constant c, proportional to the
     time-varying stiffness -> c_0 k(phi) / k_0. The backlash is the pair's
-    `GearPair.backlash` (none: the drive flanks stay in contact).
+    `GearPair.backlash` (none: the drive flanks stay in contact). Gears with
+    manufacturing deviations (`Gear.errors`) add their terms periodic in the gear
+    angles (`gear_error_terms`).
 
     Parameters
     ----------
@@ -263,4 +309,37 @@ def mesh_law_for(pair: GearPair, mesh_state: MeshState, harmonics: int = 8, poin
     return MeshLaw(stiffness=k0, mesh_frequency=2 * math.pi * mesh_state.mesh_frequency,
                    stiffness_harmonics=tuple(coefficients[1:]), ste_harmonics=excitation,
                    damping=damping, proportional_damping=proportional,
-                   backlash=pair.backlash or 0.0)
+                   backlash=pair.backlash or 0.0,
+                   error_terms=gear_error_terms(pair, torque, harmonics, points, bool(excitation)))
+
+
+def gear_error_terms(pair: GearPair, torque: float, harmonics: int, points: int = 180,
+                     modulated: bool = True) -> tuple:
+    """`MeshLaw.error_terms` of the deviations of a pair's gears (none for ideal gears).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair.
+    torque : float
+        Torque on gear A (N m); an unloaded mesh gets no terms (the deviations
+        are linearized about the loaded contact).
+    harmonics : int
+        Mesh harmonics of the law: sidebands around each (-).
+    points : int, optional
+        Samples per mesh period (-).
+    modulated : bool, optional
+        Whether the law has e(phi) = STE - F / k_t for the eccentricity to modulate.
+
+    Returns
+    -------
+    tuple of (int, int, complex)
+        `ErrorExcitation.terms`: orders 1 to 3 and 3 sidebands per side of each
+        mesh harmonic of each gear with deviations.
+    """
+    if torque == 0.0 or all(g.errors is None or g.errors.is_zero
+                            for g in (pair.gear_a, pair.gear_b)):
+        return ()
+    excitation = error_excitation(pair, torque, harmonics=harmonics, points=points,
+                                  carrier="excitation" if modulated else "none")
+    return excitation.terms(harmonics)

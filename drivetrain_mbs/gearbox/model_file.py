@@ -13,7 +13,8 @@ Layout (all values SI: m, kg, s, N, rad, Pa)::
     [operating]            input_speed, input_torque, [operating.excitation]
     [materials.<name>]     youngs_modulus, poissons_ratio, density
     [shafts.<name>]        origin, axis, material, [[shafts.<name>.segments]]
-    [gears.<name>]         shaft, position, teeth, normal_module, ...
+    [gears.<name>]         shaft, position, teeth, normal_module, ...,
+                           [.errors] pitch deviations and eccentricity (`GearErrors`)
     [meshes."<a>-<b>"]     gear_a, gear_b, center_distance, backlash, [.stiffness]
                            type = "iso6336" | "potential_energy" | "table",
                            [.modifications.gear_a/gear_b], [.damping]
@@ -58,6 +59,7 @@ from ..components.bearings.bearing import (
 )
 from ..components.excitation import EngineExcitation, OperatingPoint
 from ..components.gearing.gear import Gear
+from ..components.gearing.gear_errors import GearErrors
 from ..components.gearing.gear_pair import GearPair
 from drivetrain_base.material import Material
 from ..components.gearing.mesh_damping import MeshDamping
@@ -248,6 +250,10 @@ def _gear(name: str, table: Mapping, materials) -> Gear:
     kwargs = _fields_of(table, path, Gear)
     if "material" in kwargs:
         kwargs["material"] = _material(kwargs["material"], f"{path}.material", materials)
+    if "errors" in kwargs:
+        sub = _as_table(kwargs["errors"], f"{path}.errors")
+        kwargs["errors"] = _build(GearErrors, _fields_of(sub, f"{path}.errors", GearErrors,
+                                                         exclude=()), f"{path}.errors")
     return _build(Gear, dict(kwargs, name=name), path, named=True)
 
 

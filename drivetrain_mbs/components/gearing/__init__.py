@@ -6,7 +6,8 @@ Layout:
 - Geometry: `gear` (`Gear`), `gear_pair` (`GearPair`), `involute` (the involute
   function and roll lengths), `tooth_profile`, `microgeometry` (tooth
   modifications, `PairModifications`), `misalignment` (`Misalignment`, the
-  mesh misalignment F_beta_x as a gap across the face).
+  mesh misalignment F_beta_x as a gap across the face), `gear_errors`
+  (`GearErrors`: pitch deviations and eccentricity of one gear).
 - The models a pair carries: `mesh_models` (stiffness models `ISO6336Stiffness`,
   `PotentialEnergyStiffness`, `TableStiffness`, and the `MeshDamping` spec),
   checked against the pair in `gear_pair`.
@@ -14,14 +15,17 @@ Layout:
   potential-energy tooth pair), `mesh_contact` and `contact_solver` (the loaded
   contact over the face), `mesh_stiffness` (k(phi)), `mesh_damping` (c(phi)),
   `transmission_error` (the static transmission error), `periodic` (curves over
-  one mesh period).
+  one mesh period), `error_excitation` (the transmission error of the gears'
+  deviations, periodic in the gear angles).
 
 The functions named like their modules (`mesh_damping`, `mesh_stiffness`,
 `transmission_error`) are exported by `drivetrain_mbs.components`, not here, so
 that ``gearing.mesh_damping`` and the others stay the modules.
 """
 
+from .error_excitation import ErrorExcitation, error_excitation
 from .gear import Gear
+from .gear_errors import GearErrors
 from .gear_pair import GearPair
 from .iso6336 import ISO6336Result, iso6336_stiffness
 from .mesh_damping import MeshDampingCurve
@@ -35,8 +39,8 @@ from .tooth_compliance import ToothPairStiffness, tooth_pair_stiffness
 from .transmission_error import TransmissionError
 
 __all__ = [
-    "Gear", "GearPair", "ISO6336Result", "ISO6336Stiffness", "MeshDamping", "MeshDampingCurve",
+    "ErrorExcitation", "Gear", "GearErrors", "GearPair", "ISO6336Result", "ISO6336Stiffness", "MeshDamping", "MeshDampingCurve",
     "MeshStiffness", "MeshStiffnessModel", "Misalignment", "PairModifications", "PeriodicCurve",
     "PotentialEnergyStiffness", "TableStiffness", "ToothModification", "ToothPairStiffness",
-    "TransmissionError", "iso6336_stiffness", "tooth_pair_stiffness",
+    "TransmissionError", "error_excitation", "iso6336_stiffness", "tooth_pair_stiffness",
 ]

@@ -14,6 +14,7 @@ from drivetrain_base.validation import (
     check_real,
 )
 from ...errors import ModelError
+from .gear_errors import GearErrors
 from .involute import inv
 from drivetrain_base.material import Material
 
@@ -66,6 +67,9 @@ class Gear:
         Name of the shaft carrying the gear.
     position : float, optional
         Axial coordinate of the face centre from the shaft origin (m).
+    errors : GearErrors or None, optional
+        Manufacturing deviations (pitch, eccentricity) as mesh excitation;
+        None for an ideal gear.
 
     Examples
     --------
@@ -93,6 +97,7 @@ class Gear:
     hand: str = "right"
     shaft: str | None = None
     position: float = 0.0
+    errors: GearErrors | None = None
 
     def __post_init__(self) -> None:
         name = check_name(self.name, "gears")
@@ -100,6 +105,9 @@ class Gear:
         for key, value in _checked_fields(self, base).items():
             object.__setattr__(self, key, value)
         _check_tooth_geometry(self, base)
+        if self.errors is not None:
+            check_instance(self.errors, f"{base}.errors", GearErrors, "a GearErrors")
+            self.errors.check_teeth(self.teeth, f"{base}.errors")
 
     # --- basic geometry -------------------------------------------------
     @property
