@@ -10,6 +10,7 @@ figures' axis labels are checked (tests/figure_labels.py), and the results
 that are plain data go through ``save``/``load`` unchanged.
 """
 
+import dataclasses
 import importlib
 import inspect
 import math
@@ -64,7 +65,7 @@ EXPECTED = {
     "TimeResponse", "Comparison", "ErpSpectrum", "ErpHistory", "ErpField", "HousingResponse",
     "LoadDistribution", "StiffnessCurve", "ISO6336Result", "MeshDampingCurve", "MeshStiffness",
     "TransmissionError", "CompactError", "StepConvergence", "Spectrum", "Waterfall",
-    "Correlation", "FRFEstimate", "ModeComparison",
+    "Correlation", "FRFEstimate", "ModeComparison", "ErrorExcitation",
 }
 """Results the issue names (and those found today): the search must find at least these."""
 
@@ -165,6 +166,9 @@ def _component_results(ev):
         "StiffnessCurve": law.stiffness_curve([1e3, 4e3], [0.0, 6000 * rpm]),
         "LoadDistribution": law.load_distribution([4e3, 0.0, 0.0, 0.0, 0.0]),
         "CompactError": law.compact_error(),
+        "ErrorExcitation": dm.error_excitation(dataclasses.replace(pair, gear_a=dataclasses.replace(
+            pair.gear_a, errors=dm.GearErrors(eccentricity=10e-6, single_pitch=3e-6))), 200.0,
+            points=24),
     }
 
 

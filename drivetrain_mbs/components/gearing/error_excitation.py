@@ -71,18 +71,23 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from drivetrain_base.validation import check_choice, check_instance, check_int, check_real
 from ...errors import ModelError
+from ...plotting.error_plots import plot_error_orders
+from ...results import Arrays, Tabulated
 from .gear_errors import GearErrors
 from .gear_pair import CENTER_DISTANCE_TOLERANCE, GearPair
 from .mesh_contact import contact_cells, contact_path
 from .mesh_models import PotentialEnergyStiffness
 from .periodic import fourier_amplitudes
 from .transmission_error import TransmissionError, transmission_error
+
+if TYPE_CHECKING:  # annotations only: matplotlib loads when a figure is drawn
+    from matplotlib.axes import Axes
 
 ErrorCarrier = Literal["ste", "excitation", "none"]
 """Mesh harmonics the eccentricity modulates: the STE's (frequency domain), those of
@@ -95,12 +100,14 @@ LOAD_STEP = 5e-4
 """Relative step of the mesh force for the tangent load shares (-)."""
 
 
-@dataclass(frozen=True)
-class ErrorExcitation:
+@dataclass(frozen=True, eq=False)
+class ErrorExcitation(Tabulated):
     """Transmission error of both gears' deviations as rotation-order series.
 
     Attributes
     ----------
+    names : tuple of str
+        (gear A, gear B) names.
     teeth : tuple of int
         (z_A, z_B) (-).
     orders : tuple of numpy.ndarray
@@ -116,6 +123,7 @@ class ErrorExcitation:
         Working centre distance a (m).
     """
 
+    names: tuple
     teeth: tuple
     orders: tuple
     carriers: np.ndarray
@@ -187,6 +195,47 @@ class ErrorExcitation:
         return tuple((self.teeth[i], n, self.coefficient(g, n)) for i, g in enumerate("ab")
                      for n in self.selected_orders(g, harmonics, low=low, sidebands=sidebands))
 
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """Amplitudes over each gear's rotation orders (`plot_error_orders`).
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Where to draw; a new figure when omitted.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes.
+        """
+        return plot_error_orders(dict(zip(self.names, self.orders)), ax)
+
+    def to_arrays(self) -> Arrays:
+        """Coefficients by gear and order, the excitation over one revolution of gear A.
+
+        Returns
+        -------
+        Arrays
+            ``amplitude`` and ``phase`` of c_n over ``gear`` x ``order`` (m, rad; the
+            orders up to the longer series, zeros beyond a gear's own), the excitation
+            over ``angle`` (1024 samples of gear A's revolution, gear B turning with it)
+            (m); table: ``once_per_revolution`` |c_1| per gear (m) and the
+            ``peak_to_peak`` of that excitation (m).
+        """
+        size = max(len(c) for c in self.orders)
+        c = np.array([np.pad(o, (0, size - len(o))) for o in self.orders])
+        angle = 2.0 * math.pi * np.arange(1024) / 1024
+        value = self.at(angle)
+        data = {"amplitude": (("gear", "order"), np.abs(c), "m"),
+                "phase": (("gear", "order"), np.angle(c), "rad"),
+                "excitation": (("angle",), value, "m"),
+                "once_per_revolution": (("gear",), np.abs(c[:, 1]), "m"),
+                "peak_to_peak": ((), np.array(np.ptp(value)), "m")}
+        coords = {"gear": ("gear", np.array(self.names, dtype=str), "-"),
+                  "order": ("order", np.arange(size), "-"),
+                  "angle": ("angle", angle, "rad")}
+        return Arrays(data, coords, ("once_per_revolution", "peak_to_peak"))
+
     def at(self, angle_a: np.ndarray) -> np.ndarray:
         """The excitation of all stored orders at rotation angles of gear A (m).
 
@@ -254,7 +303,8 @@ def error_excitation(pair: GearPair, torque: float, *, harmonics: int = 2,
     entry = _entry_slope(pair)
     orders = tuple(_gear_orders(pair, side, errors[side], shares, carriers, slopes, entry)
                    for side in (0, 1))
-    return ErrorExcitation((pair.gear_a.teeth, pair.gear_b.teeth), orders, carriers, slopes,
+    return ErrorExcitation((pair.gear_a.name, pair.gear_b.name),
+                           (pair.gear_a.teeth, pair.gear_b.teeth), orders, carriers, slopes,
                            entry, pair.working_center_distance)
 
 

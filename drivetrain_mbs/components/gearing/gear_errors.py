@@ -49,8 +49,8 @@ class GearErrors:
     single_pitch_tooth : int, optional
         The tooth carrying it (-), 0 <= k < z.
     cumulative_pitch : float, optional
-        Total cumulative pitch deviation F_p of a once-per-revolution
-        sinusoidal pattern (m), >= 0.
+        Total cumulative pitch deviation F_p (m), >= 0, of a
+        once-per-revolution sinusoidal pattern.
     cumulative_pitch_phase : float, optional
         Phase of that sinusoid at tooth 0 (rad).
     pitch_deviations : sequence of float, optional
@@ -58,8 +58,8 @@ class GearErrors:
     eccentricity : float, optional
         Eccentricity e of the toothing (m), >= 0; the runout is 2 e.
     eccentricity_phase : float, optional
-        Angle of the offset at mesh angle 0 from the direction towards the
-        mating gear, in the driving sense (rad).
+        Angle (rad) of the offset at mesh angle 0 from the direction towards
+        the mating gear, in the driving sense.
 
     Examples
     --------
