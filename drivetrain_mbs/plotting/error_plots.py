@@ -36,7 +36,7 @@ def plot_error_orders(orders: Mapping[str, np.ndarray], ax: Axes | None = None) 
             ax.semilogy(n, np.abs(c[n]) * 1e6, "o", markersize=3, label=name)
             ax.vlines(n, 1e-9, np.abs(c[n]) * 1e6, linewidth=0.8,
                       colors=ax.get_lines()[-1].get_color())
-    ax.set(xlabel="order of the gear's rotation",
+    ax.set(xlabel="rotation order (cycles per gear revolution)",
            ylabel="transmission error amplitude (um)")
     ax.grid(True, alpha=0.3)
     if orders:
