@@ -26,16 +26,19 @@ def plot_error_orders(orders: Mapping[str, np.ndarray], ax: Axes | None = None) 
     Returns
     -------
     matplotlib.axes.Axes
-        Stems of |c_n| (um, logarithmic) against the order of that gear's rotation.
+        Stems of |c_n| (um, logarithmic, down to 1e-7 of the largest) against the
+        order of that gear's rotation.
     """
-    ax = given_or_new(ax, (7.0, 3.5))
-    for name, c in orders.items():
-        n = np.flatnonzero(np.abs(c) > 0.0)
+    ax = given_or_new(ax, (7.0, 4.0))
+    amplitudes = {name: np.abs(c) * 1e6 for name, c in orders.items()}
+    top = max((float(a[1:].max()) for a in amplitudes.values() if len(a) > 1), default=0.0)
+    floor = 1e-7 * top  # numerical zeros (e.g. the mesh orders of a mean-free pattern) left out
+    for name, a in amplitudes.items():
+        n = np.flatnonzero(a > floor)
         n = n[n > 0]
         if len(n):
-            ax.semilogy(n, np.abs(c[n]) * 1e6, "o", markersize=3, label=name)
-            ax.vlines(n, 1e-9, np.abs(c[n]) * 1e6, linewidth=0.8,
-                      colors=ax.get_lines()[-1].get_color())
+            ax.semilogy(n, a[n], "o", markersize=3, label=name)
+            ax.vlines(n, floor, a[n], linewidth=0.8, colors=ax.get_lines()[-1].get_color())
     ax.set(xlabel="rotation order (cycles per gear revolution)",
            ylabel="transmission error amplitude (um)")
     ax.grid(True, alpha=0.3)
