@@ -168,8 +168,9 @@ def test_eccentricity_sidebands_equal_the_quasi_static_eccentric_revolution():
     """The closed-form first-order orders of `error_excitation` (order 1, h z +- 1) equal the
     Fourier orders of the eccentric pair's loaded transmission error over a revolution, each
     angle solved at its own centre distance (5 um on the EV's G1: the centre distances stay
-    inside the pair's tolerance): within 2 % of each sideband (second-order terms
-    (h z phi_0' e)^2 ~ 1e-4, and the centre-distance steps of the slopes)."""
+    inside the pair's tolerance): within 1 % of each sideband (second-order terms
+    (h z phi_0' e)^2 ~ 1e-4, and the centre-distance steps of the slopes; measured 0.04 %
+    at h = 1, 0.4 % at h = 2)."""
     pair = dm.examples.ev_two_stage().meshes["G1-G2"]
     e, phase, z = 5e-6, 5 * math.pi / 128, pair.gear_a.teeth
     g1 = dataclasses.replace(pair.gear_a, errors=dm.GearErrors(eccentricity=e,
@@ -178,7 +179,7 @@ def test_eccentricity_sidebands_equal_the_quasi_static_eccentric_revolution():
     orders = _quasi_static_revolution(pair, 320.0, e, phase)
     assert ex.coefficient("a", 1) == pytest.approx(orders[1], rel=1e-3)
     for n in (z - 1, z + 1, 2 * z - 1, 2 * z + 1):
-        assert abs(ex.coefficient("a", n) - orders[n]) <= 0.02 * abs(orders[n]), n
+        assert abs(ex.coefficient("a", n) - orders[n]) <= 0.01 * abs(orders[n]), n
     others = np.delete(np.abs(orders[: 2 * z + 3]), [0, 1, z - 1, z, z + 1, 2 * z - 1, 2 * z,
                                                      2 * z + 1])
     assert others.max() < 0.05 * abs(orders[z + 1])  # nothing else at first order
@@ -212,9 +213,11 @@ def test_ten_micrometre_eccentricity_on_g1_in_both_domains():
     (constant mesh stiffness, the forced response's STE harmonics and deviation terms in
     the native symbolic law, the same damping) has the frequency domain's mesh-force lines
     within 2 %. Step 1e-5 s (47 samples per period of order 47): halving it changes
-    every compared line by < 1 % (measured 0.1-0.9 %); lines by a Hann-weighted
-    least-squares fit over 4 input revolutions after 0.5 s (the start-up's free vibration
-    of the lightly damped 1135 Hz and 1234 Hz modes leaks < 0.2 % through the window)."""
+    every compared line by < 1 % (measured 0.0-0.9 %; TD/FD - 1 from -1.3 % to +1.2 %,
+    docs/mesh_stiffness.md); lines by a Hann-weighted least-squares fit over 4 input
+    revolutions after 0.5 s: the start-up's free vibration of the lightly damped 1135 Hz
+    and 1234 Hz modes (0.04-0.07 N) stays out of the 1097 Hz sideband, which an unweighted
+    fit moves by up to 3 % with the record length."""
     e = 10e-6
     box = _with_errors(dm.examples.ev_two_stage(), G1=dm.GearErrors(eccentricity=e))
     speed, c = box.operating.input_speed, 1000.0
