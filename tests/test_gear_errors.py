@@ -137,29 +137,34 @@ def test_a_cumulative_sinusoid_gives_the_once_per_revolution_transmission_error(
 
 # --- eccentricity ----------------------------------------------------------------------------
 
-def _quasi_static_revolution(pair, torque, e, phase, samples=128, harmonics=2):
-    """Gear A's eccentric revolution sampled: at every angle the loaded STE of the pair at its
-    instantaneous centre distance a + Delta a, read at gear A's angle against the turned
+def _quasi_static_revolution(pair, torque, e, phase, side="a", samples=128, harmonics=2):
+    """One gear's eccentric revolution sampled: at every angle the loaded STE of the pair at
+    its instantaneous centre distance a + Delta a, read at gear A's angle against the turned
     centre line and the moved start of contact, plus the flank's move along the line of
-    action. Nonlinear in e (each sample its own contact solution); returns the orders."""
+    action (offsets d_A = e (cos x e_c + sin x e_t), d_B = e (-cos x e_c + sin x e_t)).
+    Nonlinear in e (each sample its own contact solution); returns that gear's orders."""
     a0, alpha0 = pair.working_center_distance, pair.working_pressure_angle
-    r_b, z = pair.gear_a.base_diameter / 2, pair.gear_a.teeth
+    r_b, z_a = pair.gear_a.base_diameter / 2, pair.gear_a.teeth
+    ratio = 1.0 if side == "a" else pair.gear_b.teeth / z_a  # gear A's turn per turn
     start = lambda p: contact_path(p)["start"] / r_b - p.working_pressure_angle  # noqa: E731
     curves = {}
     out = []
     for theta in 2 * math.pi * np.arange(samples) / samples:
         x = theta + phase
-        da, psi = -e * math.cos(x), -e * math.sin(x) / a0
+        sign = 1.0 if side == "a" else -1.0
+        d = e * np.array([sign * math.cos(x), math.sin(x)])     # (e_c, e_t) of the offset
+        da, psi = -sign * d[0], -sign * d[1] / a0               # (d_B - d_A).e_c, .e_t / a
         key = round(da * 1e15)
         if key not in curves:
             shifted = dataclasses.replace(pair, center_distance=a0 + da)
             ste = dm.transmission_error(shifted, torque, points=180).harmonics(harmonics)[1:]
             curves[key] = (ste, start(shifted) - start(pair))
         ste, moved = curves[key]
-        phi = theta - psi - moved
-        mesh = sum(np.real(c * np.exp(1j * h * z * phi)) for h, c in enumerate(ste, start=1))
-        along = e * math.cos(pair.base_helix_angle) * math.sin(x + alpha0)
-        out.append(mesh - along)
+        phi = theta * ratio - psi - moved
+        mesh = sum(np.real(c * np.exp(1j * h * z_a * phi)) for h, c in enumerate(ste, start=1))
+        along = math.cos(pair.base_helix_angle) * (math.cos(alpha0) * d[1]
+                                                   + math.sin(alpha0) * d[0])
+        out.append(mesh - sign * along)
     spectrum = np.fft.rfft(out) / samples
     return 2 * spectrum
 
@@ -183,6 +188,22 @@ def test_eccentricity_sidebands_equal_the_quasi_static_eccentric_revolution():
     others = np.delete(np.abs(orders[: 2 * z + 3]), [0, 1, z - 1, z, z + 1, 2 * z - 1, 2 * z,
                                                      2 * z + 1])
     assert others.max() < 0.05 * abs(orders[z + 1])  # nothing else at first order
+
+
+def test_eccentricity_of_the_wheel_mirrors_the_pinion():
+    """Gear B's closed form (the sign of the centre-line term swapped, its own orders
+    h z_B +- 1) against its quasi-static eccentric revolution, G2 of the EV (53 teeth)."""
+    pair = dm.examples.ev_two_stage().meshes["G1-G2"]
+    e, z = 5e-6, pair.gear_b.teeth
+    phase = 7 * math.pi / 256
+    g2 = dataclasses.replace(pair.gear_b, errors=dm.GearErrors(eccentricity=e,
+                                                               eccentricity_phase=phase))
+    ex = error_excitation(dataclasses.replace(pair, gear_b=g2), 320.0)
+    orders = _quasi_static_revolution(pair, 320.0, e, phase, side="b", samples=256)
+    assert ex.coefficient("b", 1) == pytest.approx(orders[1], rel=1e-3)
+    for n in (z - 1, z + 1, 2 * z - 1, 2 * z + 1):
+        assert abs(ex.coefficient("b", n) - orders[n]) <= 0.01 * abs(orders[n]), n
+    assert ex.coefficient("a", 1) == 0j
 
 
 def _closed_form(pair, e, phase, harmonics=2, step=2e-6):
