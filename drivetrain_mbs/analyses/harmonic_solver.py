@@ -33,7 +33,7 @@ class Source:
     name : str
         E.g. ``"G1-G2 x1"``, ``"input order 6"``, ``"unbalance D1"``.
     kind : str
-        ``"mesh"``, ``"engine"`` or ``"unbalance"``.
+        ``"mesh"``, ``"engine"``, ``"unbalance"`` or ``"gear_error"`` (`gear_error_sources`).
     mesh : str or None
         Excited mesh (mesh sources).
     factor : float
@@ -42,7 +42,8 @@ class Source:
         Complex load amplitude in reduced coordinates (N, N m); unbalance
         loads per (rad/s)^2 of the shaft speed.
     excitation : complex
-        STE harmonic e_h of mesh sources (m), else 0.
+        STE harmonic e_h of mesh sources, the deviations' order c_n of gear-error
+        sources (m), else 0.
     speed_power : int
         The load scales with (shaft speed)^speed_power (2 for unbalance).
     zero : bool
