@@ -53,17 +53,17 @@ an amplitude and phase modulation once per revolution. Writing cos x and sin x
 as exponentials (the first-order terms of the Jacobi-Anger expansion of a
 modulated carrier: R. B. Randall, "A new method of modeling gear faults",
 J. Mech. Des. 104 (1982) 259-267; R. B. Randall, Vibration-based Condition
-Monitoring, Wiley 2011, on the modulation sidebands of gear signals) gives sidebands at the orders h z +- 1
-of the eccentric gear (z its teeth):
+Monitoring, Wiley 2011, on the modulation sidebands of gear signals) gives
+sidebands at the orders h z +- 1 of the eccentric gear (z its teeth):
 
     A: c_(h z_A +- 1) = -(e / 2) exp(+-i phase) (A_h -+ h z_A E_h / a)
     B: c_(h z_B +- 1) = -(e / 2) exp(+-i phase) (A_h +- h z_A E_h / a)
 
 The higher terms are of order (h z_A e / a)^2 and (h z_A phi_0' e)^2 relative
-(2.5e-4 at h = 1 and 1e-3 at h = 2 for the EV's G1 at 10 um). Not included: the modulation of the mesh
-stiffness k(phi) by the same shifts (a parametric effect of the time-domain
-law) and the coupling of several meshes of one gear (each mesh uses its own
-centre line for the phase).
+(2.5e-4 at h = 1 and 1e-3 at h = 2 for the EV's G1 at 10 um). Not included: the
+modulation of the mesh stiffness k(phi) by the same shifts (a parametric effect
+of the time-domain law) and the coupling of several meshes of one gear (each mesh
+uses its own centre line for the phase).
 """
 
 from __future__ import annotations
