@@ -26,6 +26,7 @@ from .components import (FaceLoadDistribution, ISO6336Result, ISO6336Stiffness, 
                          transmission_error)
 from .components import HousingMounts, Mount
 from .components import FlankFriction, MeshFriction, flank_friction
+from .components import ErrorExcitation, GearErrors, error_excitation
 from .errors import ModelError, ResolutionWarning, SolverError
 from .gearbox import Gearbox
 from drivetrain_base.namemap import NameMap
@@ -68,6 +69,8 @@ __all__ = [
     "FaceLoadDistribution", "load_distribution",
     # flank friction (issue 22)
     "FlankFriction", "MeshFriction", "flank_friction",
+    # manufacturing deviations as excitation (issue 22)
+    "ErrorExcitation", "GearErrors", "error_excitation",
     # housing on elastic mounts (issue 8)
     "HousingMounts", "Mount",
     # studies (issue 10)

@@ -10,6 +10,7 @@ figures' axis labels are checked (tests/figure_labels.py), and the results
 that are plain data go through ``save``/``load`` unchanged.
 """
 
+import dataclasses
 import importlib
 import inspect
 import math
@@ -65,6 +66,7 @@ EXPECTED = {
     "LoadDistribution", "StiffnessCurve", "ISO6336Result", "MeshDampingCurve", "MeshStiffness",
     "TransmissionError", "CompactError", "StepConvergence", "Spectrum", "Waterfall",
     "Correlation", "FRFEstimate", "ModeComparison", "FaceLoadDistribution", "FlankFriction",
+    "ErrorExcitation",
 }
 """Results the issue names (and those found today): the search must find at least these."""
 
@@ -168,6 +170,9 @@ def _component_results(ev):
         "CompactError": law.compact_error(),
         "FaceLoadDistribution": dm.load_distribution(pair, 200.0, points=24,
                                                      misalignment=dm.Misalignment(8e-6)),
+        "ErrorExcitation": dm.error_excitation(dataclasses.replace(pair, gear_a=dataclasses.replace(
+            pair.gear_a, errors=dm.GearErrors(eccentricity=10e-6, single_pitch=3e-6))), 200.0,
+            points=24),
     }
 
 

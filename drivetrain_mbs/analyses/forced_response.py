@@ -22,6 +22,7 @@ from . import argument_checks as checks
 from .argument_checks import Stations
 from .damping_spec import DampingSpec, _mesh_coefficient
 from .friction_sources import friction_sources
+from .gear_error_sources import gear_error_sources
 from .harmonic_solver import (ModalSolver, Source, direct_solve, engine_sources, mesh_sources,
                               unbalance_sources, zero_sources)
 from .linearization import Linearization, linearize
@@ -409,7 +410,8 @@ def forced_response(box: Gearbox, operating: OperatingPoint | None = None, *,
     with the pair's microgeometry) and k_m its mean mesh stiffness, at h times
     the mesh frequency of each speed; the operating point's engine orders and
     given unbalances add their own sources, a pair with `GearPair.friction` its flank
-    friction (`friction_sources`). Speed-dependent bearing stiffness and
+    friction (`friction_sources`), gears with manufacturing deviations (`Gear.errors`)
+    theirs at rotation orders (`gear_error_sources`). Speed-dependent bearing stiffness and
     the gyroscopic terms follow the speed. With engine orders a speed-driven
     input (the default ``BuildOptions(input_boundary="speed")``) sets the mean
     speed only: its torsion is free in the linear model, so the orders' torque
@@ -467,6 +469,7 @@ def forced_response(box: Gearbox, operating: OperatingPoint | None = None, *,
                                                                       speeds, options)
     sources = mesh_sources(lin, harmonics) + engine_sources(lin) + unbalance_sources(lin, unbalance)
     sources += friction_sources(lin, harmonics)
+    sources += gear_error_sources(lin, harmonics)  # the gears' deviations (Gear.errors)
     if not sources:
         raise ModelError("nothing excites this gearbox (no loaded mesh, engine order or "
                          "unbalance)", "torque")

@@ -22,6 +22,7 @@ from .gearing import (FaceLoadDistribution, Gear, GearPair, ISO6336Result, ISO63
                       tooth_pair_stiffness)
 from .gearing.load_distribution import load_distribution
 from .gearing.flank_friction import FlankFriction, flank_friction
+from .gearing import ErrorExcitation, GearErrors, error_excitation
 from .gearing.mesh_damping import mesh_damping
 from .gearing.mesh_models import MeshFriction
 from .gearing.mesh_stiffness import mesh_stiffness
@@ -31,6 +32,7 @@ from .mounts import HousingMounts, Mount
 from .shaft import Disk, Shaft, ShaftSegment
 
 __all__ = [
+    "ErrorExcitation", "GearErrors", "error_excitation",  # manufacturing deviations (issue 22)
     "AngularContactBallBearing", "BallGeometry", "Bearing", "BearingCatalog", "BearingDamping",
     "BearingStiffness", "CompactError", "CompactStiffness", "ConstantStiffness",
     "CylindricalRollerBearing", "DeepGrooveBallBearing", "DiagonalStiffness", "Disk",
