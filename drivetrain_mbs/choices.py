@@ -34,6 +34,9 @@ closed form, the full law in a Python user function, or the tangent at the stati
 MeshDampingModel = Literal["constant", "proportional", "time_varying"]
 """Mesh damping models: a constant coefficient, or one from a damping ratio
 (proportional to the mean or to the time-varying mesh stiffness)."""
+RunStart = Literal["static", "steady"]
+"""Initial state of a time-domain run: the static equilibrium at rest at t = 0, or the
+linear steady state of the run's excitations shortly before the discarded start-up ends."""
 Phase = Literal["static", "dynamic", "transient"]
 """Set-ups of a built model: statics, linearization (dynamic) and time integration."""
 GearHand = Literal["right", "left"]

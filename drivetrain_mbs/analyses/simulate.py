@@ -10,7 +10,8 @@ import warnings
 from typing import TYPE_CHECKING
 
 from drivetrain_base.validation import check_real
-from ..choices import HousingCoupling
+from drivetrain_base.validation import check_choice
+from ..choices import HousingCoupling, RunStart, values
 from ..errors import ModelError, ResolutionWarning
 from ..exudyn_model import BuildOptions, build
 from . import argument_checks as checks
@@ -34,8 +35,9 @@ def simulate(box: Gearbox, operating: OperatingPoint | None = None, *, duration:
              stations: Stations = (), discard: float | str = 0.0, ramp_to: float | None = None,
              options: BuildOptions | None = None, progress: bool | None = None,
              spectral_radius: float = 0.9, damping: DampingSpec | str | None = None,
-             band: float | None = None, check_step: bool | float = False) -> TimeResponse:
-    """Time-domain run of the gearbox model from its static equilibrium.
+             band: float | None = None, check_step: bool | float = False,
+             start: RunStart = "static") -> TimeResponse:
+    """Time-domain run of the gearbox model from its static equilibrium or steady state.
 
     The nonlinear mesh laws (time-varying stiffness, transmission-error excitation,
     damping, backlash) act natively; an operating point's engine orders drive the
@@ -84,6 +86,13 @@ def simulate(box: Gearbox, operating: OperatingPoint | None = None, *, duration:
         Rerun the first ``CHECK_WINDOW`` (0.02 s; a float: this many seconds) at
         half the step and record the acceleration RMS at both steps
         (`TimeResponse.step_convergence`).
+    start : {"static", "steady"}, optional
+        ``"static"``: from the static equilibrium at rest at t = 0. ``"steady"``
+        (constant speed only): from the linear steady state of the engine orders and
+        mesh laws (`drivetrain_mbs.exudyn_model.steady_state`) at
+        ``discard - STEADY_SETTLE`` (or 0), so the start-up is not simulated; the
+        signals before ``discard`` are removed as with ``"static"``. Recorded in
+        ``info["start"]`` and ``info["simulated_from"]``.
 
     Returns
     -------
@@ -99,6 +108,7 @@ def simulate(box: Gearbox, operating: OperatingPoint | None = None, *, duration:
     if band is not None:
         band = check_real(band, "band", unit="Hz", minimum=0.0, strict_minimum=True)
     window = _check_window(check_step, duration)
+    t0 = _start_time(start, discard, ramp_to)
     options = _options(op, options, housing)
     model = build(box, op, options)
     ramp = 0.0 if ramp_to is None else (check_real(ramp_to, "ramp_to", unit="rad/s")
@@ -108,16 +118,45 @@ def simulate(box: Gearbox, operating: OperatingPoint | None = None, *, duration:
     step = choice.step
     _check_step_count(box, duration, step, stations)
     bar = _Progress(duration) if (progress if progress is not None else sys.stderr.isatty()) else None
-    raw = model.integrate(duration, step, stations=stations, spectral_radius=spectral_radius,
-                          ramp=ramp, progress=bar, damping=damping)
+    raw = model.integrate(duration - (t0 or 0.0), step, stations=stations,
+                          spectral_radius=spectral_radius, ramp=ramp, progress=bar,
+                          damping=damping, steady_from=t0)
     if bar is not None:
         bar.close()
     run = _response(model, raw, op, ramp, choice, duration)
-    if window is not None:
+    run.info.update(start=start, simulated_from=float(t0 or 0.0))
+    if window is None:
+        return _discarded(run, discard)
+    if t0 is None:  # the half-step rerun from t = 0, then the discard
         half = _half_step_run(box, op, window, step, options, spectral_radius, damping, ramp)
-        run = dataclasses.replace(run, info=dict(
-            run.info, step_convergence=compare_steps(run, half, window).as_info()))
-    return _discarded(run, discard)
+        return _discarded(_with_convergence(run, compare_steps(run, half, window)), discard)
+    run = _discarded(run, discard)  # steady: both runs over the window after the discard
+    begin = float(run.time[0])
+    half = _half_step_run(box, op, window, step, options, spectral_radius, damping, ramp,
+                          discard=begin)
+    return _with_convergence(run, compare_steps(run, half, window, start=begin))
+
+
+def _with_convergence(run: TimeResponse, convergence) -> TimeResponse:
+    """The run with its step-convergence estimate in ``info``."""
+    return dataclasses.replace(run, info=dict(run.info, step_convergence=convergence.as_info()))
+
+
+STEADY_SETTLE = 0.02
+"""Time simulated before the end of the discarded start-up in a run started in the steady
+state (s): the linearization's error (parametric mesh-stiffness terms, nonlinear
+bearings) decays in it. vehicle_3axis: the statistics of the kept signals move by
+< 0.1 % between 0 and 0.05 s of it (docs/housing_coupling.md)."""
+
+
+def _start_time(start, discard, ramp_to) -> float | None:
+    """Start time of a steady-state start (s), None for a start from the static state."""
+    check_choice(start, "start", values(RunStart))
+    if start == "static":
+        return None
+    if ramp_to is not None:
+        raise ModelError("a run-up has no steady state: use start='static'", "start")
+    return 0.0 if discard == "auto" else max(0.0, float(discard) - STEADY_SETTLE)
 
 
 def _check_window(check_step, duration: float) -> float | None:
@@ -138,13 +177,17 @@ def _speed_factor(op, ramp: float, duration: float) -> float:
 
 
 def _half_step_run(box, op, window: float, step: float, options, spectral_radius: float,
-                   damping, ramp: float) -> TimeResponse:
-    """The run's first ``window`` seconds again at half its step (same model, same ramp)."""
+                   damping, ramp: float, discard: float | None = None) -> TimeResponse:
+    """The run's first ``window`` seconds again at half its step (same model, same ramp);
+    with ``discard``: started steady, the ``window`` seconds after that discard."""
+    steady = {} if discard is None else {"start": "steady", "discard": discard}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ResolutionWarning)
-        return simulate(box, op, duration=window, step=step / 2, options=options,
-                        progress=False, spectral_radius=spectral_radius, damping=damping,
-                        ramp_to=None if ramp == 0.0 else op.input_speed + ramp * window)
+        return simulate(box, op, duration=(discard or 0.0) + window, step=step / 2,
+                        options=options, progress=False, spectral_radius=spectral_radius,
+                        damping=damping,
+                        ramp_to=None if ramp == 0.0 else op.input_speed + ramp * window,
+                        **steady)
 
 
 def _checked(box, op, duration, step, stations, discard, ramp_to, spectral_radius, progress,

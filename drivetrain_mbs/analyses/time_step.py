@@ -436,15 +436,19 @@ def acceleration_signals(run: TimeResponse) -> list[str]:
     return [n for n in run.signals if n in keep]
 
 
-def compare_steps(run: TimeResponse, half: TimeResponse, window: float) -> StepConvergence:
-    """Step convergence from a run and a rerun at half its step over ``[0, window]``.
+def compare_steps(run: TimeResponse, half: TimeResponse, window: float,
+                  start: float = 0.0) -> StepConvergence:
+    """Step convergence from a run and a rerun at half its step over ``[start, start + window]``.
 
     Parameters
     ----------
     run, half : TimeResponse
-        The run (from t = 0, nothing discarded) and its rerun at half the step.
+        The run (nothing discarded before ``start``) and its rerun at half the step.
     window : float
         Simulated time compared (s).
+    start : float, optional
+        Beginning of the compared time (s): 0 for runs from the static state, the
+        discard of runs started in the steady state.
 
     Returns
     -------
@@ -454,7 +458,7 @@ def compare_steps(run: TimeResponse, half: TimeResponse, window: float) -> StepC
     names = acceleration_signals(run)
 
     def rms(r, n):
-        x = r.signals[n][r.time <= window * (1 + 1e-9)]
+        x = r.signals[n][r.time <= start + window * (1 + 1e-9)]
         return float(np.sqrt(np.mean((x - x.mean()) ** 2)))
 
     return StepConvergence(float(run.info["step"]), float(window), tuple(names),

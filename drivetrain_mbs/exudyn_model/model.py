@@ -447,7 +447,8 @@ class BuiltModel(ModelMatrices):
                   stations: Sequence[tuple[str, float]] = (), spectral_radius: float = 0.9,
                   start_from_static: bool = True, ramp: float = 0.0,
                   progress: Callable[[float], object] | None = None,
-                  damping: DampingSpec | None = None) -> TransientSolution:
+                  damping: DampingSpec | None = None,
+                  steady_from: float | None = None) -> TransientSolution:
         """Time integration from the static equilibrium (see `time_integration.integrate`).
 
         Parameters
@@ -469,6 +470,9 @@ class BuiltModel(ModelMatrices):
         damping : DampingSpec, optional
             Damping of the run (shafts, meshes, bearings; see `damping`); default the
             components' own damping only.
+        steady_from : float, optional
+            Start at this time in the linear steady state (`steady_state`) and
+            integrate ``duration`` from there (s); default from the static state at t = 0.
 
         Returns
         -------
@@ -480,4 +484,4 @@ class BuiltModel(ModelMatrices):
                              "shaft, mesh and bearing damping", "damping.modal_ratio")
         setup = TransientSetup(float(ramp), float(duration), damping)
         return integrate(self, setup, step, stations, spectral_radius, start_from_static,
-                         progress)
+                         progress, steady_from)

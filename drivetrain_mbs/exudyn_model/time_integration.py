@@ -18,11 +18,23 @@ import numpy as np
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
 from drivetrain_base.validation import check_real
-from ..errors import SolverError
+from ..errors import ModelError, SolverError
 from .housing import point_accelerations
 from .kinematics import mesh_coefficients, shaft_transform
 from .phase import TransientSetup
 from .settings import solver_settings
+from .steady_state import SteadyState, steady_state
+
+NEWTON_RELATIVE_TOLERANCE = 1e-6
+"""Relative Newton tolerance of a time integration (-): a step is converged when its
+residual is below this fraction of the step's initial (predictor) residual, or below the
+absolute tolerance. Exudyn's default 1e-8 takes 1.9 modified-Newton iterations per step
+on vehicle_3axis at 5e-6 s (every iteration one residual: mass-matrix product and every
+item's forces); 1e-6 takes 1.005 and costs 0.71 times as much per step (40-mode flexible
+housing), while the RMS of every gear acceleration, mesh force and housing-point
+acceleration moves by at most 0.005 % (0.03 s runs; ``python
+benchmarks/housing_transient.py`` prints both). A step the first iteration does not
+converge still iterates."""
 
 
 @dataclass(frozen=True)
@@ -70,8 +82,9 @@ class TransientSolution:
 def integrate(model: BuiltModel, setup: TransientSetup, step: float,
               stations: Sequence[tuple[str, float]] = (), spectral_radius: float = 0.9,
               start_from_static: bool = True,
-              progress: Callable[[float], object] | None = None) -> TransientSolution:
-    """Time integration (generalized-alpha) from the static equilibrium.
+              progress: Callable[[float], object] | None = None,
+              steady_from: float | None = None) -> TransientSolution:
+    """Time integration (generalized-alpha) from the static equilibrium or the steady state.
 
     Parameters
     ----------
@@ -92,21 +105,30 @@ def integrate(model: BuiltModel, setup: TransientSetup, step: float,
         Start from the static solution (solved first if needed) at rest.
     progress : callable, optional
         Called as progress(t) about a hundred times during the run (s).
+    steady_from : float, optional
+        Start at this time (s) in the linear steady state of the engine orders and mesh
+        laws (`steady_state`; constant speed only) and integrate ``setup.duration`` from
+        there; default: from the static state at rest at t = 0.
 
     Returns
     -------
     TransientSolution
         Recorded histories.
     """
-    if start_from_static and model.static_solution is None:
+    if (start_from_static or steady_from is not None) and model.static_solution is None:
         model.solve_static()
+    if steady_from is not None and setup.ramp != 0.0:
+        raise ModelError("a run-up has no steady state: start it from the static state",
+                         "start")
     sensors = _add_sensors(model, stations)
     duration = setup.duration
     try:
         model.set_phase("transient", setup)
         ss = _transient_settings(model, duration, step, spectral_radius)
         _set_progress(model, progress, duration)
-        if start_from_static:
+        if steady_from is not None:
+            _set_steady_start(model, ss, steady_state(model, steady_from))
+        elif start_from_static:
             model.mbs.systemData.SetODE2Coordinates(list(model.static_solution.coordinates),
                                                    exu.ConfigurationType.Initial)
         start = time.perf_counter()
@@ -118,6 +140,15 @@ def integrate(model: BuiltModel, setup: TransientSetup, step: float,
         raise SolverError(f"time integration failed: {reason}",
                           time=float(model.mbs.systemData.GetTime()), cause="dynamic_newton")
     return _collect(model, sensors, elapsed / max(int(round(duration / step)), 1))
+
+
+def _set_steady_start(model, ss: exu.SimulationSettings, state: SteadyState) -> None:
+    """Initial coordinates, velocities and start time of a run from the steady state."""
+    data = model.mbs.systemData
+    data.SetODE2Coordinates(list(state.coordinates), exu.ConfigurationType.Initial)
+    data.SetODE2Coordinates_t(list(state.velocities), exu.ConfigurationType.Initial)
+    ss.timeIntegration.startTime = state.time
+    ss.timeIntegration.endTime = state.time + ss.timeIntegration.endTime
 
 
 def _solve(model, settings) -> tuple[bool, str]:
@@ -325,6 +356,7 @@ def _transient_settings(model, duration: float, step: float,
     # the sparse solver halves the step cost of the EV model already (270 coordinates)
     ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     ss.timeIntegration.generalizedAlpha.spectralRadius = spectral_radius
+    ss.timeIntegration.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
     ss.solution.sensors.writePeriod = step
     housing = model.registry.housing
     if housing is not None and housing.massless:  # singular mass matrix: start at rest
