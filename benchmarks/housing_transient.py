@@ -1,6 +1,11 @@
 """Speed of a time-domain run of the vehicle gearbox with its flexible housing.
 
 Run: python benchmarks/housing_transient.py [--duration 0.02]
+Issue 20: the 40-mode flexible housing at the step that gives 2 % accelerations
+(5e-6 s, docs/housing_coupling.md): wall time per simulated second on one core, target
+<= 10 s; printed first, with today's path (Exudyn's relative Newton tolerance 1e-8:
+1.9 iterations per step) measured in the same run as the baseline, alternately, the
+cheapest of three runs each, and the cost split per step at that step.
 Target (issue 8): vehicle_3axis with a 40-mode flexible housing at a step of 2e-5 s in
 under 30 s of wall time per simulated second on one core. Baseline measured in the same
 run: a naive build, the housing as Exudyn's FFRF body with 120-node super-element bore
@@ -21,10 +26,13 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")  # one core, as the target states
 import drivetrain_mbs as dm  # noqa: E402
 from drivetrain_mbs.analyses.simulate import default_options  # noqa: E402
 from drivetrain_mbs.exudyn_model import build  # noqa: E402
+from drivetrain_mbs.exudyn_model import time_integration  # noqa: E402
 from drivetrain_mbs.exudyn_model.cost import seconds_per_step, step_cost_split  # noqa: E402
 
 warnings.simplefilter("ignore", DeprecationWarning)
 STEP = 2e-5
+FINE_STEP = 5e-6
+"""The step that gives 2 % accelerations on vehicle_3axis (docs/housing_coupling.md)."""
 MOUNTS = dm.HousingMounts(dm.Mount(2e6, damping=300.0))
 """Mounts of the benchmark: 2e6 N/m and 300 N s/m on every foot axis (housing modes on
 them at 46-117 Hz)."""
@@ -37,6 +45,8 @@ def main() -> None:
     box = dm.examples.vehicle_3axis()
     base = default_options(box.operating)
     flexible = dataclasses.replace(base, housing="flexible", housing_modes=40)
+
+    fine_step(box, flexible, args.duration)
 
     start = time.perf_counter()
     model = build(box, options=flexible)
@@ -77,6 +87,34 @@ def main() -> None:
                            ("flexible, all 48 modes", dataclasses.replace(base, housing="flexible"))):
         t = seconds_per_step(build(box, options=options), args.duration, STEP)
         print(f"  {label}: {t * 1e6:.0f} us per step ({t / STEP:.1f} s per simulated second)")
+
+
+def with_tolerance(tolerance: float, run):
+    """run() with the time integration's relative Newton tolerance set to ``tolerance``."""
+    saved = time_integration.NEWTON_RELATIVE_TOLERANCE
+    time_integration.NEWTON_RELATIVE_TOLERANCE = tolerance
+    try:
+        return run()
+    finally:
+        time_integration.NEWTON_RELATIVE_TOLERANCE = saved
+
+
+def fine_step(box, flexible, duration: float) -> None:
+    """Per-step cost at FINE_STEP: today's tolerance and the library's, alternately."""
+    model = build(box, options=flexible)
+    today, now = [], []
+    for _ in range(3):  # alternate, so that load changes on a shared machine hit both
+        today.append(with_tolerance(1e-8, lambda: seconds_per_step(model, duration, FINE_STEP,
+                                                                   repeats=1)))
+        now.append(seconds_per_step(model, duration, FINE_STEP, repeats=1))
+    a, b = min(today), min(now)
+    print(f"step {FINE_STEP:g} s, 40-mode flexible housing: {b * 1e6:.0f} us per step = "
+          f"{b / FINE_STEP:.1f} s per simulated second  [target <= 10 s]; today's path "
+          f"(Newton rtol 1e-8) {a * 1e6:.0f} us = {a / FINE_STEP:.1f} s; ratio {a / b:.2f}x",
+          flush=True)
+    split = step_cost_split(box, flexible, duration, FINE_STEP)
+    print(f"  cost per step at {FINE_STEP:g} s (us): "
+          + ", ".join(f"{k} {v * 1e6:.0f}" for k, v in split.items()), flush=True)
 
 
 if __name__ == "__main__":

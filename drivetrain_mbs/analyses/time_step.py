@@ -483,6 +483,11 @@ def describe_run(info: dict, convergence: StepConvergence | None = None) -> str:
     lines = [f"model {info.get('model')}, housing {info.get('housing')}, "
              f"{info.get('duration', 0.0):g} s simulated, first {info.get('discarded', 0.0):g} s "
              "discarded"]
+    if info.get("start") == "steady":
+        lines[0] = (f"model {info.get('model')}, housing {info.get('housing')}, started in "
+                    f"the linear steady state at {info.get('simulated_from', 0.0):g} s, "
+                    f"simulated to {info.get('duration', 0.0):g} s, signals before "
+                    f"{info.get('discarded', 0.0):g} s discarded")
     if "step_source" in info:
         resolving = info["step_resolving"]
         lines.append(StepChoice(info["step"], info["step_source"], info["step_frequency"],

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 from ..analyses import compare, simulate
 from ..analyses.simulate import default_options
-from ..choices import HousingCoupling, SeriesCoupling, values
+from ..choices import HousingCoupling, RunStart, SeriesCoupling, values
 from ..signal_names import SignalName, of_kind, parse_signal
 from .shared import RPM, prepare, save_figure
 
@@ -43,6 +43,9 @@ def add_transient_arguments(p: argparse.ArgumentParser) -> None:
                         "the acceleration RMS")
     p.add_argument("--discard", default="0.1",
                    help="start-up time removed, in s, or 'auto' (detected steady state)")
+    p.add_argument("--start", choices=values(RunStart), default="static",
+                   help="initial state: the static equilibrium at t = 0, or the linear steady "
+                        "state shortly before --discard (the start-up is not simulated)")
     p.add_argument("--ramp-to", type=float, default=None, help="run-up end speed in rpm")
     p.add_argument("--modes", type=int, default=None, help="housing modes kept (flexible)")
     p.add_argument("--series", choices=values(SeriesCoupling), default="coupled",
@@ -88,7 +91,7 @@ def run_transient(args: argparse.Namespace) -> int:
                                discard=discard, options=options,
                                progress=False if args.quiet else None,
                                ramp_to=None if args.ramp_to is None else args.ramp_to * RPM,
-                               band=args.band, check_step=args.check_step)
+                               band=args.band, check_step=args.check_step, start=args.start)
         print(f"  {runs[label].info['seconds_per_step'] * 1e6:.0f} us per step")
         print("  " + runs[label].describe().replace("\n", "\n  "))
     first = next(iter(runs.values()))

@@ -77,12 +77,12 @@ def steady_state(model: BuiltModel, t0: float) -> SteadyState:
         Coordinates and velocities at t0.
     """
     m, k, d, basis = _linearized(model)
+    m, k, d = (basis.T @ a @ basis for a in (m, k, d))  # on the constraints' null space
     q0 = np.array(model.static_solution.coordinates, dtype=float)
     v0 = np.zeros_like(q0)
     loads = _engine_loads(model, q0.size) + _mesh_loads(model, q0.size)
     for w, f in loads:
-        a = basis.T @ (k - w * w * m + 1j * w * d) @ basis
-        x = basis @ np.linalg.solve(a, basis.T @ f) * np.exp(1j * w * t0)
+        x = basis @ np.linalg.solve(k - w * w * m + 1j * w * d, basis.T @ f) * np.exp(1j * w * t0)
         q0 += x.real
         v0 += (1j * w * x).real
     return SteadyState(float(t0), q0, v0, len(loads))
