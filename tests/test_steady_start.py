@@ -86,3 +86,22 @@ def test_a_run_up_has_no_steady_state():
     with pytest.raises(ModelError) as err:
         dm.simulate(box, duration=0.01, step=STEP, start="warm", progress=False)
     assert err.value.path == "start"
+
+
+def test_the_step_check_of_a_steady_run_compares_the_window_after_the_discard():
+    """check_step on a steady start: both runs start steady at the same time and the RMS
+    are those over ``[discard, discard + window]``."""
+    box = dm.examples.vehicle_3axis()
+    kw = dict(discard=0.03, start="steady", housing="rigid", progress=False)
+    run = dm.simulate(box, duration=0.04, step=STEP, check_step=0.005, **kw)
+    half = dm.simulate(box, duration=0.035, step=STEP / 2, **kw)
+    conv = run.step_convergence()
+    assert conv.window == 0.005 and len(conv.names) == 4
+    assert half.info["simulated_from"] == run.info["simulated_from"] == pytest.approx(0.01)
+
+    def rms(r, name):
+        x = r.signals[name][r.time <= 0.035 + 1e-9]
+        return np.sqrt(np.mean((x - x.mean()) ** 2))
+    assert conv.rms == pytest.approx([rms(run, n) for n in conv.names], rel=1e-12)
+    assert conv.rms_half == pytest.approx([rms(half, n) for n in conv.names], rel=1e-9)
+    assert np.max(np.abs(conv.change)) < 0.05  # 1e-5 s: about 1-2 % per halving (measured)

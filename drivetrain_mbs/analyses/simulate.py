@@ -131,7 +131,7 @@ def simulate(box: Gearbox, operating: OperatingPoint | None = None, *, duration:
         half = _half_step_run(box, op, window, step, options, spectral_radius, damping, ramp)
         return _discarded(_with_convergence(run, compare_steps(run, half, window)), discard)
     run = _discarded(run, discard)  # steady: both runs over the window after the discard
-    begin = float(run.time[0])
+    begin = float(run.info["discarded"])
     half = _half_step_run(box, op, window, step, options, spectral_radius, damping, ramp,
                           discard=begin)
     return _with_convergence(run, compare_steps(run, half, window, start=begin))
