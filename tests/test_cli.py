@@ -116,6 +116,15 @@ def test_run_transient_single_run_summary(tmp_path, capsys):
     assert "(auto) for" in written and "samples per period" in written and "(auto) for" in text
 
 
+def test_run_transient_can_start_in_the_steady_state(tmp_path, capsys):
+    assert main(["run", "transient", "--duration", "0.03", "--discard", "0.025", "--quiet",
+                 "--start", "steady", "--save-runs", "--out", str(tmp_path)]) == 0
+    text = (tmp_path / "computation.md").read_text()
+    assert "started in the linear steady state at 0.005 s" in text and "before 0.025 s" in text
+    run = dm.TimeResponse.load(next(tmp_path.glob("transient_*.json")).with_suffix(""))
+    assert run.info["start"] == "steady" and run.time[0] >= 0.025
+
+
 def test_run_transient_check_step_reports_the_half_step_change(tmp_path, capsys):
     with pytest.warns(dm.ResolutionWarning, match="under-resolves"):
         assert main(["run", "transient", "--duration", "0.004", "--discard", "0", "--quiet",
