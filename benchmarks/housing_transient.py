@@ -99,19 +99,28 @@ def with_tolerance(tolerance: float, run):
         time_integration.NEWTON_RELATIVE_TOLERANCE = saved
 
 
+def timed(model, duration: float) -> tuple[float, float]:
+    """Wall time per step of a run at FINE_STEP and the process's CPU time per step (s); the
+    CPU time (whole integrate call) is what a shared machine inflates least."""
+    cpu = time.process_time()
+    wall = seconds_per_step(model, duration, FINE_STEP, repeats=1)
+    return wall, (time.process_time() - cpu) / round(duration / FINE_STEP)
+
+
 def fine_step(box, flexible, duration: float) -> None:
     """Per-step cost at FINE_STEP: today's tolerance and the library's, alternately."""
     model = build(box, options=flexible)
     today, now = [], []
     for _ in range(3):  # alternate, so that load changes on a shared machine hit both
-        today.append(with_tolerance(1e-8, lambda: seconds_per_step(model, duration, FINE_STEP,
-                                                                   repeats=1)))
-        now.append(seconds_per_step(model, duration, FINE_STEP, repeats=1))
-    a, b = min(today), min(now)
+        today.append(with_tolerance(1e-8, lambda: timed(model, duration)))
+        now.append(timed(model, duration))
+    a, a_cpu = min(x[0] for x in today), min(x[1] for x in today)
+    b, b_cpu = min(x[0] for x in now), min(x[1] for x in now)
     print(f"step {FINE_STEP:g} s, 40-mode flexible housing: {b * 1e6:.0f} us per step = "
-          f"{b / FINE_STEP:.1f} s per simulated second  [target <= 10 s]; today's path "
-          f"(Newton rtol 1e-8) {a * 1e6:.0f} us = {a / FINE_STEP:.1f} s; ratio {a / b:.2f}x",
-          flush=True)
+          f"{b / FINE_STEP:.1f} s per simulated second (CPU {b_cpu * 1e6:.0f} us = "
+          f"{b_cpu / FINE_STEP:.1f} s)  [target <= 10 s]; today's path (Newton rtol 1e-8) "
+          f"{a * 1e6:.0f} us = {a / FINE_STEP:.1f} s (CPU {a_cpu * 1e6:.0f} us); ratio "
+          f"{a / b:.2f}x (CPU {a_cpu / b_cpu:.2f}x); load {os.getloadavg()[0]:.1f}", flush=True)
     split = step_cost_split(box, flexible, duration, FINE_STEP)
     print(f"  cost per step at {FINE_STEP:g} s (us): "
           + ", ".join(f"{k} {v * 1e6:.0f}" for k, v in split.items()), flush=True)

@@ -4,9 +4,9 @@ References: for a linear model (constant mesh stiffness) driven by an engine ord
 steady response is periodic with the order's period, so a run started in it repeats
 itself from the first period on (a start from rest does not: its start-up rings for
 tenths of a second); for the nonlinear vehicle gearbox the reference is the same model
-run from the static state long enough for the start-up to have died out (0.3 s; at
-0.15 s, where the study's statistics start, it is not: measured 2.1 % on gear E's
-bending acceleration, 0.5 % on the mesh forces).
+run from the static state for longer (statistics from 0.37 s; at 0.15 s, where the
+study's statistics start, its start-up is still 2.1 % on gear E's bending acceleration
+and 0.5 % on the mesh forces, at 0.35 s 0.45 % on E: docs/housing_coupling.md).
 """
 
 import dataclasses
