@@ -50,7 +50,7 @@ NOT_RESULTS = {
     "ModelError",
     # the built model and its registry (exudyn_model), solver internals and intermediates
     "BuiltModel", "Station", "HousingEntry", "MountedHousingEntry", "StaticSolution",
-    "TransientSolution", "Linearization", "ContactSolution", "PeriodSolution",
+    "TransientSolution", "SteadyState", "Linearization", "ContactSolution", "PeriodSolution",
     "ToothPairStiffness", "StepChoice", "Refinement",
     # items inside a result (a peak, a crossing), shown by the result's own table
     "Peak", "ResolvedPeak", "Crossing",

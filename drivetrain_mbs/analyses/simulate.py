@@ -9,8 +9,7 @@ import time as _time
 import warnings
 from typing import TYPE_CHECKING
 
-from drivetrain_base.validation import check_real
-from drivetrain_base.validation import check_choice
+from drivetrain_base.validation import check_choice, check_real
 from ..choices import HousingCoupling, RunStart, values
 from ..errors import ModelError, ResolutionWarning
 from ..exudyn_model import BuildOptions, build
@@ -127,18 +126,23 @@ def simulate(box: Gearbox, operating: OperatingPoint | None = None, *, duration:
     run.info.update(start=start, simulated_from=float(t0 or 0.0))
     if window is None:
         return _discarded(run, discard)
-    if t0 is None:  # the half-step rerun from t = 0, then the discard
-        half = _half_step_run(box, op, window, step, options, spectral_radius, damping, ramp)
-        return _discarded(_with_convergence(run, compare_steps(run, half, window)), discard)
-    run = _discarded(run, discard)  # steady: both runs over the window after the discard
-    begin = float(run.info["discarded"])
-    half = _half_step_run(box, op, window, step, options, spectral_radius, damping, ramp,
-                          discard=begin)
-    return _with_convergence(run, compare_steps(run, half, window, start=begin))
+    rerun = (box, op, window, step, options, spectral_radius, damping, ramp)
+    return _step_checked(run, rerun, window, discard, steady=t0 is not None)
 
 
-def _with_convergence(run: TimeResponse, convergence) -> TimeResponse:
-    """The run with its step-convergence estimate in ``info``."""
+def _step_checked(run: TimeResponse, rerun: tuple, window: float, discard,
+                  steady: bool) -> TimeResponse:
+    """The run, discarded, with the step-convergence estimate of its half-step rerun
+    (``rerun``: the arguments of `_half_step_run`) in ``info``: from rest over the
+    first ``window`` seconds, started steady over the ``window`` after the discard."""
+    if not steady:
+        convergence = compare_steps(run, _half_step_run(*rerun), window)
+        run = _discarded(run, discard)
+    else:
+        run = _discarded(run, discard)
+        begin = float(run.info["discarded"])
+        convergence = compare_steps(run, _half_step_run(*rerun, discard=begin), window,
+                                    start=begin)
     return dataclasses.replace(run, info=dict(run.info, step_convergence=convergence.as_info()))
 
 
