@@ -52,6 +52,8 @@ NOT_RESULTS = {
     "BuiltModel", "Station", "HousingEntry", "MountedHousingEntry", "StaticSolution",
     "TransientSolution", "Linearization", "ContactSolution", "PeriodSolution",
     "ToothPairStiffness", "StepChoice", "Refinement",
+    # the reduced basis of a speed sweep and its intermediate solution (analyses.modal_basis)
+    "SpeedBasis", "BearingChanges", "ReducedSweep",
     # items inside a result (a peak, a crossing), shown by the result's own table
     "Peak", "ResolvedPeak", "Crossing",
     # the study machinery: a study (its `results()` is an xarray Dataset), its cases, report

@@ -4,25 +4,24 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.linalg import eigh
 from scipy.optimize import linear_sum_assignment
 
 from .._threads import single_blas
-from drivetrain_base.validation import check_int, check_sequence
+from drivetrain_base.validation import check_int, check_real, check_sequence
 from ..components.excitation import OperatingPoint
-from ..errors import ModelError
 from ..plotting import plot_campbell
 from ..results import Arrays, Tabulated, name_labels, speed_coords
 from . import argument_checks as checks
 from .argument_checks import check_box, check_optional_operating
 from .linearization import Linearization, linearize
-from .modal import _complex_modes, modes_of
-from .mode_energy import _whirl
+from .modal import RIGID_BODY_LIMIT, ModalResult
+from .modal_basis import ReducedSweep, reduced_sweep
+from .mode_energy import classify, lateral_rows, whirl_labels
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -73,6 +72,14 @@ class CampbellResult(Tabulated):
         Branch/order intersections inside the speed range.
     mac_min : float
         Smallest MAC between consecutive speeds along the tracked branches (-).
+    basis_size : int
+        Number of vectors of the reduced basis the speeds were solved on (-); 0 when
+        not recorded.
+    reduction_error : float
+        Largest relative frequency difference from the full problem (-): of the
+        tracked frequencies, unreduced solve at ``checked_speeds``; NaN when not measured.
+    checked_speeds : numpy.ndarray
+        Input speeds at which the full problem was solved (rad/s).
     """
 
     speeds: np.ndarray
@@ -82,6 +89,9 @@ class CampbellResult(Tabulated):
     orders: dict
     crossings: list
     mac_min: float
+    basis_size: int = 0
+    reduction_error: float = math.nan
+    checked_speeds: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     def plot(self, ax: Axes | None = None) -> Figure:
         """Campbell diagram with the order lines and crossings.
@@ -104,8 +114,8 @@ class CampbellResult(Tabulated):
         Returns
         -------
         Arrays
-            Variables over ``speed``, ``branch`` (numbered from 1), ``order`` and
-            ``crossing``.
+            Variables over ``speed``, ``branch`` (numbered from 1), ``order``,
+            ``crossing`` and ``checked`` (the speeds of the full solves).
         """
         freqs = np.asarray(self.frequencies, dtype=float)
         crossings = self.crossings
@@ -123,13 +133,17 @@ class CampbellResult(Tabulated):
             "crossing_frequency": (("crossing",), np.array([c.frequency for c in crossings],
                                                            dtype=float), "Hz"),
             "mac_min": ((), np.array(self.mac_min), "-"),
+            "basis_size": ((), np.array(self.basis_size), "-"),
+            "reduction_error": ((), np.array(self.reduction_error), "-"),
+            "checked_speed": (("checked",), np.asarray(self.checked_speeds, dtype=float), "rad/s"),
         }
         coords = dict(speed_coords(self.speeds),
                       branch=("branch", np.arange(1, freqs.shape[1] + 1), "-"),
                       order=("order", name_labels(self.orders), "-"),
-                      crossing=("crossing", np.arange(len(crossings)), "-"))
+                      crossing=("crossing", np.arange(len(crossings)), "-"),
+                      checked=("checked", np.arange(len(self.checked_speeds)), "-"))
         table = ("frequency", "label", "crossing_order", "crossing_branch", "crossing_speed",
-                 "crossing_frequency", "mac_min")
+                 "crossing_frequency", "mac_min", "basis_size", "reduction_error")
         return Arrays(data, coords, table)
 
 
@@ -139,12 +153,16 @@ class CampbellResult(Tabulated):
 def campbell(box: Gearbox, operating: OperatingPoint | None = None, *,
              speeds: ArrayLike | None = None, torque: float | None = None,
              options: BuildOptions | None = None, n_modes: int = 20,
-             harmonics: Sequence[int] = (1, 2), basis_size: int | None = None) -> CampbellResult:
+             harmonics: Sequence[int] = (1, 2), basis_size: int | None = None,
+             tolerance: float = 1e-5) -> CampbellResult:
     """Campbell diagram with gyroscopic effects and speed-dependent bearings.
 
     The equations at every speed are projected on the undamped modes of the
-    non-rotating system (``basis_size`` of them, default 3 n_modes, at least 60);
-    modes are tracked between speeds by their modal assurance criterion.
+    non-rotating system (plus static corrections at speed-dependent bearings) and
+    solved together; the full problem is solved at the highest speed (and at the
+    largest bearing change) and the basis enlarged until the frequencies there are
+    within ``tolerance`` of it (`modal_basis.reduced_sweep`, docs/modal.md). Modes
+    are tracked between speeds by their modal assurance criterion.
 
     Parameters
     ----------
@@ -165,29 +183,36 @@ def campbell(box: Gearbox, operating: OperatingPoint | None = None, *,
     harmonics : sequence of int, optional
         Mesh harmonics drawn as order lines.
     basis_size : int, optional
-        Number of projection modes.
+        Fixed number of rest modes in the basis (no enlargement; the error against
+        the full problem is still measured and reported); default chosen by
+        ``tolerance``.
+    tolerance : float, optional
+        Largest relative frequency error accepted (-): against the full problem at
+        the checked speeds, when the basis size is chosen.
 
     Returns
     -------
     CampbellResult
-        Tracked branches, order lines and crossings.
+        Tracked branches, order lines and crossings, the basis size and its error.
     """
     check_box(box)
     operating = check_optional_operating(operating, "campbell")
-    speeds, torque, n_modes = _checked(speeds, torque, n_modes, harmonics, basis_size)
+    speeds, torque, n_modes = _checked(speeds, torque, n_modes, harmonics, basis_size, tolerance)
     op0 = operating if operating is not None else box.operating
     t = (op0.input_torque if op0 else 0.0) if torque is None else float(torque)
     lin = linearize(box, OperatingPoint(speeds[0], t), options=options)
-    basis = _basis(lin, basis_size or max(3 * n_modes, 60))
-    freqs, shapes, whirl = _sweep(lin, basis, speeds, n_modes)
-    freqs, shapes, whirl, mac_min = _track(freqs, shapes, whirl)
-    labels = modes_of(lin).labels[:n_modes]
+    red = reduced_sweep(lin, speeds, n_modes, n_rest=basis_size, tolerance=tolerance)
+    whirl = _sweep_whirl(lin, red, speeds)
+    order, mac_min = _track(red.shapes, red.basis.gram)
+    freqs = np.take_along_axis(red.frequencies, order, axis=1)
+    whirl = np.take_along_axis(whirl, order, axis=1).tolist()
+    labels = _labels(lin, red)
     orders = _order_lines(box, harmonics, op0)
-    return CampbellResult(speeds, freqs, labels, whirl, orders,
-                          _crossings(speeds, freqs, orders), mac_min)
+    return CampbellResult(speeds, freqs, labels, whirl, orders, _crossings(speeds, freqs, orders),
+                          mac_min, red.basis.size, red.error, red.checked_speeds)
 
 
-def _checked(speeds, torque, n_modes, harmonics, basis_size):
+def _checked(speeds, torque, n_modes, harmonics, basis_size, tolerance):
     """The arguments of `campbell`, checked before any work (see `arguments`)."""
     speeds = checks.check_speeds(speeds, at_least=2, ascending=True)
     n_modes = check_int(n_modes, "n_modes", minimum=1)
@@ -195,49 +220,52 @@ def _checked(speeds, torque, n_modes, harmonics, basis_size):
         check_int(h, f"harmonics[{i}]", minimum=1, maximum=20)
     if basis_size is not None:
         check_int(basis_size, "basis_size", minimum=n_modes)
+    check_real(tolerance, "tolerance", unit="-", minimum=0.0, strict_minimum=True)
     return speeds, checks.check_torque(torque), n_modes
 
 
-def _basis(lin: Linearization, size: int) -> np.ndarray:
-    w2, vectors = eigh(lin.stiffness, lin.mass)
-    return vectors[:, :min(size, len(w2))]
+def _sweep_whirl(lin: Linearization, red: ReducedSweep, speeds: np.ndarray) -> np.ndarray:
+    """Whirl of every mode at every speed (n_speeds, n_modes), from the basis rows."""
+    model = lin.model
+    iy, iz, spin = lateral_rows(model, model.box.topology.speed_ratio)
+    full = lin.expand(red.basis.vectors)
+    uy, uz = full[iy] @ red.shapes, full[iz] @ red.shapes
+    turning = np.einsum("t,stm->sm", spin, np.imag(np.conj(uy) * uz))
+    labels = whirl_labels(turning, _norms(red.shapes, red.basis.gram))
+    labels[speeds == 0.0] = ""
+    return labels
 
 
-def _sweep(lin: Linearization, basis: np.ndarray, speeds: np.ndarray, n_modes: int):
-    g_unit = lin.model.gyroscopic(1.0)[np.ix_(lin.free, lin.free)]
-    m_r = basis.T @ lin.mass @ basis
-    g_r = basis.T @ g_unit @ basis
-    freqs, shapes, whirl = [], [], []
-    for s in speeds:
-        k_r = basis.T @ lin.stiffness_at_speed(s) @ basis
-        f, x = _complex_modes(m_r, s * g_r + basis.T @ lin.damping @ basis, k_r)
-        if len(f) < n_modes:
-            raise ModelError(f"only {len(f)} modes available, fewer than n_modes", "n_modes")
-        full = lin.expand(basis @ x[:, :n_modes])
-        freqs.append(f[:n_modes])
-        shapes.append(full)
-        whirl.append([_whirl(lin.model, full[:, j], s != 0.0) for j in range(n_modes)])
-    return np.array(freqs), shapes, whirl
+def _norms(shapes: np.ndarray, gram: np.ndarray) -> np.ndarray:
+    """Squared norms of the full shapes, (n_speeds, n_modes)."""
+    return np.real(np.einsum("srm,srm->sm", np.conj(shapes), gram @ shapes))
 
 
-def _mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    num = np.abs(a.conj().T @ b) ** 2
-    return num / np.outer(np.sum(np.abs(a) ** 2, axis=0), np.sum(np.abs(b) ** 2, axis=0))
+def _track(shapes: np.ndarray, gram: np.ndarray) -> tuple[np.ndarray, float]:
+    """Order of each speed's modes that follows the previous speed's shapes, and the MAC minimum.
 
-
-def _track(freqs, shapes, whirl):
-    """Reorder each speed's modes to follow the previous speed's shapes."""
-    out_f, out_w = [freqs[0]], [whirl[0]]
-    previous = shapes[0]
+    The MAC matrices of all consecutive speed pairs are formed at once; the
+    assignment (largest total MAC) is then made speed by speed.
+    """
+    norms = _norms(shapes, gram)
+    cross = np.conj(shapes[:-1]).transpose(0, 2, 1) @ (gram @ shapes[1:])
+    mac = np.abs(cross) ** 2 / (norms[:-1, :, None] * norms[1:, None, :])
+    order = np.empty(norms.shape, dtype=int)
+    order[0] = np.arange(norms.shape[1])
     mac_min = 1.0
-    for f, x, w in zip(freqs[1:], shapes[1:], whirl[1:]):
-        mac = _mac(previous, x)
-        rows, cols = linear_sum_assignment(-mac)
-        mac_min = min(mac_min, float(mac[rows, cols].min()))
-        out_f.append(f[cols])
-        out_w.append([w[c] for c in cols])
-        previous = x[:, cols]
-    return np.array(out_f), previous, out_w, mac_min
+    for i, pair in enumerate(mac):
+        tracked = pair[order[i]]
+        rows, cols = linear_sum_assignment(-tracked)
+        mac_min = min(mac_min, float(tracked[rows, cols].min()))
+        order[i + 1] = cols
+    return order, mac_min
+
+
+def _labels(lin: Linearization, red: ReducedSweep) -> list[str]:
+    """Descriptions of the branches from their shapes at the first speed."""
+    shapes = lin.expand(red.basis.vectors @ red.shapes[0])
+    freqs = red.frequencies[0]
+    return ModalResult(freqs, shapes, *classify(lin, shapes, freqs, RIGID_BODY_LIMIT), lin).labels
 
 
 def _order_lines(box, harmonics, op) -> dict[str, float]:

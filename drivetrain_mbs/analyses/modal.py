@@ -256,8 +256,13 @@ def _real_modes(m: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.sqrt(np.clip(w2, 0.0, None)) / (2 * math.pi), vectors
 
 
-def _complex_modes(m: np.ndarray, c: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Quadratic eigenproblem (s^2 M + s C + K) x = 0 in first-order form."""
+def _complex_modes(m: np.ndarray, c: np.ndarray, k: np.ndarray, *,
+                   scale: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Quadratic eigenproblem (s^2 M + s C + K) x = 0 in first-order form.
+
+    ``scale`` (rad/s) sets the rigid-body threshold of `_select_modes`; default the
+    largest eigenvalue modulus of this problem.
+    """
     n = m.shape[0]
     a = np.block([[np.zeros((n, n)), np.eye(n)],
                   [-np.linalg.solve(m, k), -np.linalg.solve(m, c)]])
@@ -265,11 +270,22 @@ def _complex_modes(m: np.ndarray, c: np.ndarray, k: np.ndarray) -> tuple[np.ndar
         s, vectors = eig(a)
     except np.linalg.LinAlgError as exc:
         raise SolverError(f"eigenvalue problem failed: {exc}", cause="eigen") from None
-    scale = np.abs(s).max()
+    return _select_modes(s, vectors[:n], np.abs(s).max() if scale is None else scale)
+
+
+def _select_modes(s: np.ndarray, vectors: np.ndarray,
+                  scale: float) -> tuple[np.ndarray, np.ndarray]:
+    """Frequencies (Hz) and unit shapes of first-order eigenpairs, ascending.
+
+    One eigenvalue of each conjugate pair is kept; eigenvalues below 1e-7 ``scale``
+    are rigid-body modes (0 Hz, their shapes an orthonormal basis of the span, as
+    they appear twice); overdamped (real) ones are dropped. ``vectors`` are the
+    displacement parts of the eigenvectors.
+    """
     zero = np.abs(s) < 1e-7 * scale
     keep = (s.imag > 1e-9 * scale) & ~zero  # one of each conjugate pair
-    rigid = _independent(vectors[:n, zero])
-    vectors = np.hstack([rigid, vectors[:n, keep]])
+    rigid = _independent(vectors[:, zero])
+    vectors = np.hstack([rigid, vectors[:, keep]])
     freqs = np.concatenate([np.zeros(rigid.shape[1]), np.abs(s[keep].imag) / (2 * math.pi)])
     order = np.argsort(freqs)
     freqs, vectors = freqs[order], vectors[:, order]

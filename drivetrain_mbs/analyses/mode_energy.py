@@ -7,6 +7,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
+    from collections.abc import Mapping
+    from ..exudyn_model.model import BuiltModel
     from .linearization import Linearization
 
 # model coordinates of a station: ux, uy, uz, rx, ry, rz (x = shaft axis)
@@ -28,19 +30,59 @@ def _group_masks(model) -> dict[tuple[str, str], np.ndarray]:
     return masks
 
 
-def _whirl(model, shape: np.ndarray, spinning: bool) -> str:
-    """Forward if the lateral orbits turn with the spin (about model +x)."""
-    if not spinning or np.isrealobj(shape):
-        return ""
-    total = 0.0
+def lateral_rows(model: BuiltModel,
+                 shaft_speeds: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Coordinates u_y, u_z of every shaft station, and the sign of its spin about model +x.
+
+    Parameters
+    ----------
+    model : BuiltModel
+        The model.
+    shaft_speeds : mapping of str to float
+        Speed of each shaft (rad/s), or anything of the same sign.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (u_y indices, u_z indices, spin sign), one entry per station, full coordinates.
+    """
+    iy, spin = [], []
     for name, entry in model.registry.shafts.items():
-        spin = np.sign(model.state.shaft_speed[name] * entry.direction)
-        for st in entry.stations:
-            u = model.station_coordinates(st, shape)
-            total += spin * float(np.imag(np.conj(u[1]) * u[2]))
-    if abs(total) < 1e-12 * float(np.vdot(shape, shape).real):
-        return ""
-    return "forward" if total < 0 else "backward"
+        iy += [model.coordinate_index(st) + 1 for st in entry.stations]
+        spin += [np.sign(shaft_speeds[name] * entry.direction)] * len(entry.stations)
+    iy = np.array(iy, dtype=int)
+    return iy, iy + 1, np.array(spin, dtype=float)
+
+
+def whirl_labels(turning: np.ndarray, norms: np.ndarray) -> np.ndarray:
+    """Forward if the lateral orbits turn with the spin, from their summed turning.
+
+    Parameters
+    ----------
+    turning : numpy.ndarray
+        Per mode, sum over stations of spin * Im(conj(u_y) u_z) (m^2); negative when
+        the orbits turn with the spin.
+    norms : numpy.ndarray
+        Per mode, squared norm of the full shape (same unit): turning below 1e-12 of
+        it is no whirl.
+
+    Returns
+    -------
+    numpy.ndarray of str
+        ``"forward"``, ``"backward"`` or ``""``, the shape of ``turning``.
+    """
+    out = np.where(turning < 0, "forward", "backward").astype("<U8")
+    out[np.abs(turning) < 1e-12 * norms] = ""
+    return out
+
+
+def _whirl(model, shapes: np.ndarray, spinning: bool) -> list[str]:
+    """Whirl of full-coordinate mode shapes (one per column) at the model's speeds."""
+    if not spinning or np.isrealobj(shapes):
+        return [""] * shapes.shape[1]
+    iy, iz, spin = lateral_rows(model, model.state.shaft_speed)
+    turning = spin @ np.imag(np.conj(shapes[iy]) * shapes[iz])
+    return list(whirl_labels(turning, np.sum(np.abs(shapes) ** 2, axis=0)))
 
 
 def classify(lin: Linearization, shapes: np.ndarray, frequencies: np.ndarray,
@@ -72,6 +114,7 @@ def classify(lin: Linearization, shapes: np.ndarray, frequencies: np.ndarray,
     meshes = {name: (model.mesh_vector(name), entry.stiffness)
               for name, entry in model.registry.meshes.items()}
     spinning = bool(np.any(lin.gyroscopic != 0.0))
+    whirls = _whirl(model, shapes, spinning)
     kinds, shafts, energy, mesh_energy, whirl = [], [], [], [], []
     for j, f in enumerate(frequencies):
         phi = shapes[:, j]
@@ -85,5 +128,5 @@ def classify(lin: Linearization, shapes: np.ndarray, frequencies: np.ndarray,
         kinds.append("rigid" if f < rigid_limit else kind)
         shafts.append(shaft)
         energy.append(fractions)
-        whirl.append(_whirl(model, phi, spinning) if kind.startswith("bending") else "")
+        whirl.append(whirls[j] if kind.startswith("bending") else "")
     return kinds, shafts, energy, mesh_energy, whirl
