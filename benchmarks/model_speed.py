@@ -35,7 +35,7 @@ def main() -> None:
           f"< 10 kHz, {modes.linearization.size} coordinates)  [target < 5 s]")
 
     speeds = np.linspace(100, 10_000, 200) * rpm
-    camp, t_camp = timed(dm.campbell, box, speeds, n_modes=20)
+    camp, t_camp = timed(dm.campbell, box, speeds=speeds, n_modes=20)
     print(f"EV Campbell, 200 speeds, 20 modes (modal reduction): {t_camp:.2f} s "
           f"[target < 20 s], min MAC {camp.mac_min:.3f}")
     lin = linearize(box)
