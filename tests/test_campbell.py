@@ -93,3 +93,100 @@ def test_bad_speeds():
         dm.campbell(friswell_rotor(), speeds=[1.0])
     with pytest.raises(dm.ModelError):
         dm.campbell(friswell_rotor(), speeds=[3.0, 1.0])
+
+
+# --- the reduced basis against the full problem (issue 20) -------------------------------
+# The reference is dm.modal at the same speed: the model built and linearized there and the
+# dense eigen-solve of the full first-order system, none of campbell's reduction machinery.
+
+DEFAULT = dm.BuildOptions(input_boundary="torque")  # 0.025 m elements: 366 coordinates
+
+
+def _direct(box, speed, n, torque=0.0, options=None):
+    return np.sort(dm.modal(box, dm.OperatingPoint(speed, torque), options=options).frequencies)[:n]
+
+
+def _relative(f, g):
+    return float(np.max(np.abs(f - g) / np.maximum(g, 0.5)))  # rigid modes against 0.5 Hz
+
+
+def test_friswell_reduced_equals_the_full_problem_over_the_sweep():
+    box = friswell_rotor()
+    speeds = np.linspace(0.0, 10_000.0, 11) * rpm
+    result = dm.campbell(box, speeds=speeds, options=DEFAULT, n_modes=12)
+    assert result.basis_size < 60  # of 366 coordinates
+    assert result.reduction_error <= 1e-5  # the default tolerance, at the checked speed
+    assert result.checked_speeds.tolist() == [speeds[-1]]
+    for i in (1, 5, 10):
+        assert _relative(np.sort(result.frequencies[i]), _direct(box, speeds[i], 12, options=DEFAULT)) < 1e-4
+
+
+def test_the_reported_reduction_error_is_the_error_against_a_direct_solve():
+    box = friswell_rotor()
+    speeds = np.linspace(0.0, 10_000.0, 5) * rpm
+    result = dm.campbell(box, speeds=speeds, options=DEFAULT, n_modes=12, basis_size=20)
+    measured = _relative(np.sort(result.frequencies[-1]), _direct(box, speeds[-1], 12, options=DEFAULT))
+    assert measured > 1e-4  # 20 rest modes are too few at 10,000 rpm: the check can fail
+    assert result.reduction_error == pytest.approx(measured, rel=1e-6)
+
+
+def test_ev_reduced_equals_the_full_problem():
+    box = dm.examples.ev_two_stage()
+    speeds = np.linspace(100, 10_000, 12) * rpm
+    result = dm.campbell(box, speeds=speeds, n_modes=10)
+    torque = box.operating.input_torque
+    for i in (5, 11):
+        assert _relative(np.sort(result.frequencies[i]), _direct(box, speeds[i], 10, torque)) < 1e-4
+    assert result.reduction_error <= 1e-5
+
+
+def test_basis_convergence_is_monotone_and_reported():
+    """Error at 10,000 rpm against the basis size: Friswell rotor, 12 branches."""
+    box = friswell_rotor()
+    speeds = np.array([0.0, 10_000.0]) * rpm
+    sizes = (16, 24, 32, 48)
+    errors = [dm.campbell(box, speeds=speeds, options=DEFAULT, n_modes=12, basis_size=n).reduction_error
+              for n in sizes]
+    assert all(a > b for a, b in zip(errors, errors[1:])), errors
+    assert errors[0] > 1e-4 and errors[-1] < 1e-6, errors
+    auto = dm.campbell(box, speeds=speeds, options=DEFAULT, n_modes=12)
+    assert auto.reduction_error <= 1e-5 and auto.basis_size <= 48
+    tight = dm.campbell(box, speeds=speeds, options=DEFAULT, n_modes=12, tolerance=1e-7)
+    assert tight.reduction_error <= 1e-7 and tight.basis_size > auto.basis_size
+
+
+def test_speed_dependent_bearings_get_static_corrections():
+    from drivetrain_mbs.analyses.linearization import linearize
+    from drivetrain_mbs.analyses.modal_basis import reduced_sweep
+    box = friswell_rotor()
+    law = SpeedStiffening(radial=1e6, axial=1e6, per_speed=2e-3)
+    box = dataclasses.replace(box, bearings=[dataclasses.replace(b, stiffness=law)
+                                             for b in box.bearings.values()])
+    speeds = np.linspace(0.0, 4000.0, 9) * rpm
+    lin = linearize(box, dm.OperatingPoint(0.0, 0.0), options=OPTIONS)
+    red = reduced_sweep(lin, speeds, 8)
+    assert red.basis.static_corrections > 0
+    assert red.error <= 1e-5
+    for i in (4, 8):
+        direct = _direct(box, speeds[i], 8, options=OPTIONS)
+        assert _relative(red.frequencies[i], direct) < 1e-4
+
+
+def test_whirl_is_labelled_from_standstill_on():
+    box = friswell_rotor()
+    speeds = np.linspace(0.0, 4000.0, 9) * rpm
+    result = dm.campbell(box, speeds=speeds, options=OPTIONS, n_modes=8)
+    assert set(result.whirl[0]) == {""}  # no spin, no whirl
+    direct = dm.modal(box, dm.OperatingPoint(speeds[-1], 0.0), options=OPTIONS)
+    bending = 0
+    for f, w in zip(result.frequencies[-1], result.whirl[-1]):
+        k = int(np.argmin(np.abs(direct.frequencies - f)))
+        if direct.kinds[k].startswith("bending"):  # dm.modal names the whirl of bending modes
+            assert w == direct.whirl[k] != ""
+            bending += 1
+    assert bending == 5 and sorted(set(result.whirl[-1]) - {""}) == ["backward", "forward"]
+
+
+def test_bad_tolerance():
+    with pytest.raises(dm.ModelError, match="tolerance"):
+        dm.campbell(friswell_rotor(), speeds=[0.0, 100.0], tolerance=0.0)

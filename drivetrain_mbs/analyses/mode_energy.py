@@ -82,7 +82,7 @@ def _whirl(model, shapes: np.ndarray, spinning: bool) -> list[str]:
         return [""] * shapes.shape[1]
     iy, iz, spin = lateral_rows(model, model.state.shaft_speed)
     turning = spin @ np.imag(np.conj(shapes[iy]) * shapes[iz])
-    return list(whirl_labels(turning, np.sum(np.abs(shapes) ** 2, axis=0)))
+    return whirl_labels(turning, np.sum(np.abs(shapes) ** 2, axis=0)).tolist()
 
 
 def classify(lin: Linearization, shapes: np.ndarray, frequencies: np.ndarray,
