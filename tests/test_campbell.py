@@ -190,3 +190,34 @@ def test_whirl_is_labelled_from_standstill_on():
 def test_bad_tolerance():
     with pytest.raises(dm.ModelError, match="tolerance"):
         dm.campbell(friswell_rotor(), speeds=[0.0, 100.0], tolerance=0.0)
+
+
+def test_full_problem_by_arnoldi_equals_the_dense_solve():
+    from drivetrain_mbs.analyses.linearization import linearize
+    from drivetrain_mbs.analyses.modal import _complex_modes
+    from drivetrain_mbs.analyses.modal_basis import full_frequencies, rest_modes
+    for box, op in ((friswell_rotor(), dm.OperatingPoint(0.0, 0.0)), (dm.examples.ev_two_stage(), None)):
+        lin = linearize(box, op, options=OPTIONS if op is not None else None)
+        scale = float(np.sqrt(rest_modes(lin)[0][-1]))
+        speed = 10_000 * rpm
+        g = lin.model.gyroscopic(1.0)[np.ix_(lin.free, lin.free)]
+        dense, _ = _complex_modes(lin.mass, lin.damping + speed * g, lin.stiffness, scale=scale)
+        arnoldi = full_frequencies(lin, speed, 15, scale)
+        assert _relative(arnoldi, dense[:15]) < 1e-8
+
+
+def test_vectorized_whirl_equals_the_station_loop():
+    """The whirl of dm.modal's shapes against its definition, summed station by station."""
+    result = dm.modal(friswell_rotor(), dm.OperatingPoint(4000 * rpm, 0.0), options=OPTIONS)
+    model = result.linearization.model
+    for j, kind in enumerate(result.kinds):
+        shape = result.shapes[:, j]
+        total = 0.0
+        for name, entry in model.registry.shafts.items():
+            spin = np.sign(model.state.shaft_speed[name] * entry.direction)
+            for st in entry.stations:
+                u = model.station_coordinates(st, shape)
+                total += spin * float(np.imag(np.conj(u[1]) * u[2]))
+        expected = "" if abs(total) < 1e-12 * np.vdot(shape, shape).real else (
+            "forward" if total < 0 else "backward")
+        assert result.whirl[j] == (expected if kind.startswith("bending") else "")

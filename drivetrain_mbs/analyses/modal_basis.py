@@ -321,6 +321,8 @@ def full_frequencies(lin: Linearization, speed: float, n_modes: int, scale: floa
             return found
         count *= 2
     f, _ = _complex_modes(m, c, k, scale=scale)
+    if len(f) < n_modes:
+        raise ModelError(f"only {len(f)} modes available, fewer than n_modes", "n_modes")
     return f[:n_modes]
 
 
@@ -338,7 +340,7 @@ def _arnoldi(m, c, k, count, scale, n_modes) -> np.ndarray | None:
 
     op = LinearOperator((2 * n, 2 * n), matvec=inverse, dtype=float)
     try:
-        mu, vectors = eigs(op, k=count, which="LM", tol=0.0)
+        mu, vectors = eigs(op, k=count, which="LM", tol=0.0, v0=np.ones(2 * n))  # reproducible
     except (ArpackNoConvergence, ArpackError):
         return None
     s = sigma + 1.0 / mu
