@@ -221,3 +221,18 @@ def test_vectorized_whirl_equals_the_station_loop():
         expected = "" if abs(total) < 1e-12 * np.vdot(shape, shape).real else (
             "forward" if total < 0 else "backward")
         assert result.whirl[j] == (expected if kind.startswith("bending") else "")
+
+
+def test_damped_rotor_takes_the_first_order_path_and_matches_the_full_problem():
+    """Bearing damping makes the reduced problem non-Hermitian: the general solver's path."""
+    box = friswell_rotor()
+    damping = dm.BearingDamping(translational=(200.0, 200.0, 200.0))
+    box = dataclasses.replace(box, bearings=[dataclasses.replace(b, damping=damping)
+                                             for b in box.bearings.values()])
+    speeds = np.linspace(0.0, 8000.0, 5) * rpm
+    result = dm.campbell(box, speeds=speeds, options=OPTIONS, n_modes=8)
+    assert result.reduction_error <= 1e-5
+    direct = _direct(box, speeds[-1], 8, options=OPTIONS)
+    assert _relative(np.sort(result.frequencies[-1]), direct) < 1e-4
+    undamped = dm.campbell(friswell_rotor(), speeds=speeds, options=OPTIONS, n_modes=8)
+    assert not np.allclose(result.frequencies, undamped.frequencies, rtol=1e-7)  # damping is there
