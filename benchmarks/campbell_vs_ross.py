@@ -107,14 +107,24 @@ def full_problem_error(result, options):
     return lin.size, max(errors), result.speeds[worst], t_full, max(dense)
 
 
-def ross_campbell(rs, repeat):
+def ross_campbell(rs):
+    """ROSS's run_campbell over the sweep: frequencies (Hz) and the time."""
     rotor = ross_rotor(rs)
-    times, camp = [], None
+    start = time.perf_counter()
+    camp = rotor.run_campbell(SPEEDS_RPM * np.pi / 30, frequencies=ROSS_FREQUENCIES)
+    return np.asarray(camp.wd) / (2 * np.pi), time.perf_counter() - start
+
+
+def side_by_side(rs, options, repeat):
+    """Ours and ROSS's alternately (the machine's load then weighs on both alike)."""
+    t_ours, t_ross, result, ross_hz = [], [], None, None
     for _ in range(repeat):
-        start = time.perf_counter()
-        camp = rotor.run_campbell(SPEEDS_RPM * np.pi / 30, frequencies=ROSS_FREQUENCIES)
-        times.append(time.perf_counter() - start)
-    return np.asarray(camp.wd) / (2 * np.pi), times
+        result, t = ours(options, 1)
+        t_ours += t
+        if rs is not None:
+            ross_hz, t = ross_campbell(rs)
+            t_ross.append(t)
+    return result, t_ours, ross_hz, t_ross
 
 
 def against_ross(ross_hz, result):
@@ -134,10 +144,9 @@ def main() -> None:
     print(f"Friswell Example 5.9.1, {len(SPEEDS_RPM)} speeds 0-10,000 rpm, one BLAS thread")
     with threadpool_limits(1):
         ours(default, 1)  # warm-up: imports, Exudyn start-up, numba
-        result, t_ours = ours(default, args.repeat)
+        result, t_ours, ross_hz, t_ross = side_by_side(rs, default, args.repeat)
         size, error, at, t_full, dense = full_problem_error(result, default)
         coarse_result, _ = ours(coarse, 1)
-        ross = ross_campbell(rs, args.repeat) if rs is not None else None
     ours_s = statistics.median(t_ours)
     print(f"drivetrain_mbs dm.campbell, {N_MODES} branches, {size} coordinates: {ours_s:.3f} s "
           f"(runs {', '.join(f'{t:.3f}' for t in t_ours)}); basis {result.basis_size} vectors, "
@@ -147,15 +156,16 @@ def main() -> None:
     print(f"  the full problem by shift-invert Arnoldi at every speed: {t_full:.2f} s "
           f"({t_full / ours_s:.0f}x the reduced sweep); it agrees with the dense eigen-solve "
           f"to {dense:.1e} at 0, 5,000 and 10,000 rpm")
-    if ross is None:
+    if rs is None:
         print("ROSS (ross-rotordynamics) is not installed: no side-by-side timing; "
               "pip install 'drivetrain_mbs[benchmark]'")
         return
-    ross_hz, t_ross = ross
     ross_s = statistics.median(t_ross)
     print(f"ROSS {rs.__version__} Rotor.run_campbell, {ROSS_FREQUENCIES} frequencies: {ross_s:.2f} s "
-          f"(runs {', '.join(f'{t:.2f}' for t in t_ross)})")
-    print(f"  speed-up of drivetrain_mbs: {ross_s / ours_s:.1f}x  [acceptance >= 10x]")
+          f"(runs {', '.join(f'{t:.2f}' for t in t_ross)}, alternating with ours)")
+    pairs = [r / o for r, o in zip(t_ross, t_ours)]
+    print(f"  speed-up of drivetrain_mbs: {ross_s / ours_s:.1f}x (medians; run by run "
+          f"{', '.join(f'{p:.0f}x' for p in pairs)})  [acceptance >= 10x]")
     print(f"  ROSS's frequencies against ours, nearest branch at each speed: "
           f"{against_ross(ross_hz, coarse_result):.1e} with ROSS's six elements, "
           f"{against_ross(ross_hz, result):.1e} with our default 60")

@@ -171,7 +171,7 @@ def rest_modes(lin: Linearization) -> tuple[np.ndarray, np.ndarray]:
 
 
 def make_basis(lin: Linearization, rest: tuple[np.ndarray, np.ndarray], n_rest: int,
-               changes: BearingChanges) -> SpeedBasis:
+               changes: BearingChanges, gyroscopic: np.ndarray) -> SpeedBasis:
     """The lowest ``n_rest`` rest modes, with static corrections for changing bearings.
 
     Parameters
@@ -185,6 +185,8 @@ def make_basis(lin: Linearization, rest: tuple[np.ndarray, np.ndarray], n_rest: 
     changes : BearingChanges
         The bearings that change with speed; each adds its coordinates' static
         corrections unless all rest modes are taken.
+    gyroscopic : numpy.ndarray
+        G per unit input speed in the linearization's coordinates (N m s/rad per rad/s).
 
     Returns
     -------
@@ -196,7 +198,7 @@ def make_basis(lin: Linearization, rest: tuple[np.ndarray, np.ndarray], n_rest: 
     vectors, n_static = shapes[:, :n_rest], 0
     if changes.any and n_rest < len(w2):
         vectors, n_static = _with_static_corrections(lin, vectors, np.concatenate(changes.positions))
-    return _projected(lin, vectors, math.sqrt(max(float(w2[-1]), 0.0)), n_static)
+    return _projected(lin, vectors, gyroscopic, math.sqrt(max(float(w2[-1]), 0.0)), n_static)
 
 
 def _with_static_corrections(lin, modes, positions) -> tuple[np.ndarray, int]:
@@ -213,13 +215,12 @@ def _with_static_corrections(lin, modes, positions) -> tuple[np.ndarray, int]:
     return np.hstack([modes, extra]), int(keep.sum())
 
 
-def _projected(lin, vectors, scale, n_static) -> SpeedBasis:
+def _projected(lin, vectors, g_unit, scale, n_static) -> SpeedBasis:
     """Basis rotated to diagonalize the projected stiffness, and the projected matrices."""
     k_r = vectors.T @ lin.stiffness @ vectors
     m_r = vectors.T @ lin.mass @ vectors
     lam, rot = eigh(0.5 * (k_r + k_r.T), 0.5 * (m_r + m_r.T))
     v = vectors @ rot
-    g_unit = lin.model.gyroscopic(1.0)[np.ix_(lin.free, lin.free)]
     return SpeedBasis(v, lam, v.T @ g_unit @ v, v.T @ lin.damping @ v, v.T @ v, scale, n_static)
 
 
@@ -486,9 +487,10 @@ def reduced_sweep(lin: Linearization, speeds: np.ndarray, n_modes: int, *,
     scale = math.sqrt(max(float(rest[0][-1]), 0.0))
     full = [full_frequencies(lin, speeds[i], n_modes, scale) for i in checked]
     size = n_rest if n_rest is not None else _first_size(rest[0], n_modes)
+    g_unit = lin.model.gyroscopic(1.0)[np.ix_(lin.free, lin.free)]
     history = []
     while True:
-        basis = make_basis(lin, rest, size, changes)
+        basis = make_basis(lin, rest, size, changes, g_unit)
         stiffness = reduced_stiffness(basis, changes, len(speeds))
         at_checked, _ = sweep(basis, speeds[checked], stiffness[checked], n_modes)
         error = max(frequency_error(f, g) for f, g in zip(at_checked, full))
