@@ -11,6 +11,7 @@ import time
 import warnings
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 import drivetrain_mbs as dm
 from drivetrain_mbs.analyses.linearization import linearize
@@ -42,6 +43,7 @@ def main() -> None:
     sample = speeds[::20]
     start = time.perf_counter()
     worst = 0.0
+    limit = threadpool_limits(1)  # as the analyses run (single_blas): no thread thrashing
     for i, s in enumerate(sample):
         scale = s / box.operating.input_speed
         direct = modes_of(type(lin)(lin.model, lin.static, lin.free, lin.mass, lin.stiffness,
@@ -49,6 +51,7 @@ def main() -> None:
         f_red = camp.frequencies[20 * i]
         worst = max(worst, max(np.min(np.abs(direct.frequencies - f)) / f for f in f_red if f > 1))
     t_direct = (time.perf_counter() - start) / len(sample) * len(speeds)
+    limit.restore_original_limits()
     print(f"  direct unreduced solves, extrapolated to 200 speeds: {t_direct:.1f} s "
           f"-> speed-up {t_direct / t_camp:.1f}x; largest frequency error of the "
           f"reduction {worst:.2e}")

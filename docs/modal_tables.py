@@ -4,7 +4,8 @@ Run as ``OPENBLAS_NUM_THREADS=1 .venv/bin/python docs/modal_tables.py`` (about 2
 
 The EV modes at the nominal operating point next to the damping article's Table 4, and
 the lateral frequencies of Friswell's rotor (Example 5.9.1, the rotor of
-tests/test_rotor_modal.py) against the shaft element length.
+tests/test_rotor_modal.py) against the shaft element length, and the error of the
+Campbell diagram's reduced basis against its size on both.
 """
 
 from __future__ import annotations
@@ -74,7 +75,33 @@ def friswell_table() -> str:
     return "\n".join(lines)
 
 
+BASIS_CASES = {  # name: (gearbox, options, speeds (rpm), branches, rest-mode counts)
+    "Friswell 5.9.1": (friswell_rotor, dm.BuildOptions(input_boundary="torque"), (0.0, 10_000.0),
+                       12, (16, 20, 24, 32, 48)),
+    "EV axle": (dm.examples.ev_two_stage, None, (100.0, 10_000.0), 20, (24, 30, 40, 60)),
+}
+
+
+def basis_table() -> str:
+    """Reported error of dm.campbell at the top speed against the number of rest modes."""
+    lines = ["| model | coordinates | branches | rest modes | basis vectors | error at the top speed |",
+             "|---|---:|---:|---:|---:|---:|"]
+    for name, (make, options, rpm, n_modes, sizes) in BASIS_CASES.items():
+        box = make()
+        coordinates = dm.linearize(box, dm.OperatingPoint(0.0, 0.0) if box.operating is None
+                                   else None, options=options).size
+        speeds = np.array(rpm) * math.pi / 30
+        for size in (*sizes, None):
+            r = dm.campbell(box, speeds=speeds, options=options, n_modes=n_modes, basis_size=size)
+            rest = "auto (1e-5)" if size is None else str(size)
+            lines.append(f"| {name} | {coordinates} | {n_modes} | {rest} | {r.basis_size} | "
+                         f"{r.reduction_error:.1e} |")
+    return "\n".join(lines)
+
+
 if __name__ == "__main__":
     print(ev_table())
     print()
     print(friswell_table())
+    print()
+    print(basis_table())
