@@ -236,3 +236,29 @@ def test_damped_rotor_takes_the_first_order_path_and_matches_the_full_problem():
     assert _relative(np.sort(result.frequencies[-1]), direct) < 1e-4
     undamped = dm.campbell(friswell_rotor(), speeds=speeds, options=OPTIONS, n_modes=8)
     assert not np.allclose(result.frequencies, undamped.frequencies, rtol=1e-7)  # damping is there
+
+
+def test_hermitian_sweep_with_rigid_modes_that_precess_at_speed():
+    """Two rigid coordinates coupled gyroscopically: 4 zero eigenvalues at rest, 2 at speed.
+
+    Exact: at rest 0, 0 and the elastic mode; at speed Omega the two constant
+    displacements stay rigid-body modes and a precession at Omega g appears (s^2 + s Omega
+    G = 0 on the rigid pair). The batched Hermitian path must match the dense first-order
+    solve, which has no padding to get wrong.
+    """
+    from drivetrain_mbs.analyses.modal import _complex_modes, _select_modes
+    from drivetrain_mbs.analyses.modal_basis import SpeedBasis, _gyroscopic, _stiffness_root, sweep
+    w3, g = 2 * np.pi * 10.0, 3.0
+    gyro = np.array([[0.0, g, 0.0], [-g, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    basis = SpeedBasis(np.eye(3), np.array([0.0, 0.0, w3 ** 2]), gyro, np.zeros((3, 3)), np.eye(3), w3)
+    speeds = np.array([0.0, 1.0])
+    stiffness = np.broadcast_to(np.diag(basis.stiffness), (2, 3, 3))
+    freqs, _ = sweep(basis, speeds, stiffness, 3)
+    assert freqs[0] == pytest.approx([0.0, 0.0, 10.0], abs=1e-9)
+    assert freqs[1] == pytest.approx([0.0, 0.0, g / (2 * np.pi)], abs=1e-9)
+    for i, speed in enumerate(speeds):  # every mode, not only the lowest three
+        s, vectors = _gyroscopic(basis, speeds, _stiffness_root(stiffness))
+        every, _ = _select_modes(s[i], vectors[i], basis.scale)
+        dense, _ = _complex_modes(np.eye(3), speed * gyro, np.diag(basis.stiffness), scale=w3)
+        assert len(every) == len(dense) == 3 + i
+        assert every == pytest.approx(dense, abs=1e-9)

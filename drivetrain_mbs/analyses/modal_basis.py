@@ -130,25 +130,28 @@ def bearing_changes(lin: Linearization, speeds: np.ndarray) -> BearingChanges:
     BearingChanges
         Only the bearings whose stiffness changes over the sweep.
     """
-    model = lin.model
     probes = speeds[np.unique(np.linspace(0, len(speeds) - 1, 5).round().astype(int))]
     positions, blocks = [], []
-    for name, bearing in model.box.bearings.items():
-        ratio = model.box.topology.speed_ratio[bearing.shaft]
-        load = lin.static.bearing_loads[name]
-
-        def change(speed, k_ref=model.bearing_stiffness(name, load, model.operating.input_speed
-                                                         * ratio)[1]):
-            return model.place_bearing_block(name, model.bearing_stiffness(name, load, speed * ratio)[1]
-                                             - k_ref)
-
-        if all(np.all(change(s)[1] == 0.0) for s in probes):
+    for name in lin.model.box.bearings:
+        if all(np.all(c == 0.0) for _, c in _placed_changes(lin, name, probes)):
             continue
-        changes = [change(s) for s in speeds]
-        keep = np.isin(changes[0][0], lin.free)
-        positions.append(np.searchsorted(lin.free, changes[0][0][keep]))
-        blocks.append(np.array([c[np.ix_(keep, keep)] for _, c in changes]))
+        changes = _placed_changes(lin, name, speeds)
+        block = np.array([c for _, c in changes])
+        nonzero = np.any(block != 0.0, axis=(0, 2)) | np.any(block != 0.0, axis=(0, 1))
+        active = np.isin(changes[0][0], lin.free) & nonzero
+        positions.append(np.searchsorted(lin.free, changes[0][0][active]))
+        blocks.append(block[:, active][:, :, active])
     return BearingChanges(positions, blocks)
+
+
+def _placed_changes(lin, name, speeds) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(full indices, change of the placed tangent stiffness) of one bearing at each speed."""
+    model = lin.model
+    ratio = model.box.topology.speed_ratio[model.box.bearings[name].shaft]
+    load = lin.static.bearing_loads[name]
+    _, k_ref = model.bearing_stiffness(name, load, model.operating.input_speed * ratio)
+    return [model.place_bearing_block(name, model.bearing_stiffness(name, load, s * ratio)[1] - k_ref)
+            for s in speeds]
 
 
 def rest_modes(lin: Linearization) -> tuple[np.ndarray, np.ndarray]:
@@ -245,7 +248,7 @@ def reduced_stiffness(basis: SpeedBasis, changes: BearingChanges, n_speeds: int)
     for pos, block in zip(changes.positions, changes.blocks):
         rows = basis.vectors[pos]
         k += np.einsum("ai,sab,bj->sij", rows, block, rows, optimize=True)
-    return k
+    return 0.5 * (k + k.transpose(0, 2, 1))  # as `linearize` symmetrizes K
 
 
 def sweep(basis: SpeedBasis, speeds: np.ndarray, stiffness: np.ndarray,
@@ -334,10 +337,13 @@ def _gyroscopic(basis, speeds, root) -> tuple[np.ndarray, np.ndarray]:
     zero = np.abs(mu) < 1e-7 * basis.scale
     if not np.any(zero):
         return s, z[:, r:]
-    n0 = int(zero.sum(axis=1).max())  # pad every speed to the same count of extra columns
+    n0 = int(zero.sum(axis=1).max())  # the same count of extra columns at every speed
     extra = np.argsort(~zero, axis=1, kind="stable")[:, :n0]
     top = np.take_along_axis(z[:, :r], extra[:, None, :], axis=2)
-    s_extra = np.take_along_axis(s, extra, axis=1)
+    # where a speed has fewer rigid-body modes, the padding gets a real eigenvalue far
+    # from zero, which `_select_modes` drops as overdamped
+    s_extra = np.where(np.take_along_axis(zero, extra, axis=1),
+                       np.take_along_axis(s, extra, axis=1), -basis.scale)
     return np.concatenate([s, s_extra], axis=1), np.concatenate([z[:, r:], top], axis=2)
 
 
