@@ -262,3 +262,20 @@ def test_hermitian_sweep_with_rigid_modes_that_precess_at_speed():
         dense, _ = _complex_modes(np.eye(3), speed * gyro, np.diag(basis.stiffness), scale=w3)
         assert len(every) == len(dense) == 3 + i
         assert every == pytest.approx(dense, abs=1e-9)
+
+
+def test_ev_with_rolling_bearings_reduced_equals_its_full_problem():
+    """Speed-dependent rolling-element laws: the full problem keeps the first speed's static
+    state and takes each bearing's tangent at every speed about it (as before the reduction;
+    dm.modal at a speed re-solves the static state there, see docs/modal.md)."""
+    from drivetrain_mbs.analyses.linearization import linearize
+    from drivetrain_mbs.analyses.modal_basis import full_frequencies, rest_modes
+    box = dm.examples.ev_two_stage_rolling()
+    speeds = np.linspace(100, 10_000, 12) * rpm
+    result = dm.campbell(box, speeds=speeds, n_modes=10)
+    assert result.reduction_error <= 1e-5
+    lin = linearize(box, dm.OperatingPoint(speeds[0], box.operating.input_torque))
+    assert lin.speed_dependent
+    scale = float(np.sqrt(rest_modes(lin)[0][-1]))
+    for i in (3, 7):  # speeds the campbell did not check
+        assert _relative(np.sort(result.frequencies[i]), full_frequencies(lin, speeds[i], 10, scale)) < 1e-4
