@@ -11,6 +11,7 @@ import time
 import warnings
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 import drivetrain_mbs as dm
 from drivetrain_mbs.analyses.linearization import linearize
@@ -35,13 +36,14 @@ def main() -> None:
           f"< 10 kHz, {modes.linearization.size} coordinates)  [target < 5 s]")
 
     speeds = np.linspace(100, 10_000, 200) * rpm
-    camp, t_camp = timed(dm.campbell, box, speeds, n_modes=20)
+    camp, t_camp = timed(dm.campbell, box, speeds=speeds, n_modes=20)
     print(f"EV Campbell, 200 speeds, 20 modes (modal reduction): {t_camp:.2f} s "
           f"[target < 20 s], min MAC {camp.mac_min:.3f}")
     lin = linearize(box)
     sample = speeds[::20]
     start = time.perf_counter()
     worst = 0.0
+    limit = threadpool_limits(1)  # as the analyses run (single_blas): no thread thrashing
     for i, s in enumerate(sample):
         scale = s / box.operating.input_speed
         direct = modes_of(type(lin)(lin.model, lin.static, lin.free, lin.mass, lin.stiffness,
@@ -49,6 +51,7 @@ def main() -> None:
         f_red = camp.frequencies[20 * i]
         worst = max(worst, max(np.min(np.abs(direct.frequencies - f)) / f for f in f_red if f > 1))
     t_direct = (time.perf_counter() - start) / len(sample) * len(speeds)
+    limit.restore_original_limits()
     print(f"  direct unreduced solves, extrapolated to 200 speeds: {t_direct:.1f} s "
           f"-> speed-up {t_direct / t_camp:.1f}x; largest frequency error of the "
           f"reduction {worst:.2e}")
