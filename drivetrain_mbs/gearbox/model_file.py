@@ -16,7 +16,8 @@ Layout (all values SI: m, kg, s, N, rad, Pa)::
     [gears.<name>]         shaft, position, teeth, normal_module, ...
     [meshes."<a>-<b>"]     gear_a, gear_b, center_distance, backlash, [.stiffness]
                            type = "iso6336" | "potential_energy" | "table",
-                           [.modifications.gear_a/gear_b], [.damping]
+                           [.modifications.gear_a/gear_b], [.damping],
+                           [.manufacturing_misalignment] in_plane, across_plane
     [bearings.<name>]      shaft, position, [bore], [.stiffness] type = "constant" (or any law's
                            kind, nested curves as sub-tables), [.catalog], [.damping]
     [disks.<name>]         shaft, position, mass, polar_inertia, diametral_inertia
@@ -63,6 +64,7 @@ from drivetrain_base.material import Material
 from ..components.gearing.mesh_damping import MeshDamping
 from ..components.gearing.mesh_models import MeshStiffnessModel
 from ..components.gearing.microgeometry import PairModifications, ToothModification
+from ..components.gearing.misalignment import Misalignment
 from ..components.mounts import HousingMounts, Mount
 from ..components.shaft import Disk, Shaft, ShaftSegment
 from ..errors import ModelError
@@ -279,6 +281,11 @@ def _mesh(name: str, table: Mapping, gears: dict[str, Gear]) -> GearPair:
         sub = _as_table(kwargs["damping"], f"{path}.damping")
         kwargs["damping"] = _build(MeshDamping, _fields_of(sub, f"{path}.damping", MeshDamping,
                                                            exclude=()), f"{path}.damping")
+    if "manufacturing_misalignment" in kwargs:
+        key = f"{path}.manufacturing_misalignment"
+        sub = _as_table(kwargs["manufacturing_misalignment"], key)
+        kwargs["manufacturing_misalignment"] = _build(
+            Misalignment, _fields_of(sub, key, Misalignment, exclude=()), key)
     return _build(GearPair, kwargs, path, named=True)
 
 

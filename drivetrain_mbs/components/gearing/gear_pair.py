@@ -21,6 +21,7 @@ from .gear import Gear
 from .involute import inv, inv_inverse, roll_length
 from .mesh_models import MeshDamping, MeshStiffnessModel, TableStiffness
 from .microgeometry import PairModifications
+from .misalignment import Misalignment
 
 CENTER_DISTANCE_TOLERANCE = 1e-5
 """Largest accepted difference between a given center distance and the one of
@@ -57,6 +58,12 @@ class GearPair:
         (default) keeps the drive flanks in contact, a linear mesh. Linear
         analyses (modes, forced response) linearize about drive-flank contact
         either way.
+    manufacturing_misalignment : Misalignment or None, optional
+        f_ma of ISO 6336-1 (3.2): the mesh misalignment from manufacturing and
+        assembly (bore positions, helix deviations), in the sign convention of
+        `Misalignment`; it adds to the deflection part f_sh in the alignment of
+        the gearbox (`dm.mesh_alignment`, `BuildOptions.mesh_misalignment`).
+        None (default) for none.
 
     Examples
     --------
@@ -73,6 +80,7 @@ class GearPair:
     modifications: PairModifications | None = None
     damping: MeshDamping | None = None
     backlash: float | None = None
+    manufacturing_misalignment: Misalignment | None = None
 
     def __post_init__(self) -> None:
         a = check_instance(self.gear_a, "meshes.gear_a", Gear, "a Gear")
@@ -90,6 +98,9 @@ class GearPair:
             object.__setattr__(self, "backlash", check_real(
                 self.backlash, f"{base}.backlash", unit="m", minimum=0.0, strict_minimum=True,
                 plausible=(1e-7, 2e-3)))
+        if self.manufacturing_misalignment is not None:
+            check_instance(self.manufacturing_misalignment, f"{base}.manufacturing_misalignment",
+                           Misalignment, "a Misalignment")
 
     @property
     def name(self) -> str:
