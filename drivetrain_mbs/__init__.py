@@ -37,6 +37,7 @@ from .analyses import (ErpField, ErpHistory, ErpSpectrum, HousingResponse, Regio
                        erp, erp_db, erp_history, erp_spectrum, housing_response,
                        surface_erp)
 from .analyses.time_step import StepChoice, StepConvergence  # noqa: E402
+from .analyses.mesh_alignment import MeshAlignment, mesh_alignment  # noqa: E402
 from .components.bearings.series_stiffness import SeriesStiffness  # noqa: E402
 from .exudyn_model import BuildOptions  # noqa: E402
 from .studies import Study, StudyInterrupted, load_study, register_analysis  # noqa: E402
@@ -65,6 +66,8 @@ __all__ = [
     "mesh_damping", "mesh_stiffness", "tooth_pair_stiffness", "transmission_error",
     # housing on elastic mounts (issue 8)
     "HousingMounts", "Mount",
+    # mesh alignment from the static deflection (issue 22)
+    "MeshAlignment", "mesh_alignment",
     # studies (issue 10)
     "Study", "StudyInterrupted", "load_study", "register_analysis",
 ]

@@ -26,6 +26,9 @@ MeshModel = Literal["linear", "nonlinear"]
 """Mesh elements: linear mean stiffness, or the full mesh law for time integration."""
 MeshFunction = Literal["symbolic", "python"]
 """How the nonlinear mesh law is evaluated: Exudyn symbolic (native) or Python callback."""
+MeshMisalignment = Literal["aligned", "static"]
+"""Mesh laws of the dynamic model: aligned meshes, or the misalignment of the static
+deflection iterated with the contact (`dm.mesh_alignment`)."""
 DofSet = Literal["all", "torsion"]
 """Coordinates kept in linear analyses: all six per station, or the torsion only."""
 BearingLawMode = Literal["auto", "compact", "exact", "tangent"]

@@ -16,6 +16,7 @@ from .housing_response import HousingResponse, housing_response
 from .erp_power import erp, erp_db, surface_erp
 from .erp_spectrum import ErpSpectrum, erp_spectrum
 from .erp_history import ErpHistory, erp_history
+from .mesh_alignment import MeshAlignment, mesh_alignment
 from .static import BearingLoad, GearState, MeshLoad, MountLoad, StaticResult, static
 
 __all__ = ["ErpField", "ErpHistory", "ErpSpectrum", "HousingResponse", "Region", "erp",
@@ -24,4 +25,4 @@ __all__ = ["ErpField", "ErpHistory", "ErpSpectrum", "HousingResponse", "Region",
            "DampingSpec", "DampingStudy", "ForcedResponse", "Peak", "article_cases",
            "damping_study", "forced_response",
            "BearingLoad", "CampbellResult", "Crossing", "GearState", "Linearization", "MeshLoad",
-           "ModalResult", "MountLoad", "StaticResult", "campbell", "linearize", "modal", "static"]
+           "MeshAlignment", "ModalResult", "MountLoad", "StaticResult", "campbell", "linearize", "mesh_alignment", "modal", "static"]

@@ -124,9 +124,11 @@ def mesh_sources(lin: Linearization, harmonics: int, points: int = 180) -> list[
         if torque == 0.0:
             continue
         pair = box.meshes[name]
-        curve = model.registry.meshes[name].transmission_error
+        entry = model.registry.meshes[name]
+        curve = entry.transmission_error
         if curve is None or len(curve.angle) < 2 * harmonics + 1:
-            curve = transmission_error(pair, torque, points=points)
+            curve = transmission_error(pair, torque, points=points,
+                                       misalignment=entry.misalignment)
         ste = curve.harmonics(harmonics)
         k_m = model.registry.meshes[name].stiffness
         row = lin.mesh_row(name)

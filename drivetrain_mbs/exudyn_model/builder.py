@@ -16,6 +16,7 @@ the housing. See docs/exudyn_model.md.
 from __future__ import annotations
 
 import warnings
+from dataclasses import replace
 
 import exudyn as exu
 import exudyn.itemInterface as ii
@@ -31,6 +32,7 @@ from .ground import Ground
 from .housing import add_flexible_housing, add_static_housing, load_housing, series_gearbox
 from .kinematics import mesh_coefficients, shaft_transform
 from .laws import bearing_damping_6x6, bearing_stiffness_6x6
+from .mesh_alignment import MeshPlacement, align_meshes
 from .mesh_law import mesh_law_for
 from .model import BuiltModel
 from .options import BuildOptions
@@ -61,10 +63,11 @@ def build(box: Gearbox, operating: OperatingPoint | None = None,
         raise ModelError("must be a BuildOptions", "options")
     coupling = options.housing or box.housing
     frame = ModelFrame.for_axis(box.shafts[box.input_shaft].axis)
+    op = operating or box.operating or OperatingPoint(0.0, 0.0)
+    placements = _static_alignment(box, op, options)
     housing = None if coupling == "rigid" else load_housing(box, options)
     if coupling == "series" and options.housing_series == "per_bore":
         box = series_gearbox(box, housing, frame)
-    op = operating or box.operating or OperatingPoint(0.0, 0.0)
     state = box.operating_state(op)
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
@@ -81,12 +84,22 @@ def build(box: Gearbox, operating: OperatingPoint | None = None,
         speed = state.shaft_speed[bearing.shaft]
         reg.bearings[bearing.name] = _add_bearing(mbs, ground, bearing, reg, speed)
     for name, pair in box.meshes.items():
-        reg.meshes[name] = _add_mesh(mbs, ground, pair, state.meshes[name], reg, frame, options)
+        reg.meshes[name] = _add_mesh(mbs, ground, pair, state.meshes[name], reg, frame, options,
+                                     placements.get(name))
     _add_drives(mbs, ground, box, reg, options)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
         mbs.Assemble()
     return BuiltModel(sc, mbs, box, op, options, frame, reg, state)
+
+
+def _static_alignment(box, op, options: BuildOptions) -> dict[str, MeshPlacement]:
+    """Converged mesh placements of ``mesh_misalignment="static"`` (`align_meshes` on an
+    aligned linear build of the same gearbox), else none."""
+    if options.mesh_misalignment != "static":
+        return {}
+    aligned = build(box, op, replace(options, mesh_model="linear", mesh_misalignment="aligned"))
+    return align_meshes(aligned).placements
 
 
 def _required_positions(box, shaft, options) -> list[float]:
@@ -200,14 +213,19 @@ def _add_bearing(mbs, ground: Ground, bearing, reg: Registry, speed: float) -> P
 
 
 def _add_mesh(mbs, ground, pair, mesh_state, reg: Registry, frame: ModelFrame,
-              options: BuildOptions) -> MeshEntry:
+              options: BuildOptions, placement: MeshPlacement | None = None) -> MeshEntry:
+    """The mesh element at the middle of the face, or at the load centre of a placement
+    (`mesh_alignment`) with the law of the contact under its misalignment."""
     sa, sb = reg.gears[pair.gear_a.name].station, reg.gears[pair.gear_b.name].station
-    contact = frame.to_model(mesh_state.pitch_point)
+    centre = 0.0 if placement is None else placement.load_centre
+    misalignment = None if placement is None else placement.misalignment
+    axis = np.asarray(reg.shafts[pair.gear_a.shaft].fe.shaft.axis, dtype=float)
+    contact = frame.to_model(mesh_state.pitch_point + centre * axis)
     n = frame.to_model(mesh_state.line_of_action)
     c = mesh_coefficients(contact, n, sa.point, sb.point)
     computed: list = []
     law = (options.mesh_laws or {}).get(pair.name) or mesh_law_for(
-        pair, mesh_state, options.mesh_harmonics, ste=computed)
+        pair, mesh_state, options.mesh_harmonics, ste=computed, misalignment=misalignment)
     linear = options.mesh_model == "linear"
     element = mbs.AddObject(ii.ObjectGenericODE2(
         nodeNumbers=[sa.node, sb.node], massMatrix=exu.MatrixContainer(np.zeros((12, 12))),
@@ -217,7 +235,8 @@ def _add_mesh(mbs, ground, pair, mesh_state, reg: Registry, frame: ModelFrame,
                                           else np.zeros((12, 12)))))
     entry = MeshEntry(pair.name, element, n, contact, law.stiffness,
                       (pair.gear_a.name, pair.gear_b.name), law,
-                      transmission_error=computed[0] if computed else None)
+                      transmission_error=computed[0] if computed else None,
+                      misalignment=misalignment)
     if not linear:
         _add_mesh_coordinate(mbs, ground, entry, c, (sa, sb))
     return entry

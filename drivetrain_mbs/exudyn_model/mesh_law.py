@@ -24,6 +24,7 @@ from ..components.gearing.gear_pair import GearPair
 from ..components.gearing.mesh_damping import mesh_damping
 from ..components.gearing.mesh_models import PotentialEnergyStiffness
 from ..components.gearing.mesh_stiffness import mesh_stiffness
+from ..components.gearing.misalignment import Misalignment
 from ..components.gearing.periodic import fourier_amplitudes
 from ..components.gearing.transmission_error import transmission_error
 from ..gearbox.operating_state import MeshState
@@ -207,7 +208,8 @@ def _series(harmonics, angle):
 
 
 def mesh_law_for(pair: GearPair, mesh_state: MeshState, harmonics: int = 8, points: int = 180,
-                 ste: list | None = None) -> MeshLaw:
+                 ste: list | None = None, *,
+                 misalignment: Misalignment | None = None) -> MeshLaw:
     """The mesh law of a gear pair at its operating state, from its component models.
 
     The stiffness is the pair's model (`GearPair.stiffness`) at the static torque
@@ -233,6 +235,9 @@ def mesh_law_for(pair: GearPair, mesh_state: MeshState, harmonics: int = 8, poin
     ste : list, optional
         If given, the loaded `TransmissionError` computed on the way is appended
         (for reuse by the forced response).
+    misalignment : Misalignment, optional
+        Mesh misalignment of the loaded contact (potential-energy pairs; the
+        ISO 6336 and table stiffness do not depend on it); default aligned.
 
     Returns
     -------
@@ -243,7 +248,7 @@ def mesh_law_for(pair: GearPair, mesh_state: MeshState, harmonics: int = 8, poin
     torque = abs(mesh_state.torque_a)
     excitation = ()
     if isinstance(pair.stiffness, PotentialEnergyStiffness) and torque > 0.0:
-        curve = transmission_error(pair, torque, points=points)
+        curve = transmission_error(pair, torque, points=points, misalignment=misalignment)
         if ste is not None:
             ste.append(curve)
         stiffness = curve  # its loaded tangent stiffness: `stiffness` over `angle`

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from drivetrain_base.validation import check_choice, check_int, check_real
-from ..choices import (Boundary, DofSet, HousingCoupling, HousingElement, MeshFunction, MeshModel,
+from ..choices import (Boundary, DofSet, HousingCoupling, HousingElement, MeshFunction, MeshMisalignment, MeshModel,
                        SeriesCoupling, ShaftElement, values)
 from ..components.bearings.stiffness_law import BEARING_LAW_MODES, BearingLawMode
 from ..errors import ModelError
@@ -25,6 +25,8 @@ HOUSING_ELEMENTS = values(HousingElement)
 nodes, or `ObjectFFRFreducedOrder` with super-element markers."""
 MESH_MODELS = values(MeshModel)
 """Mesh elements: linear mean stiffness, or the full `MeshLaw` for time integration."""
+MESH_MISALIGNMENTS = values(MeshMisalignment)
+"""Mesh laws of the dynamic model: aligned, or with the static misalignment."""
 DOF_SETS = values(DofSet)
 """Coordinates kept in linear analyses: all six per station, or the torsion only."""
 MESH_FUNCTIONS = values(MeshFunction)
@@ -108,6 +110,15 @@ class BuildOptions:
         (native, default) or a Python callback (for comparison; slower).
     mesh_harmonics : int, optional
         Mesh harmonics kept in the stiffness and transmission-error series (-).
+    mesh_misalignment : {"aligned", "static"}, optional
+        ``"aligned"`` (default): the mesh laws of aligned pairs, the mesh force at
+        the middle of the face. ``"static"``: first the alignment of the gearbox
+        (`dm.mesh_alignment` with its default tolerance: f_sh from the static
+        deflection plus the pairs' f_ma, iterated with the contact), then every
+        mesh element at its load centre and the laws (loaded stiffness and
+        transmission error of potential-energy pairs) from the contact with that
+        misalignment; `forced_response`, `simulate` and `linearize` use them
+        through the built model.
     dofs : {"all", "torsion"}, optional
         Coordinates of the linear analyses (modal, Campbell, forced response):
         all six per station, or only the torsion (a torsional vibration model;
@@ -131,6 +142,7 @@ class BuildOptions:
     mesh_function: MeshFunction = "symbolic"
     mesh_harmonics: int = 8
     dofs: DofSet = "all"
+    mesh_misalignment: MeshMisalignment = "aligned"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "max_element_length", check_real(
@@ -150,6 +162,7 @@ class BuildOptions:
         check_choice(self.mesh_function, "options.mesh_function", MESH_FUNCTIONS)
         check_choice(self.bearing_laws, "options.bearing_laws", BEARING_LAW_MODES)
         check_choice(self.dofs, "options.dofs", DOF_SETS)
+        check_choice(self.mesh_misalignment, "options.mesh_misalignment", MESH_MISALIGNMENTS)
         check_int(self.mesh_harmonics, "options.mesh_harmonics", minimum=0, maximum=50)
         if self.mesh_laws is not None:
             if not hasattr(self.mesh_laws, "items"):

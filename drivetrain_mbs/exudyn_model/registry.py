@@ -9,6 +9,7 @@ import numpy as np
 
 from ..components.shaft_fe import ShaftModel
 from ..components.gearing.transmission_error import TransmissionError
+from ..components.gearing.misalignment import Misalignment
 from .housing_items import HousingEntry
 from .mesh_law import MeshLaw
 
@@ -130,6 +131,9 @@ class MeshEntry:
         Node of the auxiliary mesh coordinate (nonlinear model), else None.
     transmission_error : TransmissionError or None
         Loaded static transmission error at the static torque, if computed.
+    misalignment : Misalignment or None
+        Misalignment the mesh law was computed with (``mesh_misalignment="static"``),
+        None for an aligned mesh.
     """
 
     name: str
@@ -142,6 +146,7 @@ class MeshEntry:
     spring: int | None = None
     coordinate_node: int | None = None
     transmission_error: TransmissionError | None = None
+    misalignment: Misalignment | None = None
 
 
 @dataclass
