@@ -64,7 +64,7 @@ EXPECTED = {
     "TimeResponse", "Comparison", "ErpSpectrum", "ErpHistory", "ErpField", "HousingResponse",
     "LoadDistribution", "StiffnessCurve", "ISO6336Result", "MeshDampingCurve", "MeshStiffness",
     "TransmissionError", "CompactError", "StepConvergence", "Spectrum", "Waterfall",
-    "Correlation", "FRFEstimate", "ModeComparison",
+    "Correlation", "FRFEstimate", "ModeComparison", "MeshAlignment",
 }
 """Results the issue names (and those found today): the search must find at least these."""
 

@@ -56,7 +56,7 @@ from ..errors import ModelError, SolverError
 from .kinematics import mesh_coefficients
 from .model import BuiltModel, StaticSolution
 
-ALIGNMENT_TOLERANCE = 0.01e-6
+ALIGNMENT_TOLERANCE = 1e-9
 """Default largest change of a mesh's deflection misalignment f_sh between the
 assumed and the resulting value at convergence (m)."""
 ALIGNMENT_ITERATIONS = 30
@@ -77,7 +77,9 @@ class MeshPlacement:
         What the contact sees: f_sh plus the pair's manufacturing f_ma (m).
     load_centre : float
         Centre of the line load along gear A's shaft axis from the middle of the
-        common face, where the mesh force acts (m); 0 for an unloaded mesh.
+        common face, where the mesh force acts (m); 0 for an unloaded mesh. In a
+        converged `AlignmentSolution` it is the contact's with the last assumed
+        f_sh, within the tolerance of the reported one.
     stiffness : float
         Mean mesh stiffness of the mesh element (N/m).
     line_load : numpy.ndarray
