@@ -40,7 +40,7 @@ NOT_RESULTS = {
     "RollingBearing", "CompactStiffness", "Mount", "ShaftSegment", "BallGeometry",
     "RollerGeometry", "PointContact", "Source", "MeshLaw", "MeshGrid", "Topology",
     "OperatingState", "BearingDamping", "Material", "Region", "ToothProfile", "ToothCompliance",
-    "ShaftModel", "ModelFrame",
+    "ShaftModel", "ModelFrame", "Misalignment",
     # a parsed signal name (drivetrain_mbs.signal_names), a value type of the API
     "SignalName",
     # data-exchange containers (drivetrain_mbs.exchange): the content of a file read or
@@ -50,7 +50,7 @@ NOT_RESULTS = {
     "ModelError",
     # the built model and its registry (exudyn_model), solver internals and intermediates
     "BuiltModel", "Station", "HousingEntry", "MountedHousingEntry", "StaticSolution",
-    "TransientSolution", "Linearization", "ContactSolution", "PeriodSolution",
+    "TransientSolution", "AlignmentSolution", "Linearization", "ContactSolution", "PeriodSolution",
     "ToothPairStiffness", "StepChoice", "Refinement",
     # items inside a result (a peak, a crossing), shown by the result's own table
     "Peak", "ResolvedPeak", "Crossing",
@@ -195,7 +195,8 @@ def _analysis_results(ev):
             "ForcedResponse": dm.forced_response(ev, speeds=speeds),
             "DampingStudy": dm.damping_study(ev, torques=[160.0], speeds=speeds),
             "ErpSpectrum": spectrum, "ErpField": spectrum.field_at(4000 * rpm),
-            "ErpHistory": history, "HousingResponse": dm.housing_response(flexible)}
+            "ErpHistory": history, "HousingResponse": dm.housing_response(flexible),
+            "MeshAlignment": dm.mesh_alignment(ev)}
 
 
 def _correlation_results(modal):

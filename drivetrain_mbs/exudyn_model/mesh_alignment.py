@@ -76,8 +76,8 @@ class MeshPlacement:
     misalignment : Misalignment
         What the contact sees: f_sh plus the pair's manufacturing f_ma (m).
     load_centre : float
-        Centre of the line load along gear A's shaft axis from the middle of the
-        common face, where the mesh force acts (m); 0 for an unloaded mesh. In a
+        Centre of the line load (m), where the mesh force acts: along gear A's
+        shaft axis from the middle of the common face; 0 for an unloaded mesh. In a
         converged `AlignmentSolution` it is the contact's with the last assumed
         f_sh, within the tolerance of the reported one.
     stiffness : float

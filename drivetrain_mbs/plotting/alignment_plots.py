@@ -38,7 +38,7 @@ def plot_mesh_alignment(result: MeshAlignment, axes: Sequence[Axes] | None = Non
         if mesh.line_load.size:
             ax_w.plot(mesh.axial / 1e-3, mesh.line_load / 1e3, marker=".", label=name)
             ax_w.axvline(mesh.load_centre / 1e-3, ls=":", color=ax_w.lines[-1].get_color())
-    ax_c.set(xlabel="static solution (-)", ylabel="deflection misalignment f_sh (um)",
+    ax_c.set(xlabel="static solution number", ylabel="deflection misalignment f_sh (um)",
              title=f"Coupling: {result.iterations} iterations, "
                    f"last change {result.change / 1e-9:.2g} nm")
     ax_w.set(xlabel="axial position from the face middle (mm)",
