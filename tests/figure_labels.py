@@ -9,7 +9,7 @@ unitless quantities below; internal names (``analysis.torques``,
 import re
 
 UNITLESS = frozenset({
-    "dynamic factor", "mode number",
+    "dynamic factor", "mode number", "static solution number",
     "damping measure: reduction of the peak dynamic factor", "load case", "signal", "damping case",
     "stiffness value (ISO 6336-1 method B)", "case", "mesh", "bearing",
     # the dimensionless study variables (drivetrain_mbs.studies.figures.QUANTITY_NAMES)
