@@ -11,6 +11,7 @@ from drivetrain_base.namemap import NameMap
 from ..exudyn_model import build
 from ..exudyn_model.housing_mounts import mount_loads
 from ..exudyn_model.laws import BEARING_TO_MODEL
+from ..exudyn_model.mesh_alignment import deflection_misalignment
 from ..plotting import plot_deflections
 from ..results import AXES, DOFS, Arrays, Tabulated, name_labels
 from .argument_checks import check_box, check_optional_operating
@@ -19,6 +20,7 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
     from ..components.excitation import OperatingPoint
+    from ..components.gearing.misalignment import Misalignment
     from ..exudyn_model import BuildOptions
     from ..exudyn_model.model import BuiltModel, StaticSolution
     from ..gearbox import Gearbox
@@ -84,8 +86,15 @@ class MeshLoad:
     deflection : float
         Mesh compression along the line of action (m).
     misalignment : float
-        Mesh misalignment f_ma of ISO 6336-1 (m): the relative tilt of the gears
-        in the plane of action times the common face width.
+        Unsigned deflection misalignment of the mesh (m): the relative tilt of the
+        gears about the normal of the plane of action times the common face width,
+        the separation in the transverse plane (ISO 6336-1 f_sh; the name predates
+        the signed `alignment`, equal to ``abs(alignment.in_plane) / cos(beta_b)``).
+    alignment : Misalignment or None
+        Signed f_sh along the normal line of action and f_beta_y across the plane
+        of action (`drivetrain_mbs.exudyn_model.mesh_alignment`), in the sign
+        convention of the contact grid, the one `transmission_error(...,
+        misalignment=)` takes (m); `dm.mesh_alignment` iterates it with the contact.
     """
 
     force: float
@@ -93,6 +102,7 @@ class MeshLoad:
     stiffness: float
     deflection: float
     misalignment: float
+    alignment: Misalignment | None = None
 
 
 @dataclass(frozen=True)
@@ -176,6 +186,9 @@ class StaticResult(Tabulated):
             "mesh_stiffness": (("mesh",), np.array([x.stiffness for x in m.values()]), "N/m"),
             "mesh_deflection": (("mesh",), np.array([x.deflection for x in m.values()]), "m"),
             "mesh_misalignment": (("mesh",), np.array([x.misalignment for x in m.values()]), "m"),
+            "mesh_f_sh": (("mesh",), np.array([x.alignment.in_plane for x in m.values()]), "m"),
+            "mesh_f_beta_y": (("mesh",), np.array([x.alignment.across_plane
+                                                   for x in m.values()]), "m"),
             "gear_displacement": (("gear", "axis"), np.array([x.displacement for x in g.values()]), "m"),
             "gear_tilt": (("gear", "axis"), np.array([x.tilt for x in g.values()]), "rad"),
         }
@@ -286,5 +299,6 @@ def _mesh_loads(model, solution, gears) -> dict:
             nominal_force=model.state.meshes[name].normal_force,
             stiffness=mesh.stiffness,
             deflection=solution.mesh_forces[name] / mesh.stiffness,
-            misalignment=float(abs(relative @ normal) * pair.face_width))
+            misalignment=float(abs(relative @ normal) * pair.face_width),
+            alignment=deflection_misalignment(model, name, solution.coordinates))
     return out
