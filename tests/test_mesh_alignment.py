@@ -206,3 +206,18 @@ def test_static_build_places_the_mesh_at_the_load_centre():
         expected = dm.transmission_error(box.meshes[name], abs(model.state.meshes[name].torque_a),
                                          points=180, misalignment=placement.misalignment)
         assert entry.transmission_error.value == pytest.approx(expected.value, rel=1e-12)
+
+
+def test_manufacturing_misalignment_round_trips_through_a_model_file(tmp_path):
+    box = offset_pinion(manufacturing=dm.Misalignment(in_plane=-4e-6, across_plane=2e-6))
+    box.save(tmp_path / "box.toml")
+    text = (tmp_path / "box.toml").read_text()
+    assert "manufacturing_misalignment" in text
+    back = dm.Gearbox.load(tmp_path / "box.toml")
+    assert back.meshes["G1-G2"].manufacturing_misalignment == dm.Misalignment(-4e-6, 2e-6)
+    bad = text.replace("in_plane = -4e-06", "in_plane = -4.0")
+    assert bad != text
+    (tmp_path / "bad.toml").write_text(bad)
+    with pytest.raises(ModelError) as info:
+        dm.Gearbox.load(tmp_path / "bad.toml")
+    assert info.value.path == "meshes.G1-G2.manufacturing_misalignment.in_plane"
