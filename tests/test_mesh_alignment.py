@@ -221,3 +221,39 @@ def test_manufacturing_misalignment_round_trips_through_a_model_file(tmp_path):
     with pytest.raises(ModelError) as info:
         dm.Gearbox.load(tmp_path / "bad.toml")
     assert info.value.path == "meshes.G1-G2.manufacturing_misalignment.in_plane"
+
+
+def test_housing_deflection_enters_through_the_bores():
+    """The series coupling (the housing's exact static stiffness at the bores) and the
+    flexible housing (Craig-Bampton: static constraint modes, exact in statics) give the
+    same alignment; the housing's compliance adds to f_sh (EV, 320 N m: G3-G4 from 3.9 to
+    8.8 um)."""
+    box = dm.examples.ev_two_stage()
+    rigid = dm.mesh_alignment(box, housing="rigid")
+    series = dm.mesh_alignment(box, housing="series")
+    flexible = dm.mesh_alignment(box, housing="flexible")
+    for name in box.meshes:
+        s, f = series.meshes[name], flexible.meshes[name]
+        assert f.deflection.in_plane == pytest.approx(s.deflection.in_plane, rel=1e-6)
+        assert f.load_centre == pytest.approx(s.load_centre, rel=1e-6)
+    assert (series.meshes["G3-G4"].deflection.in_plane
+            > 2 * rigid.meshes["G3-G4"].deflection.in_plane)
+
+
+def test_forced_response_takes_the_misaligned_excitation():
+    """forced_response(options=BuildOptions(mesh_misalignment="static")): each mesh source
+    is the harmonic of the STE under the alignment's misalignment, not the aligned one."""
+    box = dm.examples.ev_two_stage()
+    alignment = dm.mesh_alignment(box)
+    options = dm.BuildOptions(mesh_misalignment="static")
+    response = dm.forced_response(box, speeds=[3000 * dm.units.rpm], options=options)
+    state = box.operating_state()
+    for source in response.sources:
+        pair = box.meshes[source.mesh]
+        torque = abs(state.meshes[source.mesh].torque_a)
+        misaligned = dm.transmission_error(pair, torque, points=180,
+                                           misalignment=alignment.meshes[source.mesh].misalignment)
+        aligned = dm.transmission_error(pair, torque, points=180)
+        h = int(source.name.rsplit("x", 1)[1])
+        assert source.excitation == pytest.approx(misaligned.harmonics(h)[h], rel=1e-9)
+        assert abs(source.excitation - aligned.harmonics(h)[h]) > 1e-4 * abs(source.excitation)
