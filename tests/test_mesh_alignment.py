@@ -257,3 +257,15 @@ def test_forced_response_takes_the_misaligned_excitation():
         h = int(source.name.rsplit("x", 1)[1])
         assert source.excitation == pytest.approx(misaligned.harmonics(h)[h], rel=1e-9)
         assert abs(source.excitation - aligned.harmonics(h)[h]) > 1e-4 * abs(source.excitation)
+
+
+def test_alignment_converges_in_the_contact_samples():
+    """The default 60 samples per mesh period against 240 (EV, helical): measured 4e-5 of
+    the load centre and 2e-6 of f_sh; tolerances 1e-3 and 1e-4."""
+    box = dm.examples.ev_two_stage()
+    coarse = dm.mesh_alignment(box)
+    fine = dm.mesh_alignment(box, points=240)
+    for name in box.meshes:
+        c, f = coarse.meshes[name], fine.meshes[name]
+        assert c.load_centre == pytest.approx(f.load_centre, rel=1e-3)
+        assert c.deflection.in_plane == pytest.approx(f.deflection.in_plane, rel=1e-4)
