@@ -164,7 +164,8 @@ def _axis(model: BuiltModel, pair: GearPair) -> np.ndarray:
 
 
 def contact_placement(pair: GearPair, torque: float, flank: int, deflection: Misalignment,
-                      points: int = ALIGNMENT_POINTS) -> tuple[MeshPlacement, TransmissionError]:
+                      points: int = ALIGNMENT_POINTS
+                      ) -> tuple[MeshPlacement, TransmissionError | None]:
     """Load centre and mean stiffness of a pair under a deflection misalignment.
 
     Parameters
