@@ -19,8 +19,12 @@ with h = `MeshState.flank` (+1 or -1): the grid's axial coordinate runs along
 h e_z, since on the loaded flank the contact line advances by h h_A tan(beta_b)
 along the transverse line of action per unit length along e_z (it is normal to n,
 `GearPair.line_of_action`) and by h_A tan(beta_b) per unit z' in the grid
-(`mesh_contact`). The value is the separation along the normal line of action,
-the direction of the contact's compliances; in the transverse plane it is
+(`mesh_contact`). The same follows from the helicoid itself: a right-hand
+(left-hand) tooth at z is turned by psi = h_A z tan(beta) / r about e_z, and on the
+flank facing the positive (h = +1) or negative (h = -1) rotation the contact moves
+along the line of action away from T_A by r_b per radian of rotation in that sense,
+so s(z) = s(0) + h h_A z tan(beta_b). The value is the separation along the normal
+line of action, the direction of the contact's compliances; in the transverse plane it is
 f_sh / cos(beta_b). Across the plane of action, with p = e_z x n / |e_z x n| its
 normal, f_beta_y = h b (theta_A - theta_B) . (e_z x p): how far gear A's face end
 at z' = +b/2 moves along p relative to gear B's (reported; second order in the gap).
