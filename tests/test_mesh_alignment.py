@@ -269,3 +269,15 @@ def test_alignment_converges_in_the_contact_samples():
         c, f = coarse.meshes[name], fine.meshes[name]
         assert c.load_centre == pytest.approx(f.load_centre, rel=1e-3)
         assert c.deflection.in_plane == pytest.approx(f.deflection.in_plane, rel=1e-4)
+
+
+def test_static_with_the_static_build_reproduces_the_converged_deflection():
+    """dm.static with mesh_misalignment="static" builds the meshes at the converged load
+    centres, so its signed f_sh is the alignment's converged value (to the tolerance)."""
+    box = dm.examples.ev_two_stage()
+    alignment = dm.mesh_alignment(box)
+    result = dm.static(box, options=dm.BuildOptions(mesh_misalignment="static"))
+    for name, mesh in result.meshes.items():
+        expected = alignment.meshes[name].deflection
+        assert mesh.alignment.in_plane == pytest.approx(expected.in_plane, abs=2e-9)
+        assert mesh.alignment.across_plane == pytest.approx(expected.across_plane, abs=2e-9)
