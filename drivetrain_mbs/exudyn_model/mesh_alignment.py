@@ -266,13 +266,7 @@ def align_meshes(model: BuiltModel, *, tolerance: float = ALIGNMENT_TOLERANCE,
     SolverError
         ``cause="alignment_iteration"``: the tolerance was not met in ``max_iterations``.
     """
-    tolerance = check_real(tolerance, "tolerance", unit="m", minimum=0.0, strict_minimum=True,
-                           plausible=(1e-12, 1e-4))
-    max_iterations = check_int(max_iterations, "max_iterations", minimum=1, maximum=1000)
-    points = check_int(points, "points", minimum=8, maximum=100_000)
-    if model.options.mesh_model != "linear":
-        raise ModelError("the alignment iteration needs the linear mesh model",
-                         "options.mesh_model")
+    tolerance, max_iterations, points = _checked(model, tolerance, max_iterations, points)
     names = list(model.registry.meshes)
     solution = model.solve_static()
     current = _deflections(model, names, solution)
@@ -284,23 +278,31 @@ def align_meshes(model: BuiltModel, *, tolerance: float = ALIGNMENT_TOLERANCE,
         placements = _place_all(model, names, assumed, points)
         solution = model.solve_static()
         current = _deflections(model, names, solution)
-        result = np.array([m.in_plane for m in current.values()])
-        residual = result - x
-        change = float(np.max(np.abs(residual), initial=0.0))
-        history.append(result.copy())
-        changes.append(change)
-        if change < tolerance:
+        residual = np.array([m.in_plane for m in current.values()]) - x
+        history.append(x + residual)
+        changes.append(float(np.max(np.abs(residual), initial=0.0)))
+        if changes[-1] < tolerance:
             final = {n: replace(placements[n], deflection=current[n],
                                 misalignment=_with_manufacturing(model.box.meshes[n], current[n]))
                      for n in names}
-            return AlignmentSolution(final, iteration, change, np.array(history),
+            return AlignmentSolution(final, iteration, changes[-1], np.array(history),
                                      np.array(changes), tolerance, solution)
-        omega = _aitken(omega, previous, residual)
-        previous = residual
+        omega, previous = _aitken(omega, previous, residual), residual
         x = x + omega * residual
     raise SolverError(f"mesh alignment did not converge in {max_iterations} iterations "
                       f"(last change of f_sh {changes[-1]:.3g} m, tolerance {tolerance:.3g} m)",
                       cause="alignment_iteration")
+
+
+def _checked(model, tolerance, max_iterations, points) -> tuple[float, int, int]:
+    """The iteration's options, checked, and the linear mesh model required."""
+    if model.options.mesh_model != "linear":
+        raise ModelError("the alignment iteration needs the linear mesh model",
+                         "options.mesh_model")
+    return (check_real(tolerance, "tolerance", unit="m", minimum=0.0, strict_minimum=True,
+                       plausible=(1e-12, 1e-4)),
+            check_int(max_iterations, "max_iterations", minimum=1, maximum=1000),
+            check_int(points, "points", minimum=8, maximum=100_000))
 
 
 def _deflections(model, names, solution) -> dict[str, Misalignment]:
