@@ -13,7 +13,7 @@ aligned (``BuildOptions(mesh_misalignment="aligned")``) and with the computed
 misalignment (``"static"``), the STE peak-to-peak and the first three harmonics of
 the mesh law's transmission error (180 points), and the largest dynamic factor of
 `dm.forced_response` (three mesh harmonics, 1,000-12,000 rpm, the default damping
-spec `dm.DampingSpec()`, resolved peaks).
+spec `dm.DampingSpec()`, resolved peaks), on the rigid and on the flexible housing.
 """
 
 from __future__ import annotations
@@ -57,12 +57,12 @@ def timing(box: dm.Gearbox, repeats: int = 3) -> None:
               f"{mesh.load_centre * 1e3:+.3f} mm")
 
 
-def table(box: dm.Gearbox) -> None:
+def table(box: dm.Gearbox, housing: str = "rigid") -> None:
     """STE peak-to-peak, |e_1..3| and the maximum dynamic factor, aligned and misaligned."""
     speeds = np.linspace(1000.0, 12000.0, 45) * rpm
     rows = {}
     for mode in MODES:
-        options = dm.BuildOptions(mesh_misalignment=mode)
+        options = dm.BuildOptions(mesh_misalignment=mode, housing=housing)
         model = build(box, options=options)
         response = dm.forced_response(box, speeds=speeds, harmonics=3, options=options,
                                       damping=dm.DampingSpec())
@@ -70,6 +70,7 @@ def table(box: dm.Gearbox) -> None:
             curve = entry.transmission_error
             e = np.abs(curve.harmonics(3)[1:]) * 1e6
             rows[name, mode] = (curve.peak_to_peak * 1e6, *e, response.maximum[name])
+    print(f"housing {housing}:")
     print("| pair | mesh laws | STE p-p (µm) | e_1 (µm) | e_2 (µm) | e_3 (µm) | max K_v |")
     print("|---|---|---|---|---|---|---|")
     for (name, mode), values in rows.items():
@@ -81,7 +82,8 @@ def main() -> None:
     """Timing, then the docs table."""
     box = dm.examples.ev_two_stage()
     timing(box)
-    table(box)
+    for housing in ("rigid", "flexible"):
+        table(box, housing)
 
 
 if __name__ == "__main__":
