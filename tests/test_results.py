@@ -41,7 +41,7 @@ NOT_RESULTS = {
     "RollingBearing", "CompactStiffness", "Mount", "ShaftSegment", "BallGeometry",
     "RollerGeometry", "PointContact", "Source", "MeshLaw", "MeshGrid", "Topology",
     "OperatingState", "BearingDamping", "Material", "Region", "ToothProfile", "ToothCompliance",
-    "ShaftModel", "ModelFrame", "FrictionEntry",
+    "ShaftModel", "ModelFrame", "FrictionEntry", "Misalignment",
     # a parsed signal name (drivetrain_mbs.signal_names), a value type of the API
     "SignalName",
     # data-exchange containers (drivetrain_mbs.exchange): the content of a file read or
@@ -51,7 +51,7 @@ NOT_RESULTS = {
     "ModelError",
     # the built model and its registry (exudyn_model), solver internals and intermediates
     "BuiltModel", "Station", "HousingEntry", "MountedHousingEntry", "StaticSolution",
-    "TransientSolution", "SteadyState", "Linearization", "ContactSolution", "PeriodSolution",
+    "TransientSolution", "SteadyState", "AlignmentSolution", "Linearization", "ContactSolution", "PeriodSolution",
     "ToothPairStiffness", "StepChoice", "Refinement", "LoadedContact",
     # the reduced basis of a speed sweep and its intermediate solution (analyses.modal_basis)
     "SpeedBasis", "BearingChanges", "ReducedSweep",
@@ -68,7 +68,7 @@ EXPECTED = {
     "LoadDistribution", "StiffnessCurve", "ISO6336Result", "MeshDampingCurve", "MeshStiffness",
     "TransmissionError", "CompactError", "StepConvergence", "Spectrum", "Waterfall",
     "Correlation", "FRFEstimate", "ModeComparison", "FaceLoadDistribution", "FlankFriction",
-    "ErrorExcitation",
+    "ErrorExcitation", "MeshAlignment",
 }
 """Results the issue names (and those found today): the search must find at least these."""
 
@@ -205,7 +205,8 @@ def _analysis_results(ev):
             "ForcedResponse": dm.forced_response(ev, speeds=speeds),
             "DampingStudy": dm.damping_study(ev, torques=[160.0], speeds=speeds),
             "ErpSpectrum": spectrum, "ErpField": spectrum.field_at(4000 * rpm),
-            "ErpHistory": history, "HousingResponse": dm.housing_response(flexible)}
+            "ErpHistory": history, "HousingResponse": dm.housing_response(flexible),
+            "MeshAlignment": dm.mesh_alignment(ev)}
 
 
 def _correlation_results(modal):

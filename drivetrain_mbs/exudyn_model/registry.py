@@ -9,6 +9,7 @@ import numpy as np
 
 from ..components.shaft_fe import ShaftModel
 from ..components.gearing.transmission_error import TransmissionError
+from ..components.gearing.misalignment import Misalignment
 from .housing_items import HousingEntry
 from .mesh_friction import FrictionEntry
 from .mesh_law import MeshLaw
@@ -133,6 +134,9 @@ class MeshEntry:
         Loaded static transmission error at the static torque, if computed.
     friction : FrictionEntry or None
         Flank friction load of a pair with `GearPair.friction` (`mesh_friction`).
+    misalignment : Misalignment or None
+        Misalignment the mesh law was computed with (``mesh_misalignment="static"``),
+        None for an aligned mesh.
     """
 
     name: str
@@ -146,6 +150,7 @@ class MeshEntry:
     coordinate_node: int | None = None
     transmission_error: TransmissionError | None = None
     friction: FrictionEntry | None = None
+    misalignment: Misalignment | None = None
 
 
 @dataclass

@@ -17,7 +17,8 @@ Layout (all values SI: m, kg, s, N, rad, Pa)::
                            [.errors] pitch deviations and eccentricity (`GearErrors`)
     [meshes."<a>-<b>"]     gear_a, gear_b, center_distance, backlash, [.stiffness]
                            type = "iso6336" | "potential_energy" | "table",
-                           [.modifications.gear_a/gear_b], [.damping], [.friction]
+                           [.modifications.gear_a/gear_b], [.damping], [.friction],
+                           [.manufacturing_misalignment] in_plane, across_plane
     [bearings.<name>]      shaft, position, [bore], [.stiffness] type = "constant" (or any law's
                            kind, nested curves as sub-tables), [.catalog], [.damping]
     [disks.<name>]         shaft, position, mass, polar_inertia, diametral_inertia
@@ -65,6 +66,7 @@ from drivetrain_base.material import Material
 from ..components.gearing.mesh_damping import MeshDamping
 from ..components.gearing.mesh_models import MeshFriction, MeshStiffnessModel
 from ..components.gearing.microgeometry import PairModifications, ToothModification
+from ..components.gearing.misalignment import Misalignment
 from ..components.mounts import HousingMounts, Mount
 from ..components.shaft import Disk, Shaft, ShaftSegment
 from ..errors import ModelError
@@ -281,7 +283,8 @@ def _mesh(name: str, table: Mapping, gears: dict[str, Gear]) -> GearPair:
                 gear, f"{path}.modifications.{key}", ToothModification, exclude=()),
                 f"{path}.modifications.{key}")
         kwargs["modifications"] = _build(PairModifications, mods, f"{path}.modifications")
-    for key, cls in (("damping", MeshDamping), ("friction", MeshFriction)):
+    for key, cls in (("damping", MeshDamping), ("friction", MeshFriction),
+                     ("manufacturing_misalignment", Misalignment)):
         if key in kwargs:
             sub = _as_table(kwargs[key], f"{path}.{key}")
             kwargs[key] = _build(cls, _fields_of(sub, f"{path}.{key}", cls, exclude=()),
