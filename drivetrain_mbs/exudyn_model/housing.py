@@ -48,7 +48,8 @@ from .bearing_state import is_native
 from .frame import ModelFrame
 from .ground import Ground
 from .housing_ffrf import add_ffrf_housing
-from .housing_items import HousingEntry, bore_nodes, matrix_element, modal_node, offset_transform
+from .housing_items import (HousingEntry, bore_nodes, mass_decoupled, matrix_element, modal_node,
+                            offset_transform)
 from .housing_mounts import add_mounted_housing
 from .laws import BEARING_TO_MODEL
 from .options import BuildOptions
@@ -208,6 +209,8 @@ def _add_matrix_housing(mbs, housing, frame, seats, massless: bool = False) -> H
     if n_modes:
         nodes.append(modal_node(mbs, n_modes))
     zero = np.zeros((m, m))
+    if not massless:
+        t = mass_decoupled(t, housing.mass, n_modes)
     element = matrix_element(mbs, nodes, t, zero if massless else housing.mass,
                              housing.stiffness, zero if massless else housing.damping_matrix())
     return HousingEntry(housing, element, nodes, markers, t, m, massless=massless,

@@ -170,6 +170,58 @@ def modal_node(mbs: exu.MainSystem, count: int) -> int:
         initialCoordinates=[0.0] * count, initialCoordinates_t=[0.0] * count))
 
 
+DECOUPLE_MODAL_MASS = True
+"""Give the modal node coordinates y = q + M_qq^-1 M_qb x_b (`mass_decoupled`), so that
+the element's mass matrix has no coupling block between the modal node and the others.
+Exudyn assembles the non-zero entries of a constant mass matrix into the sparse system
+matrix and multiplies it in every residual; a dense 94 x 94 entry there costs about 4
+times one of the element's dense K or D (measured, ``python
+benchmarks/housing_transient.py``). False: the Craig-Bampton modal coordinates on the
+modal node (the benchmark's baseline)."""
+
+MASS_ZERO = 1e-12
+"""Entries of the element's mass matrix below this fraction of sqrt(M_ii M_jj) are set to
+exactly zero (round-off of the transform) and so leave Exudyn's sparse mass matrix (-)."""
+
+
+def mass_decoupled(transform: np.ndarray, mass: np.ndarray, count: int) -> np.ndarray:
+    """The transform with the last ``count`` node coordinates mass-decoupled from the rest.
+
+    Parameters
+    ----------
+    transform : numpy.ndarray
+        T, node coordinates x = T z (-, m).
+    mass : numpy.ndarray
+        M on z (kg by coordinate).
+    count : int
+        Coordinates of the last node (the modal node), 0 for none (-).
+
+    Returns
+    -------
+    numpy.ndarray
+        P T, P = [[I, 0], [G, I]] with G = M_ll^-1 M_lr of M on x: the last node then
+        carries y = x_l + G x_r and M on (x_r, y) is block diagonal, diag(M_rr - M_rl G,
+        M_ll) (the other nodes' coordinates unchanged). T itself without a modal node,
+        with a singular M_ll (massless housing) or with `DECOUPLE_MODAL_MASS` False.
+    """
+    t_inv = np.linalg.inv(transform)
+    m_x = t_inv.T @ mass @ t_inv
+    n = len(m_x) - count
+    if not DECOUPLE_MODAL_MASS or count == 0 or not np.any(m_x[n:, n:]):
+        return transform
+    p = np.eye(len(m_x))
+    p[n:, :n] = np.linalg.solve(m_x[n:, n:], m_x[n:, :n])
+    return p @ transform
+
+
+def _drop_round_off(a: np.ndarray) -> np.ndarray:
+    """A mass matrix with its round-off entries (`MASS_ZERO`) set to exactly zero."""
+    d = np.sqrt(np.abs(np.diag(a)))
+    out = np.array(a)
+    out[np.abs(out) <= MASS_ZERO * np.outer(d, d)] = 0.0
+    return out
+
+
 def matrix_element(mbs: exu.MainSystem, nodes: list[int], transform: np.ndarray,
                    mass: np.ndarray, stiffness: np.ndarray, damping: np.ndarray) -> int:
     """Constant-matrix element of (M, K, D) on housing coordinates z, nodes x = T z.
@@ -195,5 +247,6 @@ def matrix_element(mbs: exu.MainSystem, nodes: list[int], transform: np.ndarray,
     def moved(a):
         return exu.MatrixContainer(t_inv.T @ a @ t_inv)
     return mbs.AddObject(ii.ObjectGenericODE2(
-        nodeNumbers=nodes, massMatrix=moved(mass), stiffnessMatrix=moved(stiffness),
+        nodeNumbers=nodes, massMatrix=exu.MatrixContainer(_drop_round_off(t_inv.T @ mass @ t_inv)),
+        stiffnessMatrix=moved(stiffness),
         dampingMatrix=moved(damping)))

@@ -47,7 +47,7 @@ from ..errors import ModelError
 from .frame import ModelFrame
 from .ground import Ground
 from .housing_ffrf import bore_clusters, ffrf_body
-from .housing_items import HousingEntry, bore_nodes, matrix_element, modal_node
+from .housing_items import HousingEntry, bore_nodes, mass_decoupled, matrix_element, modal_node
 from .options import BuildOptions
 
 FOOT_POINT_SPREAD = 0.02
@@ -185,6 +185,7 @@ def _matrix_items(mbs, housing, frame, seats, feet):
     nodes = [frame_node] + nodes
     if m > nb:
         nodes.append(modal_node(mbs, m - nb))
+    t = mass_decoupled(t, free.mass, m - nb)
     element = matrix_element(mbs, nodes, t, free.mass, free.stiffness, free.damping_matrix())
     marker = mbs.AddMarker(ii.MarkerNodeRigid(nodeNumber=frame_node))
     entry = MountedHousingEntry(free, element, nodes, markers, t, 6 + m,
