@@ -3,9 +3,10 @@
 Run: python benchmarks/housing_transient.py [--duration 0.02]
 Issue 20: the 40-mode flexible housing at the step that gives 2 % accelerations
 (5e-6 s, docs/housing_coupling.md): wall time per simulated second on one core, target
-<= 10 s; printed first, with today's path (Exudyn's relative Newton tolerance 1e-8:
-1.9 iterations per step) measured in the same run as the baseline, alternately, the
-cheapest of three runs each, and the cost split per step at that step.
+<= 10 s; printed first, with the path before the housing element's modal mass was
+decoupled (`housing_items.DECOUPLE_MODAL_MASS` False) measured in the same run as the
+baseline, alternately, the cheapest of three runs each (wall and CPU time), the largest
+difference of the two paths' histories, and the cost split per step at that step.
 Target (issue 8): vehicle_3axis with a 40-mode flexible housing at a step of 2e-5 s in
 under 30 s of wall time per simulated second on one core. Baseline measured in the same
 run: a naive build, the housing as Exudyn's FFRF body with 120-node super-element bore
@@ -21,12 +22,14 @@ import os
 import time
 import warnings
 
+import numpy as np
+
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # one core, as the target states
 
 import drivetrain_mbs as dm  # noqa: E402
 from drivetrain_mbs.analyses.simulate import default_options  # noqa: E402
 from drivetrain_mbs.exudyn_model import build  # noqa: E402
-from drivetrain_mbs.exudyn_model import time_integration  # noqa: E402
+from drivetrain_mbs.exudyn_model import housing_items  # noqa: E402
 from drivetrain_mbs.exudyn_model.cost import seconds_per_step, step_cost_split  # noqa: E402
 
 warnings.simplefilter("ignore", DeprecationWarning)
@@ -89,14 +92,15 @@ def main() -> None:
         print(f"  {label}: {t * 1e6:.0f} us per step ({t / STEP:.1f} s per simulated second)")
 
 
-def with_tolerance(tolerance: float, run):
-    """run() with the time integration's relative Newton tolerance set to ``tolerance``."""
-    saved = time_integration.NEWTON_RELATIVE_TOLERANCE
-    time_integration.NEWTON_RELATIVE_TOLERANCE = tolerance
+def with_coupled_mass(run):
+    """run() with the housing element's modal node on the Craig-Bampton modal coordinates
+    (`housing_items.DECOUPLE_MODAL_MASS` False: the path before issue 20's decoupling)."""
+    saved = housing_items.DECOUPLE_MODAL_MASS
+    housing_items.DECOUPLE_MODAL_MASS = False
     try:
         return run()
     finally:
-        time_integration.NEWTON_RELATIVE_TOLERANCE = saved
+        housing_items.DECOUPLE_MODAL_MASS = saved
 
 
 def timed(model, duration: float) -> tuple[float, float]:
@@ -108,22 +112,38 @@ def timed(model, duration: float) -> tuple[float, float]:
 
 
 def fine_step(box, flexible, duration: float) -> None:
-    """Per-step cost at FINE_STEP: today's tolerance and the library's, alternately."""
-    model = build(box, options=flexible)
-    today, now = [], []
+    """Per-step cost at FINE_STEP: the modal mass coupled (before) and decoupled, alternately,
+    each on its own model (sensors are added per run), and the largest difference of the
+    histories relative to their maxima."""
+    before = with_coupled_mass(lambda: build(box, options=flexible))
+    after = build(box, options=flexible)
+    a_runs, b_runs = [], []
     for _ in range(3):  # alternate, so that load changes on a shared machine hit both
-        today.append(with_tolerance(1e-8, lambda: timed(model, duration)))
-        now.append(timed(model, duration))
-    a, a_cpu = min(x[0] for x in today), min(x[1] for x in today)
-    b, b_cpu = min(x[0] for x in now), min(x[1] for x in now)
+        a_runs.append(timed(before, duration))
+        b_runs.append(timed(after, duration))
+    a, a_cpu = min(x[0] for x in a_runs), min(x[1] for x in a_runs)
+    b, b_cpu = min(x[0] for x in b_runs), min(x[1] for x in b_runs)
     print(f"step {FINE_STEP:g} s, 40-mode flexible housing: {b * 1e6:.0f} us per step = "
           f"{b / FINE_STEP:.1f} s per simulated second (CPU {b_cpu * 1e6:.0f} us = "
-          f"{b_cpu / FINE_STEP:.1f} s)  [target <= 10 s]; today's path (Newton rtol 1e-8) "
-          f"{a * 1e6:.0f} us = {a / FINE_STEP:.1f} s (CPU {a_cpu * 1e6:.0f} us); ratio "
-          f"{a / b:.2f}x (CPU {a_cpu / b_cpu:.2f}x); load {os.getloadavg()[0]:.1f}", flush=True)
+          f"{b_cpu / FINE_STEP:.1f} s)  [target <= 10 s]; modal mass coupled (before) "
+          f"{a * 1e6:.0f} us = {a / FINE_STEP:.1f} s (CPU {a_cpu * 1e6:.0f} us = "
+          f"{a_cpu / FINE_STEP:.1f} s); ratio {a / b:.2f}x (CPU {a_cpu / b_cpu:.2f}x); load "
+          f"{os.getloadavg()[0]:.1f}", flush=True)
+    print(f"  largest history difference, decoupled against coupled (0.005 s from the static "
+          f"state, relative to the maximum): {history_difference(before, after):.1e}", flush=True)
     split = step_cost_split(box, flexible, duration, FINE_STEP)
     print(f"  cost per step at {FINE_STEP:g} s (us): "
           + ", ".join(f"{k} {v * 1e6:.0f}" for k, v in split.items()), flush=True)
+
+
+def history_difference(before, after) -> float:
+    """Largest |difference| / max|value| over the gear, mesh, bearing and housing histories."""
+    a, b = (m.integrate(0.005, FINE_STEP) for m in (before, after))
+    pairs = [(a.gears[k], b.gears[k]) for k in a.gears]
+    pairs += [(a.mesh_forces[k], b.mesh_forces[k]) for k in a.mesh_forces]
+    pairs += [(a.bearing_loads[k], b.bearing_loads[k]) for k in a.bearing_loads]
+    pairs += [(a.housing_points[k], b.housing_points[k]) for k in a.housing_points]
+    return max(float(np.max(np.abs(x - y)) / np.max(np.abs(x))) for x, y in pairs)
 
 
 if __name__ == "__main__":
