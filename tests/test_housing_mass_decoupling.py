@@ -59,7 +59,8 @@ def test_no_modal_node_or_no_mass_keeps_the_transform():
 def test_decoupled_element_runs_as_the_coupled_one(monkeypatch, mounted):
     box = dm.examples.vehicle_3axis()
     if mounted:
-        box = dataclasses.replace(box, housing_mounts=dm.HousingMounts(dm.Mount(2e6, damping=300.0)))
+        box = dataclasses.replace(box, housing_mounts=dm.HousingMounts(
+            dm.Mount(2e6, damping=300.0)))
     runs, nonzeros = [], []
     for flag in (False, True):
         monkeypatch.setattr(housing_items, "DECOUPLE_MODAL_MASS", flag)
