@@ -120,7 +120,24 @@ def integrate(model: BuiltModel, setup: TransientSetup, step: float,
     if steady_from is not None and setup.ramp != 0.0:
         raise ModelError("a run-up has no steady state: start it from the static state",
                          "start")
+    first = model.mbs.systemData.NumberOfSensors()
     sensors = _add_sensors(model, stations)
+    try:
+        return _run(model, setup, sensors, step, spectral_radius, start_from_static, progress,
+                    steady_from)
+    finally:  # a run's sensors go with it: kept, every later run would evaluate them too
+        _remove_sensors(model, first)
+
+
+def _remove_sensors(model, first: int) -> None:
+    """Delete the sensors from number ``first`` on (the last ones first: no renumbering)."""
+    for number in range(model.mbs.systemData.NumberOfSensors() - 1, first - 1, -1):
+        model.mbs.DeleteSensor(number)
+
+
+def _run(model, setup: TransientSetup, sensors: dict, step: float, spectral_radius: float,
+         start_from_static: bool, progress, steady_from: float | None) -> TransientSolution:
+    """The time integration of `integrate` with its sensors added."""
     duration = setup.duration
     try:
         model.set_phase("transient", setup)
