@@ -38,6 +38,7 @@ from .analyses import (CampbellResult, DampingSpec, DampingStudy, ForcedResponse
 from .analyses import (ErpField, ErpHistory, ErpSpectrum, HousingResponse, Region,  # noqa: E402
                        erp, erp_db, erp_history, erp_spectrum, housing_response,
                        surface_erp)
+from .analyses import HousingEffect, housing_effect  # noqa: E402
 from .analyses.time_step import StepChoice, StepConvergence  # noqa: E402
 from .components.bearings.series_stiffness import SeriesStiffness  # noqa: E402
 from .exudyn_model import BuildOptions  # noqa: E402
@@ -46,6 +47,8 @@ from .studies import Study, StudyInterrupted, load_study, register_analysis  # n
 __all__ = [
     "DampingSpec", "DampingStudy", "ForcedResponse", "damping_study", "forced_response",
     "TimeResponse", "compare", "simulate", "SeriesStiffness",
+    # the housing effect's sensitivity (issue 18)
+    "HousingEffect", "housing_effect",
     # the time step of time-domain runs (issue 15)
     "ResolutionWarning", "StepChoice", "StepConvergence",
     # housing noise (issue 9)

@@ -5,6 +5,7 @@ from .damping_spec import DampingSpec, article_cases
 from .damping_study import DampingStudy, damping_study
 from .comparison import Comparison
 from .forced_response import ForcedResponse, Peak, forced_response
+from .housing_effect import HousingEffect, housing_effect
 from .signals import Spectrum, Waterfall
 from .time_response import TimeResponse
 from .simulate import compare, simulate
@@ -22,6 +23,6 @@ __all__ = ["ErpField", "ErpHistory", "ErpSpectrum", "HousingResponse", "Region",
            "erp_db", "erp_history", "erp_spectrum", "housing_response", "surface_erp",
            "Comparison", "Spectrum", "TimeResponse", "Waterfall", "compare", "simulate",
            "DampingSpec", "DampingStudy", "ForcedResponse", "Peak", "article_cases",
-           "damping_study", "forced_response",
+           "damping_study", "forced_response", "HousingEffect", "housing_effect",
            "BearingLoad", "CampbellResult", "Crossing", "GearState", "Linearization", "MeshLoad",
            "ModalResult", "MountLoad", "StaticResult", "campbell", "linearize", "modal", "static"]

@@ -55,7 +55,7 @@ COUPLINGS = ("series", "flexible")
 GROUPS = ("bending_acceleration", "speed_fluctuation", "bearing_force")
 """The paper's three signal groups (its Tables 5, 6 and 7)."""
 STATISTICS = ("rms", "max")
-SAMPLES_PER_PERIOD = 32
+SAMPLES_PER_PERIOD = 16
 """Samples per period of the highest source frequency in the synthesized signals (-)."""
 
 
@@ -139,7 +139,8 @@ class HousingEffect(Tabulated):
         check_choice(statistic, "statistic", STATISTICS)
         k = _coupling_index(self.couplings, coupling)
         values = getattr(self, statistic)
-        return 100.0 * (values[k] / values[0] - 1.0)
+        with np.errstate(divide="ignore", invalid="ignore"):  # no excitation at all: NaN
+            return 100.0 * (values[k] / values[0] - 1.0)
 
     def group_change(self, coupling: Coupling = "flexible", statistic: str = "rms",
                      reduce: Literal["mean", "largest"] = "mean") -> np.ndarray:
