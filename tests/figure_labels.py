@@ -17,6 +17,9 @@ UNITLESS = frozenset({
     "undamped maximum dynamic factor (article grid)", "mesh energy share",
     "peak converged (1 = yes)", "evaluations of the peak refinement",
     "modes of the modal basis", "refinement tolerance",
+    # factors on the nominal model (drivetrain_mbs.analyses.housing_effect)
+    "mesh excitation scale", "engine excitation scale", "housing stiffness scale",
+    "bearing stiffness scale",
     # test correlation (drivetrain_mbs.correlation)
     "coherence", "MAC",
 })

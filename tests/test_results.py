@@ -66,7 +66,7 @@ EXPECTED = {
     "LoadDistribution", "StiffnessCurve", "ISO6336Result", "MeshDampingCurve", "MeshStiffness",
     "TransmissionError", "CompactError", "StepConvergence", "Spectrum", "Waterfall",
     "Correlation", "FRFEstimate", "ModeComparison", "FaceLoadDistribution", "FlankFriction",
-    "ErrorExcitation",
+    "ErrorExcitation", "HousingEffect",
 }
 """Results the issue names (and those found today): the search must find at least these."""
 
@@ -203,7 +203,10 @@ def _analysis_results(ev):
             "ForcedResponse": dm.forced_response(ev, speeds=speeds),
             "DampingStudy": dm.damping_study(ev, torques=[160.0], speeds=speeds),
             "ErpSpectrum": spectrum, "ErpField": spectrum.field_at(4000 * rpm),
-            "ErpHistory": history, "HousingResponse": dm.housing_response(flexible)}
+            "ErpHistory": history, "HousingResponse": dm.housing_response(flexible),
+            "HousingEffect": dm.housing_effect(ev, speeds=speeds[:2], harmonics=1,
+                                               mesh_scales=[0.5, 1.0], engine_scales=[1.0],
+                                               window=0.01)}
 
 
 def _correlation_results(modal):

@@ -33,6 +33,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from drivetrain_base.validation import check_choice, check_int, check_real, check_sequence
+from housing_models.catalog import resolve
+from housing_models.reduced import ReducedHousing
 from ..components.bearings.bearing import ConstantStiffness
 from ..errors import ModelError
 from ..exudyn_model import BuildOptions
@@ -298,8 +300,8 @@ def housing_effect(box: Gearbox, operating: OperatingPoint | None = None, *,
     engine_scales : sequence of float, optional
         Factors on the engine orders' amplitudes, >= 0 (-).
     housing_scale : float, optional
-        Factor on the housing's stiffness matrix (a Young's modulus factor: the
-        housing's frequencies move by its square root), > 0 (-).
+        Factor on the housing's stiffness matrix (-), > 0: a Young's modulus
+        factor, the housing's frequencies move by its square root.
     bearing_scale : float, optional
         Factor on every bearing's radial, axial and tilting stiffness, > 0 (-).
     damping : DampingSpec or {"default", "none"}, optional
@@ -404,9 +406,6 @@ def _scaled_bearing(bearing, scale: float):
 
 def _scaled_housing(reference: str, scale: float) -> Path:
     """Write (once) the housing with its stiffness times ``scale``; its path."""
-    # local: the catalog reads files, needed only for a scaled housing
-    from housing_models.catalog import resolve
-    from housing_models.reduced import ReducedHousing
     source = Path(resolve(reference))
     digest = hashlib.sha256(source.read_bytes()).hexdigest()[:16]
     target = Path(tempfile.gettempdir()) / "drivetrain_mbs_scaled_housings" / \

@@ -97,9 +97,9 @@ def plot_housing_effect(change: np.ndarray, groups: Sequence[str], speeds: np.nd
         name = f"{GROUP_LABELS[g]}: {title}"
         if len(speeds) > 1:
             plot_change_map(c[:, :, e].T, np.abs(speeds) * 30 / np.pi, mesh_scales,
-                            "input speed (rpm)", "mesh excitation scale (-)",
+                            "input speed (rpm)", "mesh excitation scale",
                             f"{name}, engine x{engine_scales[e]:g}", ax)
         else:
-            plot_change_map(c[0].T, mesh_scales, engine_scales, "mesh excitation scale (-)",
-                            "engine excitation scale (-)", name, ax)
+            plot_change_map(c[0].T, mesh_scales, engine_scales, "mesh excitation scale",
+                            "engine excitation scale", name, ax)
     return axes[0].figure

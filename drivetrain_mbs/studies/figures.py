@@ -56,6 +56,11 @@ QUANTITY_NAMES = {
     "rms": "RMS",
     "peak_to_peak": "peak-to-peak value",
     "seconds_per_step": "computing time per step",
+    # housing_effect (issue 18): changes from the rigid housing
+    "group_rms_change": "mean RMS change of the group from rigid",
+    "group_max_change": "mean maximum change of the group from rigid",
+    "group_largest_rms_change": "largest RMS change in the group from rigid",
+    "group_largest_max_change": "largest maximum change in the group from rigid",
 }
 """Readable names of the study variables (the arrays of the built-in results)."""
 
@@ -68,6 +73,8 @@ _PATH_QUANTITIES = {
     "outer_diameter": ("outer diameter", "m"), "inner_diameter": ("inner diameter", "m"),
     "face_width": ("face width", "m"), "profile_shift": ("profile shift coefficient", ""),
     "housing": ("housing coupling", ""), "duration": ("simulated time", "s"),
+    "housing_scale": ("housing stiffness scale", ""),
+    "bearing_scale": ("bearing stiffness scale", ""),
     "step": ("time step", "s"), "harmonics": ("mesh harmonics", ""),
 }
 

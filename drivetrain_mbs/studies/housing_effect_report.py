@@ -153,8 +153,8 @@ def _spread(values: np.ndarray) -> bool:
 
 
 def _label(dim: str) -> str:
-    names = {"speed": "input speed (rpm)", "mesh_scale": "mesh excitation scale (-)",
-             "engine_scale": "engine excitation scale (-)",
-             "analysis.housing_scale": "housing stiffness scale (-)",
-             "analysis.bearing_scale": "bearing stiffness scale (-)"}
+    names = {"speed": "input speed (rpm)", "mesh_scale": "mesh excitation scale",
+             "engine_scale": "engine excitation scale",
+             "analysis.housing_scale": "housing stiffness scale",
+             "analysis.bearing_scale": "bearing stiffness scale"}
     return names.get(dim, path_label(dim))
