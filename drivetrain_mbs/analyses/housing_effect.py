@@ -480,8 +480,10 @@ def _statistics(fr: ForcedResponse, mesh_scales, engine_scales, window: float):
                                    * axis[None, None, :, None], axis=2)
             else:
                 x = x[:, :, 0]
-            rms[k, i] = np.sqrt(np.mean((x - x.mean(axis=-1, keepdims=True)) ** 2, axis=-1))
+            r = np.sqrt(np.mean((x - x.mean(axis=-1, keepdims=True)) ** 2, axis=-1))
             peak[k, i] = np.max(np.abs(x), axis=-1)
+            # no excitation: the round-off of a constant is no dynamic part
+            rms[k, i] = np.where(r > 1e-12 * peak[k, i], r, 0.0)
     return (tuple(s[0] for s in signals), tuple(s[1] for s in signals),
             tuple(s[2] for s in signals), rms, peak)
 
