@@ -29,7 +29,7 @@ def plot_change_map(values: np.ndarray, x: np.ndarray, y: np.ndarray, xlabel: st
     Parameters
     ----------
     values : numpy.ndarray
-        Change (%), shape (len(y), len(x)).
+        Change (%), shape (len(y), len(x)); points that are not finite are left blank.
     x, y : numpy.ndarray
         Parameter values along the columns and rows.
     xlabel, ylabel : str
@@ -47,8 +47,8 @@ def plot_change_map(values: np.ndarray, x: np.ndarray, y: np.ndarray, xlabel: st
         The panel.
     """
     ax = given_or_new(ax, (5.0, 4.0))
-    v = np.asarray(values, dtype=float)
-    limit = max(float(np.nanmax(np.abs(v))), 1e-12)
+    v = np.where(np.isfinite(values), values, np.nan)  # no excitation at all: left blank
+    limit = max(float(np.nanmax(np.abs(v))) if np.isfinite(v).any() else 0.0, 1e-12)
     mesh = ax.pcolormesh(x, y, v, cmap="RdBu_r", vmin=-limit, vmax=limit, shading="nearest")
     ax.figure.colorbar(mesh, ax=ax, label="change from rigid housing (%)")
     if len(x) > 1 and len(y) > 1:

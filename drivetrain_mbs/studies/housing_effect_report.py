@@ -4,8 +4,10 @@
 speed, mesh and engine scale) into one long table; `housing_effect_report` writes
 it as ``housing_effect_map.csv``, a summary ``housing_effect_map.md`` (per compared
 coupling and group: range of the change, share of the map above 0 and above
-+50 %, the point of the largest rise) and maps ``housing_effect_map_<coupling>.png``
-over the two leading study parameters.
++50 %, the point of the largest rise) and maps
+``housing_effect_map_<coupling>_<x>_<y>.png`` of the mean RMS change of each group
+over the parameter pairs of `PAIRS`, the others held at 1 (scales) and at the base
+model's input speed.
 """
 
 from __future__ import annotations
@@ -59,7 +61,7 @@ def housing_effect_report(study: Study, ds: xr.Dataset, folder: str | Path) -> l
     Parameters
     ----------
     study : Study
-        The study (unused but for the registry's report signature).
+        The study (its base model's input speed is the speed held in the maps).
     ds : xarray.Dataset
         Its collected results.
     folder : str or Path
@@ -76,10 +78,10 @@ def housing_effect_report(study: Study, ds: xr.Dataset, folder: str | Path) -> l
     text = _summary(header, rows)
     atomic_write(folder / "housing_effect_map.md", text.encode())
     written.append(folder / "housing_effect_map.md")
+    speed = study.base_model.get("operating", {}).get("input_speed")
     for coupling in ds["compared"].values:
-        figure = _map_figure(ds, str(coupling))
-        if figure is not None:
-            written.append(save_figure(figure, folder / f"housing_effect_map_{coupling}.png"))
+        for name, figure in _map_figures(ds, str(coupling), speed):
+            written.append(save_figure(figure, folder / f"housing_effect_map_{coupling}_{name}.png"))
     return written
 
 
@@ -115,37 +117,48 @@ def _summary(header: list[str], rows: list[list]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _map_figure(ds: xr.Dataset, coupling: str):
-    """Mean RMS change per group over the two leading numeric study dimensions (or own)."""
+PAIRS = (("analysis.housing_scale", "analysis.bearing_scale"), ("speed", "mesh_scale"),
+         ("mesh_scale", "engine_scale"), ("speed", "analysis.housing_scale"))
+"""Parameter pairs of the map figures (x, y), drawn where both vary in the study."""
+
+
+def _map_figures(ds: xr.Dataset, coupling: str, speed: float | None) -> list:
+    """Mean RMS change per group over each pair of `PAIRS` present, the rest held nominal."""
     import matplotlib.pyplot as plt
     change = ds["group_rms_change"].sel(compared=coupling)
-    axes_dims = [d for d in change.dims if d != "group" and change.sizes[d] > 1
-                 and change[d].dtype.kind in "iuf"][:2]
-    if len(axes_dims) < 2:
-        return None
-    held = {d: _nominal(change[d].values) for d in change.dims
-            if d not in axes_dims and d != "group"}
-    fig, axes = plt.subplots(1, len(GROUP_LABELS), figsize=(5.2 * len(GROUP_LABELS), 4.2),
-                             squeeze=False)
-    for ax, group in zip(axes[0], GROUP_LABELS):
-        part = change.sel(group=group).sel(held, method="nearest").transpose(*axes_dims[::-1])
-        x, y = (np.asarray(part[d].values, dtype=float) for d in axes_dims)
-        x, y = [v * 30.0 / np.pi if d == "speed" else v for v, d in zip((x, y), axes_dims)]
-        fixed = ", ".join(f"{_label(d)} {float(v):g}" for d, v in held.items())
-        plot_change_map(part.values, x, y, _label(axes_dims[0]), _label(axes_dims[1]),
-                        f"{GROUP_LABELS[group]}\n{coupling} vs rigid, RMS ({fixed})", ax,
-                        logx=_spread(x), logy=_spread(y))
-    fig.tight_layout()
-    return fig
+    figures = []
+    for pair in PAIRS:
+        if not all(d in change.dims and change.sizes[d] > 1 for d in pair):
+            continue
+        held = {d: _nominal(change[d].values, speed if d == "speed" else 1.0)
+                for d in change.dims if d not in pair and d != "group"}
+        fig, axes = plt.subplots(1, len(GROUP_LABELS), figsize=(5.2 * len(GROUP_LABELS), 4.4),
+                                 squeeze=False)
+        fixed = ", ".join(f"{_label(d).split(' (')[0]} {_shown(d, v):g}"
+                          for d, v in held.items())
+        for ax, group in zip(axes[0], GROUP_LABELS):
+            part = change.sel(group=group).sel(held).transpose(*pair[::-1])
+            x, y = (_shown(d, np.asarray(part[d].values, dtype=float)) for d in pair)
+            plot_change_map(part.values, x, y, _label(pair[0]), _label(pair[1]),
+                            f"{GROUP_LABELS[group]}: {coupling} vs rigid, RMS", ax,
+                            logx=_spread(x), logy=_spread(y))
+        fig.suptitle(f"held: {fixed}", fontsize=9)
+        fig.tight_layout()
+        figures.append(("_".join(d.split(".")[-1] for d in pair), fig))
+    return figures
 
 
-def _nominal(values: np.ndarray):
-    """The value nearest 1 of a scale, the middle one of other dimensions."""
+def _shown(dim: str, value):
+    """Speeds in rpm on the figures, everything else as stored."""
+    return value * 30.0 / np.pi if dim == "speed" else value
+
+
+def _nominal(values: np.ndarray, target: float | None):
+    """The value nearest the target (1 for scales, the model's speed), else the middle one."""
     values = np.asarray(values)
-    if values.dtype.kind not in "iuf":
-        return values[0]
-    return values[int(np.argmin(np.abs(values - 1.0)))] if np.any(values > 0) and \
-        values.max() <= 100 else values[len(values) // 2]
+    if values.dtype.kind not in "iuf" or target is None:
+        return values[len(values) // 2]
+    return values[int(np.argmin(np.abs(values - target)))]
 
 
 def _spread(values: np.ndarray) -> bool:
