@@ -19,6 +19,33 @@ GROUP_LABELS = {"bending_acceleration": "gear bending acceleration",
 """Axis text of the paper's signal groups."""
 LEVELS = (0.0, 50.0, 100.0)
 """Contours drawn on a map: the sign change and the paper's +50 % and +100 % (%)."""
+COLOUR_LIMIT = 150.0
+"""Largest change the colours tell apart (%): beyond, resonance crossings of several
+hundred percent would leave the paper's range (+50 to +100 %) in one colour."""
+
+
+def _positions(values: np.ndarray, log: bool) -> np.ndarray:
+    """Where a map's points are drawn: at their values when evenly spaced, else evenly.
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        The parameter values (-).
+    log : bool
+        Logarithmic spacing was asked for (evenly in log counts as even).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``values`` itself, or 0, 1, 2, ... (the caller labels the ticks).
+    """
+    values = np.asarray(values, dtype=float)
+    if len(values) < 3:
+        return values
+    steps = np.diff(np.log(values) if log and np.all(values > 0) else values)
+    if np.all(steps > 0) and steps.max() <= 1.5 * steps.min():
+        return values
+    return np.arange(len(values), dtype=float)
 
 
 def plot_change_map(values: np.ndarray, x: np.ndarray, y: np.ndarray, xlabel: str,
@@ -39,7 +66,9 @@ def plot_change_map(values: np.ndarray, x: np.ndarray, y: np.ndarray, xlabel: st
     ax : matplotlib Axes, optional
         Where to draw; new figure when omitted.
     logx, logy : bool, optional
-        Logarithmic axes.
+        The values are meant on a logarithmic scale: evenly spaced in log, they are
+        drawn at their logs' positions; values not evenly spaced (either way) are
+        drawn at even positions with their values as tick labels.
 
     Returns
     -------
@@ -49,16 +78,26 @@ def plot_change_map(values: np.ndarray, x: np.ndarray, y: np.ndarray, xlabel: st
     ax = given_or_new(ax, (5.0, 4.0))
     v = np.where(np.isfinite(values), values, np.nan)  # no excitation at all: left blank
     limit = max(float(np.nanmax(np.abs(v))) if np.isfinite(v).any() else 0.0, 1e-12)
-    mesh = ax.pcolormesh(x, y, v, cmap="RdBu_r", vmin=-limit, vmax=limit, shading="nearest")
-    ax.figure.colorbar(mesh, ax=ax, label="change from rigid housing (%)")
+    limit = min(limit, COLOUR_LIMIT)
+    px, py = (_positions(a, log) for a, log in ((x, logx), (y, logy)))
+    mesh = ax.pcolormesh(px, py, v, cmap="RdBu_r", vmin=-limit, vmax=limit, shading="nearest")
+    ax.figure.colorbar(mesh, ax=ax, label="change from rigid housing (%)", extend="both")
     if len(x) > 1 and len(y) > 1:
         levels = [lv for lv in LEVELS if np.nanmin(v) < lv < np.nanmax(v)]
         if levels:
-            lines = ax.contour(x, y, v, levels=levels, colors="k",
-                               linestyles=["-", "--", ":"][:len(levels)])
+            styles = {0.0: "-", 50.0: "--", 100.0: ":"}
+            lines = ax.contour(px, py, v, levels=levels, colors="k",
+                               linestyles=[styles[lv] for lv in levels])
             ax.clabel(lines, fmt="%+.0f %%", fontsize=7)
-    ax.set_xscale("log" if logx else "linear")
-    ax.set_yscale("log" if logy else "linear")
+    for set_ticks, set_labels, p, a in ((ax.set_xticks, ax.set_xticklabels, px, x),
+                                        (ax.set_yticks, ax.set_yticklabels, py, y)):
+        if p is not a:   # drawn evenly: label the points with their values
+            set_ticks(p)
+            set_labels([f"{value:g}" for value in a])
+    if px is x and logx:
+        ax.set_xscale("log")
+    if py is y and logy:
+        ax.set_yscale("log")
     ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
     return ax
 
