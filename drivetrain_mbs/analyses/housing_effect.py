@@ -360,7 +360,8 @@ def _checked(couplings, housing_series, mesh_scales, engine_scales, housing_scal
     return tuple(couplings), scales[0], scales[1]
 
 
-def scaled_gearbox(box: Gearbox, housing_scale: float = 1.0, bearing_scale: float = 1.0):
+def scaled_gearbox(box: Gearbox, housing_scale: float = 1.0,
+                   bearing_scale: float = 1.0) -> Gearbox:
     """The gearbox with its housing stiffness and bearing stiffnesses scaled.
 
     Parameters
