@@ -13,6 +13,7 @@ model's input speed.
 from __future__ import annotations
 
 import csv
+import io
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -86,7 +87,6 @@ def housing_effect_report(study: Study, ds: xr.Dataset, folder: str | Path) -> l
 
 
 def _write_csv(path: Path, header: list[str], rows: list[list]) -> Path:
-    import io
     buffer = io.StringIO()
     writer = csv.writer(buffer)
     writer.writerow(header)
