@@ -127,6 +127,16 @@ def test_small_study_map_structure(tmp_path, vehicle):
     assert stored == pytest.approx(direct.group_change("flexible")[2, 0, 0, 0], rel=1e-9)
 
 
+def test_series_only_has_no_housing_modes(vehicle):
+    """Without the flexible coupling the energy arrays are empty and `mechanism` says why."""
+    series = dm.housing_effect(vehicle, speeds=[SPEED], harmonics=1, couplings=("series",),
+                               window=0.01)
+    assert series.modal_energy.shape == (1, len(series.sources), 0)
+    assert series.to_arrays().to_dataset()["static_energy"].shape == (1, len(series.sources))
+    with pytest.raises(ModelError, match="flexible"):
+        series.mechanism()
+
+
 def test_bad_arguments_are_refused_before_work(vehicle):
     with pytest.raises(ModelError, match="couplings"):
         dm.housing_effect(vehicle, speeds=[SPEED], couplings=("rigid",))

@@ -192,7 +192,15 @@ class HousingEffect(Tabulated):
         list of tuple
             (source, source frequency (Hz), share of all modes in the housing's
             strain energy (-), mode index, its fixed-interface frequency (Hz)).
+
+        Raises
+        ------
+        ModelError
+            Computed without the flexible coupling.
         """
+        if not len(self.housing_frequencies):
+            raise ModelError("computed without the flexible coupling: no housing modes",
+                             "couplings")
         share = self.energy_share()[speed_index]
         f = self.source_factors * abs(self.speeds[speed_index]) / (2 * math.pi)
         out = []
@@ -327,8 +335,9 @@ def housing_effect(box: Gearbox, operating: OperatingPoint | None = None, *,
                            housing_modes) for c in ("rigid",) + couplings]
     stats = [_statistics(r, mesh_scales, engine_scales, window) for r in responses]
     names, groups, units = stats[0][0], stats[0][1], stats[0][2]
-    energy = _housing_energy(_flexible_of(responses, ("rigid",) + couplings))
     first = responses[0]
+    energy = _housing_energy(_flexible_of(responses, ("rigid",) + couplings),
+                             (len(speeds), len(first.sources)))
     return HousingEffect(speeds, ("rigid",) + couplings, names, groups, units, mesh_scales,
                          engine_scales, np.array([s[3] for s in stats]),
                          np.array([s[4] for s in stats]),
@@ -495,10 +504,13 @@ def _times(frequencies: np.ndarray, window: float) -> np.ndarray:
     return np.linspace(0.0, window, int(math.ceil(window * top * SAMPLES_PER_PERIOD)) + 1)
 
 
-def _housing_energy(fr: ForcedResponse | None):
-    """Fixed-interface frequencies, modal and static strain energy of the flexible housing."""
+def _housing_energy(fr: ForcedResponse | None, shape: tuple[int, int]):
+    """Fixed-interface frequencies, modal and static strain energy of the flexible housing.
+
+    Without a flexible coupling: no modes, (speed, source, 0) and zero static energy.
+    """
     if fr is None or fr.housing_response is None:
-        return np.zeros(0), np.zeros((len(fr.speeds) if fr else 0, 0, 0)), np.zeros((0, 0))
+        return np.zeros(0), np.zeros(shape + (0,)), np.zeros(shape)
     housing = fr.linearization.model.registry.housing.housing
     K, M = housing.stiffness, housing.mass
     nb = 6 * len(housing.bores)
