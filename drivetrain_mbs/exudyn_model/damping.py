@@ -9,7 +9,10 @@ items, so that both domains describe one model:
 - bearing damping replaces the spring-dampers' damping matrices;
 - mesh damping replaces the mesh laws' coefficient (mean value, proportional to
   the stiffness for the ``time_varying`` model);
-- a flexible housing keeps its own damping unless ``DampingSpec.housing`` is False.
+- a flexible housing, and the static housing of the coupled series coupling
+  (`housing.static_damping`), keep their own damping unless
+  ``DampingSpec.housing`` is False; the per-bore series coupling puts each
+  bearing's damping in series with its bore's (`series_damping`).
 
 Outside time integration the builder's values (the components' own damping)
 are restored.
@@ -108,7 +111,8 @@ def damped_law(model: BuiltModel, name: str, law: MeshLaw,
 
 
 def set_housing_damping(model: BuiltModel, phase: Phase, spec: DampingSpec | None) -> None:
-    """A flexible housing's own damping: off in time integration when the spec says so.
+    """A housing's own damping (flexible, or the coupled series coupling's static housing):
+    off in time integration when the spec says so.
 
     Parameters
     ----------
@@ -120,11 +124,12 @@ def set_housing_damping(model: BuiltModel, phase: Phase, spec: DampingSpec | Non
         The damping of time integration (``housing=False`` removes the housing's).
     """
     entry = model.registry.housing
-    if entry is None or entry.massless:
+    if entry is None:
         return
     off = phase == "transient" and spec is not None and not spec.housing
     if off == entry.damping_off:  # set only on a change: the item keeps its matrices
         return
-    d = np.zeros_like(entry.housing.mass) if off else entry.housing.damping_matrix()
+    d = entry.damping_matrix()
+    d = np.zeros_like(d) if off else d
     entry.set_damping(model.mbs, d)
     entry.damping_off = off

@@ -173,11 +173,14 @@ def _seats(box, housing, laws: bool = True) -> dict:
 
 def add_static_housing(mbs: exu.MainSystem, box: Gearbox, housing: ReducedHousing,
                        frame: ModelFrame) -> HousingEntry:
-    """The housing's static stiffness on massless bore nodes (coupled series coupling).
+    """The housing's static stiffness and damping on massless bore nodes (coupled series).
 
     The Craig-Bampton stiffness without its modes is the housing's exact static
     stiffness on the bore coordinates (the constraint modes carry the static
-    response), with the coupling between bores; no mass, no damping.
+    response), with the coupling between bores; no mass. Its damping is the
+    full housing's on the bore coordinates (`static_damping`), so that each
+    bearing's spring-damper acts in series with the housing's spring and
+    damper through the bore node (comprehensive damping).
 
     Parameters
     ----------
@@ -195,11 +198,44 @@ def add_static_housing(mbs: exu.MainSystem, box: Gearbox, housing: ReducedHousin
     HousingEntry
         Items, bearing markers, transform; ``massless`` set.
     """
-    return _add_matrix_housing(mbs, housing.truncated(0), frame, _seats(box, housing),
-                               massless=True)
+    damping = static_damping(housing)
+    entry = _add_matrix_housing(mbs, housing.truncated(0), frame, _seats(box, housing),
+                                massless=True, damping=damping)
+    entry.own_damping = damping
+    return entry
 
 
-def _add_matrix_housing(mbs, housing, frame, seats, massless: bool = False) -> HousingEntry:
+def static_damping(housing: ReducedHousing) -> np.ndarray:
+    """The housing's damping seen by static bore motions: its bore-coordinate block.
+
+    The flexible housing's dynamic stiffness on the bore coordinates b is the
+    Schur complement of Z(w) = K + i w D - w^2 M over the modal coordinates q.
+    Craig-Bampton constraint modes are static modes, K_bq = 0, so Z_bq = O(w) and
+
+        Z_b(w) = K_bb + i w D_bb + O(w^2)
+
+    (the O(w^2) terms: the inertia the static housing leaves out, and damping
+    terms smaller by (f / f_1)^2 or of second order in D). D_bb is therefore the
+    static housing's damping exact to first order in the frequency, as K_bb is its
+    stiffness; Rayleigh damping beta K gives beta K_bb, a modal ratio the
+    static-mode projection of the modal damping.
+
+    Parameters
+    ----------
+    housing : ReducedHousing
+        The housing with its modes (its `damping` model on the full matrices).
+
+    Returns
+    -------
+    numpy.ndarray, shape (6 n_bores, 6 n_bores)
+        D_bb (N s/m, N s, N m s/rad by coordinate).
+    """
+    m = 6 * len(housing.bores)
+    return housing.damping_matrix()[:m, :m]
+
+
+def _add_matrix_housing(mbs, housing, frame, seats, massless: bool = False,
+                        damping: np.ndarray | None = None) -> HousingEntry:
     m, n_modes = housing.n_coordinates, housing.n_modes
     blocks, nodes, markers, bearing_nodes = bore_nodes(mbs, housing, frame, seats)
     t = np.eye(m)
@@ -208,8 +244,9 @@ def _add_matrix_housing(mbs, housing, frame, seats, massless: bool = False) -> H
     if n_modes:
         nodes.append(modal_node(mbs, n_modes))
     zero = np.zeros((m, m))
+    damping = housing.damping_matrix() if damping is None else damping
     element = matrix_element(mbs, nodes, t, zero if massless else housing.mass,
-                             housing.stiffness, zero if massless else housing.damping_matrix())
+                             housing.stiffness, damping)
     return HousingEntry(housing, element, nodes, markers, t, m, massless=massless,
                         bearing_nodes=bearing_nodes)
 

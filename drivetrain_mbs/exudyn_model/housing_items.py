@@ -69,6 +69,11 @@ class HousingEntry:
     damping_off : bool
         The housing's own damping is switched off (a time integration with
         ``DampingSpec(housing=False)``).
+    own_damping : numpy.ndarray or None
+        The housing's damping on its coordinates when it is not
+        ``housing.damping_matrix()``: the coupled series coupling's static housing
+        carries the full housing's damping on the bore coordinates
+        (`housing.static_damping`).
     """
 
     housing: ReducedHousing
@@ -81,6 +86,17 @@ class HousingEntry:
     massless: bool = False
     bearing_nodes: dict = field(default_factory=dict)
     damping_off: bool = False
+    own_damping: np.ndarray | None = None
+
+    def damping_matrix(self) -> np.ndarray:
+        """The housing's own damping on its coordinates (N s/m by coordinate).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m, m)
+            `own_damping` if set, else the housing model's damping matrix.
+        """
+        return self.housing.damping_matrix() if self.own_damping is None else self.own_damping
 
     def housing_coordinates(self, q_nodes: np.ndarray) -> np.ndarray:
         """Housing coordinates from the Exudyn node coordinates (any trailing shape).
