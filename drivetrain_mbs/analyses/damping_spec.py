@@ -132,7 +132,8 @@ class DampingSpec:
         for name, bearing in model.box.bearings.items():
             spec = self.bearing if self.bearing is not None else bearing.damping
             if spec is not None:
-                idx, block = model.place_bearing_block(name, model.bearing_damping(name, spec)[1])
+                d_b = model.bearing_damping(name, spec, housing=self.housing)[1]
+                idx, block = model.place_bearing_block(name, d_b)
                 d[np.ix_(idx, idx)] += block
         if self.housing and model.registry.housing is not None:
             h = model.housing_selector()

@@ -28,7 +28,8 @@ from ..gearbox import Gearbox
 from .containers import matrix
 from .frame import ModelFrame
 from .ground import Ground
-from .housing import add_flexible_housing, add_static_housing, load_housing, series_gearbox
+from .housing import (add_flexible_housing, add_static_housing, load_housing, series_gearbox,
+                      series_damping_compliances)
 from .kinematics import mesh_coefficients, shaft_transform
 from .laws import bearing_damping_6x6, bearing_stiffness_6x6
 from .mesh_friction import add_mesh_friction
@@ -81,6 +82,9 @@ def build(box: Gearbox, operating: OperatingPoint | None = None,
     for bearing in box.bearings.values():
         speed = state.shaft_speed[bearing.shaft]
         reg.bearings[bearing.name] = _add_bearing(mbs, ground, bearing, reg, speed)
+    if coupling == "series" and options.housing_series == "per_bore":  # comprehensive damping
+        for name, c_d in series_damping_compliances(box, housing, frame).items():
+            reg.bearings[name].extra["bore_damping_compliance"] = c_d
     for name, pair in box.meshes.items():
         reg.meshes[name] = _add_mesh(mbs, ground, pair, state.meshes[name], reg, frame, options)
         add_mesh_friction(mbs, box, state, reg, frame, options, name)

@@ -72,10 +72,12 @@ def set_bearing_damping(model: BuiltModel, phase: Phase, spec: DampingSpec | Non
     """
     for name, part in model.registry.bearings.items():
         own = model.box.bearings[name].damping
-        chosen = own
-        if phase == "transient" and spec is not None and spec.bearing is not None:
-            chosen = spec.bearing
-        d = np.zeros((6, 6)) if chosen is None else model.bearing_damping(name, chosen)[1]
+        chosen, housing = own, True
+        if phase == "transient" and spec is not None:
+            chosen = own if spec.bearing is None else spec.bearing
+            housing = spec.housing
+        d = (np.zeros((6, 6)) if chosen is None
+             else model.bearing_damping(name, chosen, housing=housing)[1])
         model.mbs.SetObjectParameter(part.item, "damping", d.tolist())
 
 

@@ -52,6 +52,7 @@ from .housing_items import HousingEntry, bore_nodes, matrix_element, modal_node,
 from .housing_mounts import add_mounted_housing
 from .laws import BEARING_TO_MODEL
 from .options import BuildOptions
+from .series_damping import bore_damping_compliance
 
 _CACHE: dict = {}
 
@@ -108,13 +109,41 @@ def series_gearbox(box: Gearbox, housing: ReducedHousing, frame: ModelFrame) -> 
     """
     bearings = []
     for b in box.bearings.values():
-        bore = housing.bores[b.bore_name]
-        point = box.shafts[b.shaft].point(b.position)
-        t = offset_transform(frame.rotation, np.subtract(point, bore.position))
-        c_model = t @ housing.bore_compliance(b.bore_name) @ t.T
-        c5 = c_model[np.ix_(BEARING_TO_MODEL, BEARING_TO_MODEL)]
+        c5 = _at_bearing(box, housing, frame, b, housing.bore_compliance(b.bore_name))
         bearings.append(dataclasses.replace(b, stiffness=SeriesStiffness(b.stiffness, c5)))
     return dataclasses.replace(box, bearings=bearings)
+
+
+def series_damping_compliances(box: Gearbox, housing: ReducedHousing,
+                               frame: ModelFrame) -> dict:
+    """Per bearing its bore's damping compliance C_D in the bearing frame (per-bore series).
+
+    Parameters
+    ----------
+    box : Gearbox
+        The gearbox.
+    housing : ReducedHousing
+        Its reduced housing.
+    frame : ModelFrame
+        The model frame.
+
+    Returns
+    -------
+    dict
+        Bearing name -> (5, 5) C_D (`series_damping.bore_damping_compliance`), moved
+        to the bearing centre and into the law frame like the bore compliance.
+    """
+    return {b.name: _at_bearing(box, housing, frame, b,
+                                bore_damping_compliance(housing, b.bore_name))
+            for b in box.bearings.values()}
+
+
+def _at_bearing(box, housing, frame, bearing, matrix6) -> np.ndarray:
+    """A bore-centre 6x6 compliance (housing frame) at the bearing centre, law frame (5x5)."""
+    bore = housing.bores[bearing.bore_name]
+    point = box.shafts[bearing.shaft].point(bearing.position)
+    t = offset_transform(frame.rotation, np.subtract(point, bore.position))
+    return (t @ matrix6 @ t.T)[np.ix_(BEARING_TO_MODEL, BEARING_TO_MODEL)]
 
 
 def add_flexible_housing(mbs: exu.MainSystem, ground: Ground, box: Gearbox,

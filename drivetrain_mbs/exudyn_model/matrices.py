@@ -10,6 +10,7 @@ from ..errors import ModelError
 from .bearing_state import bearing_displacement, is_native, tangent_6x6
 from .kinematics import mesh_coefficients, shaft_transform
 from .laws import BEARING_TO_MODEL, bearing_damping_6x6, bearing_stiffness_6x6
+from .series_damping import series_damping
 
 
 class ModelMatrices:
@@ -105,8 +106,13 @@ class ModelMatrices:
         cache[group] = out
         return out
 
-    def bearing_damping(self, name: str, damping: BearingDamping) -> tuple[np.ndarray, np.ndarray]:
+    def bearing_damping(self, name: str, damping: BearingDamping,
+                        housing: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """A viscous bearing damping placed in full coordinates.
+
+        With the per-bore series coupling the bearing's damper acts in series with
+        its bore's spring and damper (`series_damping`): the comprehensive damping
+        of the connector, at the bearing's tangent at the static state.
 
         Parameters
         ----------
@@ -114,14 +120,33 @@ class ModelMatrices:
             Bearing name.
         damping : BearingDamping
             Translational (x, y radial, z axial) and rotational components.
+        housing : bool, optional
+            Include the housing's own damping in the per-bore series
+            (`DampingSpec.housing`); the bearing damper stays in series with the
+            bore's spring either way.
 
         Returns
         -------
         tuple of numpy.ndarray
             (indices (6,), 6x6 damping in model coordinates) (N s/m, N m s/rad).
         """
+        part = self.registry.bearings[name]
         d = bearing_damping_6x6(damping)
-        return np.arange(6) + self.coordinate_index(self.registry.bearings[name].station), d
+        c_d = part.extra.get("bore_damping_compliance")
+        if c_d is not None:
+            idx = list(BEARING_TO_MODEL)
+            d[np.ix_(idx, idx)] = self._series_damping(name, d[np.ix_(idx, idx)],
+                                                       c_d if housing else 0.0 * c_d)
+        return np.arange(6) + self.coordinate_index(part.station), d
+
+    def _series_damping(self, name: str, d5: np.ndarray, c_d: np.ndarray) -> np.ndarray:
+        """Per-bore series damping at the bearing law's tangent in the static state."""
+        law = self.box.bearings[name].stiffness          # SeriesStiffness
+        static, speed = self.static_solution, self.registry.bearings[name].extra["speed"]
+        u5 = (np.zeros(5) if static is None
+              else bearing_displacement(self, name, static.coordinates))
+        k_b = law.law.stiffness_matrix(law.deformation(u5, speed), speed)
+        return series_damping(k_b, law.compliance, d5, c_d)
 
     def bearing_selector(self, name: str) -> np.ndarray:
         """Rows giving a bearing's journal motion relative to its seat: station minus bore.
