@@ -28,8 +28,8 @@ from ..gearbox import Gearbox
 from .containers import matrix
 from .frame import ModelFrame
 from .ground import Ground
-from .housing import (add_flexible_housing, add_static_housing, load_housing, series_gearbox,
-                      series_damping_compliances)
+from .housing import (add_bearing_masses, add_flexible_housing, add_static_housing,
+                      load_housing, series_damping_compliances, series_gearbox)
 from .kinematics import mesh_coefficients, shaft_transform
 from .laws import bearing_damping_6x6, bearing_stiffness_6x6
 from .mesh_friction import add_mesh_friction
@@ -79,6 +79,7 @@ def build(box: Gearbox, operating: OperatingPoint | None = None,
     elif coupling == "series" and options.housing_series == "coupled":
         reg.housing = add_static_housing(mbs, box, housing, frame)
     _add_bodies(mbs, box, reg)
+    add_bearing_masses(mbs, box, reg.housing)
     for bearing in box.bearings.values():
         speed = state.shaft_speed[bearing.shaft]
         reg.bearings[bearing.name] = _add_bearing(mbs, ground, bearing, reg, speed)

@@ -36,6 +36,7 @@ import dataclasses
 from pathlib import Path
 
 import exudyn as exu
+import exudyn.itemInterface as ii
 import numpy as np
 from housing_models.catalog import resolve
 from housing_models.reduced import ReducedHousing
@@ -340,3 +341,40 @@ def housing_coordinates(model: BuiltModel, q: np.ndarray) -> np.ndarray:
         raise ModelError("the model has no flexible housing", "options.housing")
     start = 6 * len(model.registry.stations())
     return entry.housing_coordinates(np.asarray(q)[start:start + entry.size])
+
+
+def add_bearing_masses(mbs: exu.MainSystem, box: Gearbox, entry: HousingEntry | None) -> None:
+    """The bearings' mass points (`Bearing.outer_mass`) on their bore nodes.
+
+    Each is a constant mass matrix diag(m, m, m, 0, 0, 0) on the bore node at the
+    bearing centre (translations of the model frame); the node moves with the
+    flexible housing or, in the coupled series coupling, between the bearing and
+    the static housing. A rigid housing holds the bore: the mass has no effect.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The system.
+    box : Gearbox
+        The gearbox (per-bore series: raises for a mass, there is no bore node).
+    entry : HousingEntry or None
+        The housing's entry (None: rigid housing or per-bore series).
+    """
+    for b in box.bearings.values():
+        if not b.outer_mass:
+            continue
+        if isinstance(b.stiffness, SeriesStiffness):
+            raise ModelError("a bearing mass point needs a bore node: the per-bore series "
+                             "coupling has none (use housing_series='coupled' or the "
+                             "flexible housing)", f"bearings.{b.name}.outer_mass")
+        if entry is None:
+            continue
+        node = entry.bearing_nodes.get(b.name)
+        if node is None:
+            raise ModelError("the FFRF housing element has no bore nodes for mass points: "
+                             "use housing_element='matrix'", f"bearings.{b.name}.outer_mass")
+        m = float(b.outer_mass)
+        mbs.AddObject(ii.ObjectGenericODE2(
+            nodeNumbers=[node], massMatrix=exu.MatrixContainer(np.diag([m, m, m, 0.0, 0.0, 0.0])),
+            stiffnessMatrix=exu.MatrixContainer(np.zeros((6, 6))),
+            dampingMatrix=exu.MatrixContainer(np.zeros((6, 6)))))

@@ -18,8 +18,9 @@ Layout (all values SI: m, kg, s, N, rad, Pa)::
     [meshes."<a>-<b>"]     gear_a, gear_b, center_distance, backlash, [.stiffness]
                            type = "iso6336" | "potential_energy" | "table",
                            [.modifications.gear_a/gear_b], [.damping], [.friction]
-    [bearings.<name>]      shaft, position, [bore], [.stiffness] type = "constant" (or any law's
-                           kind, nested curves as sub-tables), [.catalog], [.damping]
+    [bearings.<name>]      shaft, position, [bore], [outer_mass], [.stiffness]
+                           type = "constant" (or any law's kind, nested curves as
+                           sub-tables), [.catalog], [.damping]
     [disks.<name>]         shaft, position, mass, polar_inertia, diametral_inertia
 
 Every problem (invalid TOML, an unknown key, a missing field, a wrong type, a

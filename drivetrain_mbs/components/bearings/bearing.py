@@ -293,6 +293,10 @@ class Bearing:
     bore : str or None, optional
         Name of the housing bore (interface) the outer ring sits in; None: the
         bearing's own name (see `bore_name`).
+    outer_mass : float or None, optional
+        Mass point on the housing side: the outer ring and the bore region moving
+        with it, lumped at the bearing centre on the bore node (kg; translations
+        only). Acts with the flexible and the coupled series couplings; None for none.
     """
 
     name: str
@@ -302,6 +306,7 @@ class Bearing:
     damping: BearingDamping | None = None
     catalog: BearingCatalog | None = None
     bore: str | None = None
+    outer_mass: float | None = None
 
     def __post_init__(self) -> None:
         name = check_name(self.name, "bearings")
@@ -317,6 +322,10 @@ class Bearing:
             check_instance(self.catalog, f"{base}.catalog", BearingCatalog, "a BearingCatalog")
         if self.bore is not None:
             check_name(self.bore, f"{base}.bore")
+        if self.outer_mass is not None:
+            object.__setattr__(self, "outer_mass", check_real(
+                self.outer_mass, f"{base}.outer_mass", unit="kg", minimum=0.0,
+                plausible=(1e-3, 1e3)))
 
     @property
     def bore_name(self) -> str:
