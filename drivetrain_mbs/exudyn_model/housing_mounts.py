@@ -84,6 +84,8 @@ class MountedHousingEntry(HousingEntry):
         Bearing name -> its bore node (``"matrix"`` element only).
     damping_off : bool
         The housing's own damping is switched off.
+    own_damping : numpy.ndarray or None
+        Always None (the free housing's damping model).
     frame_node : int
         The frame's rigid node.
     mounts : dict

@@ -294,9 +294,10 @@ class Bearing:
         Name of the housing bore (interface) the outer ring sits in; None: the
         bearing's own name (see `bore_name`).
     outer_mass : float or None, optional
-        Mass point on the housing side: the outer ring and the bore region moving
-        with it, lumped at the bearing centre on the bore node (kg; translations
-        only). Acts with the flexible and the coupled series couplings; None for none.
+        Mass point on the housing side (kg): the outer ring and the bore region
+        moving with it, lumped at the bearing centre on the bore node
+        (translations only). Acts with the flexible and the coupled series
+        couplings; None for none.
     """
 
     name: str
