@@ -94,3 +94,22 @@ def test_mass_points_in_model_files_and_input_errors(vehicle, tmp_path):
         build(heavy, options=BuildOptions(housing="series", housing_series="per_bore"))
     with pytest.raises(ModelError, match=r"outer_mass.*FFRF"):
         build(heavy, options=BuildOptions(housing="flexible", housing_element="ffrf"))
+
+
+def test_coupled_series_carries_the_mass_points_like_the_flexible_housing(vehicle):
+    """Time integration, engine order (200 Hz): 10 kg per bore lowers the dynamic loads by
+    1.1-1.7 % in both couplings; with the same masses the coupled series coupling (mass on
+    its bore nodes) and the flexible one agree within 0.5 % (measured <= 0.17 %), without
+    them the series coupling is more than 1 % off the heavy flexible run on A-B."""
+    heavy = _with_masses(vehicle, 10.0)
+    names = ("A-B.force", "C-E.force", "B2.force.y", "B5.force.x", "B8.force.y")
+
+    def lines(box, housing):
+        run = dm.simulate(box, duration=0.1, step=2e-5, discard=0.04, housing=housing,
+                          progress=False)
+        return {n: abs(run.harmonic(n, 200.0)) for n in names}
+    flexible, series, plain = (lines(heavy, "flexible"), lines(heavy, "series"),
+                               lines(vehicle, "series"))
+    for n in names:
+        assert series[n] == pytest.approx(flexible[n], rel=5e-3), n
+    assert abs(plain["A-B.force"] / flexible["A-B.force"] - 1) > 0.01
