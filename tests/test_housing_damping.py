@@ -101,9 +101,13 @@ def test_per_bore_damping_is_the_exact_series_impedance(vehicle, housing):
                 err = np.abs(z.imag / w - d_s).max() / np.abs(d_s).max()
                 assert err < tol, (name, on, f)
                 assert np.abs(z.real - k_s).max() < tol * np.abs(k_s).max(), (name, on, f)
-        # the housing's damper dominates the D4 bearings' (10 N s/m) in series
+        # the housing's damper dominates the D4 bearings' (10 N s/m) in series, and acts
+        # without a bearing damper too: D_s = (bearing part) + (bore part)
         d_on = model.bearing_damping(name, spec.bearing)[1][np.ix_(IDX, IDX)]
         assert np.all(np.diag(d_on)[:2] > 4 * np.diag(d_s)[:2]), name
+        d_bore = model.bearing_damping(name, None)[1][np.ix_(IDX, IDX)]
+        assert np.abs(d_bore + d_s - d_on).max() <= 1e-9 * np.abs(d_on).max(), name
+        assert not np.any(model.bearing_damping(name, None, housing=False)[1]), name
 
 
 @pytest.fixture(scope="module")

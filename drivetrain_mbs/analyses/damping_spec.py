@@ -131,8 +131,8 @@ class DampingSpec:
                 d += c * np.outer(row, row)
         for name, bearing in model.box.bearings.items():
             spec = self.bearing if self.bearing is not None else bearing.damping
-            if spec is not None:
-                d_b = model.bearing_damping(name, spec, housing=self.housing)[1]
+            d_b = model.bearing_damping(name, spec, housing=self.housing)[1]
+            if np.any(d_b):        # none, or per bore the bore's damper alone
                 idx, block = model.place_bearing_block(name, d_b)
                 d[np.ix_(idx, idx)] += block
         if self.housing and model.registry.housing is not None:

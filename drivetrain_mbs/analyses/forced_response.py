@@ -747,8 +747,7 @@ def _bearing_force(lin, name, u, speeds, w, damping) -> np.ndarray:
     model = lin.model
     bearing = model.box.bearings[name]
     spec = damping.bearing if damping.bearing is not None else bearing.damping
-    _, d_b = (model.bearing_damping(name, spec, housing=damping.housing) if spec is not None
-              else (None, np.zeros((6, 6))))
+    _, d_b = model.bearing_damping(name, spec, housing=damping.housing)
     ratio = model.box.topology.speed_ratio[bearing.shaft]
     out = np.zeros(u.shape[:2] + (6,), dtype=complex)
     for i, speed in enumerate(speeds):

@@ -76,8 +76,7 @@ def set_bearing_damping(model: BuiltModel, phase: Phase, spec: DampingSpec | Non
         if phase == "transient" and spec is not None:
             chosen = own if spec.bearing is None else spec.bearing
             housing = spec.housing
-        d = (np.zeros((6, 6)) if chosen is None
-             else model.bearing_damping(name, chosen, housing=housing)[1])
+        d = model.bearing_damping(name, chosen, housing=housing)[1]
         model.mbs.SetObjectParameter(part.item, "damping", d.tolist())
 
 

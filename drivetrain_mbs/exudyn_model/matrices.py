@@ -106,7 +106,7 @@ class ModelMatrices:
         cache[group] = out
         return out
 
-    def bearing_damping(self, name: str, damping: BearingDamping,
+    def bearing_damping(self, name: str, damping: BearingDamping | None,
                         housing: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """A viscous bearing damping placed in full coordinates.
 
@@ -118,8 +118,9 @@ class ModelMatrices:
         ----------
         name : str
             Bearing name.
-        damping : BearingDamping
-            Translational (x, y radial, z axial) and rotational components.
+        damping : BearingDamping or None
+            Translational (x, y radial, z axial) and rotational components; None for
+            no bearing damper (the per-bore series keeps the bore's damper).
         housing : bool, optional
             Include the housing's own damping in the per-bore series
             (`DampingSpec.housing`); the bearing damper stays in series with the
@@ -131,7 +132,7 @@ class ModelMatrices:
             (indices (6,), 6x6 damping in model coordinates) (N s/m, N m s/rad).
         """
         part = self.registry.bearings[name]
-        d = bearing_damping_6x6(damping)
+        d = np.zeros((6, 6)) if damping is None else bearing_damping_6x6(damping)
         c_d = part.extra.get("bore_damping_compliance")
         if c_d is not None:
             idx = list(BEARING_TO_MODEL)

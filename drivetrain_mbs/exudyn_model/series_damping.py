@@ -9,7 +9,8 @@ complex stiffnesses Z = K + i w D add as compliances,
     Z_s(w) = (Z_b^-1 + Z_h^-1)^-1 = Z_b (I + C_h(w) Z_b)^-1,
 
 which is not a Kelvin-Voigt element (scalar: k_s(w) and d_s(w) both depend on w; a
-standard linear solid, see e.g. Lakes, *Viscoelastic Materials*, 2009, ch. 2).
+two-element Kelvin chain, with one damper the standard linear solid, see e.g.
+Lakes, *Viscoelastic Materials*, 2009, ch. 2).
 The coupling keeps the static series stiffness K_s = K_b (I + C K_b)^-1 (exact
 statics, any law) and takes the damping as the first-order term of Z_s in i w:
 
