@@ -36,6 +36,7 @@ import dataclasses
 from pathlib import Path
 
 import exudyn as exu
+import exudyn.itemInterface as ii
 import numpy as np
 from housing_models.catalog import resolve
 from housing_models.reduced import ReducedHousing
@@ -53,6 +54,7 @@ from .housing_items import (HousingEntry, bore_nodes, mass_decoupled, matrix_ele
 from .housing_mounts import add_mounted_housing
 from .laws import BEARING_TO_MODEL
 from .options import BuildOptions
+from .series_damping import bore_damping_compliance
 
 _CACHE: dict = {}
 
@@ -109,13 +111,41 @@ def series_gearbox(box: Gearbox, housing: ReducedHousing, frame: ModelFrame) -> 
     """
     bearings = []
     for b in box.bearings.values():
-        bore = housing.bores[b.bore_name]
-        point = box.shafts[b.shaft].point(b.position)
-        t = offset_transform(frame.rotation, np.subtract(point, bore.position))
-        c_model = t @ housing.bore_compliance(b.bore_name) @ t.T
-        c5 = c_model[np.ix_(BEARING_TO_MODEL, BEARING_TO_MODEL)]
+        c5 = _at_bearing(box, housing, frame, b, housing.bore_compliance(b.bore_name))
         bearings.append(dataclasses.replace(b, stiffness=SeriesStiffness(b.stiffness, c5)))
     return dataclasses.replace(box, bearings=bearings)
+
+
+def series_damping_compliances(box: Gearbox, housing: ReducedHousing,
+                               frame: ModelFrame) -> dict:
+    """Per bearing its bore's damping compliance C_D in the bearing frame (per-bore series).
+
+    Parameters
+    ----------
+    box : Gearbox
+        The gearbox.
+    housing : ReducedHousing
+        Its reduced housing.
+    frame : ModelFrame
+        The model frame.
+
+    Returns
+    -------
+    dict
+        Bearing name -> (5, 5) C_D (`series_damping.bore_damping_compliance`), moved
+        to the bearing centre and into the law frame like the bore compliance.
+    """
+    return {b.name: _at_bearing(box, housing, frame, b,
+                                bore_damping_compliance(housing, b.bore_name))
+            for b in box.bearings.values()}
+
+
+def _at_bearing(box, housing, frame, bearing, matrix6) -> np.ndarray:
+    """A bore-centre 6x6 compliance (housing frame) at the bearing centre, law frame (5x5)."""
+    bore = housing.bores[bearing.bore_name]
+    point = box.shafts[bearing.shaft].point(bearing.position)
+    t = offset_transform(frame.rotation, np.subtract(point, bore.position))
+    return (t @ matrix6 @ t.T)[np.ix_(BEARING_TO_MODEL, BEARING_TO_MODEL)]
 
 
 def add_flexible_housing(mbs: exu.MainSystem, ground: Ground, box: Gearbox,
@@ -174,11 +204,14 @@ def _seats(box, housing, laws: bool = True) -> dict:
 
 def add_static_housing(mbs: exu.MainSystem, box: Gearbox, housing: ReducedHousing,
                        frame: ModelFrame) -> HousingEntry:
-    """The housing's static stiffness on massless bore nodes (coupled series coupling).
+    """The housing's static stiffness and damping on massless bore nodes (coupled series).
 
     The Craig-Bampton stiffness without its modes is the housing's exact static
     stiffness on the bore coordinates (the constraint modes carry the static
-    response), with the coupling between bores; no mass, no damping.
+    response), with the coupling between bores; no mass. Its damping is the
+    full housing's on the bore coordinates (`static_damping`), so that each
+    bearing's spring-damper acts in series with the housing's spring and
+    damper through the bore node (comprehensive damping).
 
     Parameters
     ----------
@@ -196,11 +229,44 @@ def add_static_housing(mbs: exu.MainSystem, box: Gearbox, housing: ReducedHousin
     HousingEntry
         Items, bearing markers, transform; ``massless`` set.
     """
-    return _add_matrix_housing(mbs, housing.truncated(0), frame, _seats(box, housing),
-                               massless=True)
+    damping = static_damping(housing)
+    entry = _add_matrix_housing(mbs, housing.truncated(0), frame, _seats(box, housing),
+                                massless=True, damping=damping)
+    entry.own_damping = damping
+    return entry
 
 
-def _add_matrix_housing(mbs, housing, frame, seats, massless: bool = False) -> HousingEntry:
+def static_damping(housing: ReducedHousing) -> np.ndarray:
+    """The housing's damping seen by static bore motions: its bore-coordinate block.
+
+    The flexible housing's dynamic stiffness on the bore coordinates b is the
+    Schur complement of Z(w) = K + i w D - w^2 M over the modal coordinates q.
+    Craig-Bampton constraint modes are static modes, K_bq = 0, so Z_bq = O(w) and
+
+        Z_b(w) = K_bb + i w D_bb + O(w^2)
+
+    (the O(w^2) terms: the inertia the static housing leaves out, and damping
+    terms smaller by (f / f_1)^2 or of second order in D). D_bb is therefore the
+    static housing's damping exact to first order in the frequency, as K_bb is its
+    stiffness; Rayleigh damping beta K gives beta K_bb, a modal ratio the
+    static-mode projection of the modal damping.
+
+    Parameters
+    ----------
+    housing : ReducedHousing
+        The housing with its modes (its `damping` model on the full matrices).
+
+    Returns
+    -------
+    numpy.ndarray, shape (6 n_bores, 6 n_bores)
+        D_bb (N s/m, N s, N m s/rad by coordinate).
+    """
+    m = 6 * len(housing.bores)
+    return housing.damping_matrix()[:m, :m]
+
+
+def _add_matrix_housing(mbs, housing, frame, seats, massless: bool = False,
+                        damping: np.ndarray | None = None) -> HousingEntry:
     m, n_modes = housing.n_coordinates, housing.n_modes
     blocks, nodes, markers, bearing_nodes = bore_nodes(mbs, housing, frame, seats)
     t = np.eye(m)
@@ -211,8 +277,9 @@ def _add_matrix_housing(mbs, housing, frame, seats, massless: bool = False) -> H
     zero = np.zeros((m, m))
     if not massless:
         t = mass_decoupled(t, housing.mass, n_modes)
+    damping = housing.damping_matrix() if damping is None else damping
     element = matrix_element(mbs, nodes, t, zero if massless else housing.mass,
-                             housing.stiffness, zero if massless else housing.damping_matrix())
+                             housing.stiffness, damping)
     return HousingEntry(housing, element, nodes, markers, t, m, massless=massless,
                         bearing_nodes=bearing_nodes)
 
@@ -277,3 +344,40 @@ def housing_coordinates(model: BuiltModel, q: np.ndarray) -> np.ndarray:
         raise ModelError("the model has no flexible housing", "options.housing")
     start = 6 * len(model.registry.stations())
     return entry.housing_coordinates(np.asarray(q)[start:start + entry.size])
+
+
+def add_bearing_masses(mbs: exu.MainSystem, box: Gearbox, entry: HousingEntry | None) -> None:
+    """The bearings' mass points (`Bearing.outer_mass`) on their bore nodes.
+
+    Each is a constant mass matrix diag(m, m, m, 0, 0, 0) on the bore node at the
+    bearing centre (translations of the model frame); the node moves with the
+    flexible housing or, in the coupled series coupling, between the bearing and
+    the static housing. A rigid housing holds the bore: the mass has no effect.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The system.
+    box : Gearbox
+        The gearbox (per-bore series: raises for a mass, there is no bore node).
+    entry : HousingEntry or None
+        The housing's entry (None: rigid housing or per-bore series).
+    """
+    for b in box.bearings.values():
+        if not b.outer_mass:
+            continue
+        if isinstance(b.stiffness, SeriesStiffness):
+            raise ModelError("a bearing mass point needs a bore node: the per-bore series "
+                             "coupling has none (use housing_series='coupled' or the "
+                             "flexible housing)", f"bearings.{b.name}.outer_mass")
+        if entry is None:
+            continue
+        node = entry.bearing_nodes.get(b.name)
+        if node is None:
+            raise ModelError("the FFRF housing element has no bore nodes for mass points: "
+                             "use housing_element='matrix'", f"bearings.{b.name}.outer_mass")
+        m = float(b.outer_mass)
+        mbs.AddObject(ii.ObjectGenericODE2(
+            nodeNumbers=[node], massMatrix=exu.MatrixContainer(np.diag([m, m, m, 0.0, 0.0, 0.0])),
+            stiffnessMatrix=exu.MatrixContainer(np.zeros((6, 6))),
+            dampingMatrix=exu.MatrixContainer(np.zeros((6, 6)))))
