@@ -125,6 +125,18 @@ class _BallModel:
         forces, stiff = ball_kernel.assemble(elements, self.rows)
         return forces, stiff, elements
 
+    def compiled_law(self, speed: float) -> tuple:
+        """The compiled kernel, its fixed arguments at a speed and its cold warm-start state.
+
+        ``kernel(u, *arguments, *cold)`` is `ball_jit.evaluate` (see there).
+        """
+        from . import ball_jit  # local: imports numba, only at the first compiled call
+        kin = self.kinematics(speed)
+        packed = kin.get("packed")
+        if packed is None:
+            packed = kin["packed"] = ball_jit.constants(kin)
+        return ball_jit.evaluate, (self.rows, self.start, packed, speed != 0.0), _NO_WARM
+
     def _evaluate_compiled(self, u: np.ndarray, speed: float):
         """`evaluate` through the compiled kernel (warm start as described there)."""
         from . import ball_jit  # local: imports numba, only at the first compiled call

@@ -99,6 +99,19 @@ class _RollerModel:
         elements["outer_angle"] = elements["angle"]
         return forces, stiff, elements
 
+    def compiled_law(self, speed: float) -> tuple:
+        """The compiled kernel, its fixed arguments at a speed and its cold warm-start state.
+
+        ``kernel(u, *arguments, *cold)`` is `roller_jit.evaluate` (see there); the
+        standstill rule of `evaluate` applies.
+        """
+        from . import roller_jit  # local: imports numba, only at the first compiled call
+        if speed != 0.0 and self.centrifugal(speed) < self.k_one * STANDSTILL ** LINE_EXPONENT:
+            speed = 0.0
+        constant, fc = (self.k, 0.0) if speed == 0.0 else (self.k_one, self.centrifugal(speed))
+        return (roller_jit.evaluate,
+                (self.b_w, self.b_p, self.xi, self.gap, constant, fc, speed != 0.0), _NO_WARM)
+
     def _compiled(self, u: np.ndarray, speed: float):
         """Forces, tangent and element results from the compiled kernel."""
         from . import roller_jit  # local: imports numba, only at the first compiled call

@@ -19,6 +19,7 @@ from typing import Any, ClassVar
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ... import _jit
 from drivetrain_base.validation import check_int, check_real
 from ...errors import ModelError
 from .bearing import BearingCatalog, catalog_values, check_ring_diameters
@@ -190,6 +191,28 @@ class RollingBearing(JointStiffnessLaw):
         forces, stiff, _ = self._model.evaluate(_check_displacement(displacement),
                                                 _check_speed(speed))
         return forces, stiff
+
+    def compiled_law(self, speed: float = 0.0) -> tuple | None:
+        """The compiled element kernel of the law for callers that iterate on it in numba.
+
+        Parameters
+        ----------
+        speed : float, optional
+            Inner-ring speed relative to the outer ring (rad/s).
+
+        Returns
+        -------
+        tuple or None
+            ``(kernel, arguments, cold)``: ``kernel(u, *arguments, *cold)`` returns
+            forces (5,), tangent (5, 5), element results, element loads, the
+            warm-start key and a status (0, or 1 + the index of an element that did
+            not converge); the element results and key of a call, passed in place of
+            ``cold``, warm-start the next call. None when the compiled kernels are
+            off (`drivetrain_mbs._jit`).
+        """
+        if not _jit.enabled():
+            return None
+        return self._model.compiled_law(_check_speed(speed))
 
     def displacement_for_load(self, load: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Inner-ring displacement that carries a load (damped Newton).

@@ -66,6 +66,7 @@ class SeriesStiffness(BearingStiffness):
         if np.linalg.eigvalsh(0.5 * (c + c.T)).min() < -1e-9 * scale:
             raise ModelError("must be positive semi-definite", "compliance")
         object.__setattr__(self, "compliance", 0.5 * (c + c.T))
+        object.__setattr__(self, "_last", {})  # warm start of the compiled series solve
 
     @property
     def carries_axial_load(self) -> bool:
@@ -92,16 +93,66 @@ class SeriesStiffness(BearingStiffness):
         numpy.ndarray, shape (5,)
             d (m, rad).
         """
+        return self.forces_and_stiffness(displacement, speed, deformation=True)[2]
+
+    def forces_and_stiffness(self, displacement: ArrayLike, speed: float = 0.0, *,
+                             deformation: bool = False) -> tuple:
+        """Reaction and series tangent in one series solve.
+
+        A rolling-bearing law with compiled kernels (`RollingBearing.compiled_law`)
+        is solved in one compiled call (`series_jit`), warm-started from the
+        previous call at the same speed; any other law by `reference_deformation`.
+
+        Parameters
+        ----------
+        displacement : array_like, shape (5,)
+            Journal displacement (m, rad).
+        speed : float, optional
+            Shaft speed (rad/s).
+        deformation : bool, optional
+            Also return the bearing deformation d.
+
+        Returns
+        -------
+        tuple
+            Forces (5,) (N, N m) and the series tangent (5, 5), and d (5,) (m, rad)
+            with ``deformation``.
+        """
         u = np.asarray(displacement, dtype=float)
-        c = self.compliance
-        d = np.linalg.solve(np.eye(5) + c @ self.law.stiffness_matrix(u, speed), u)
-        scale = max(np.abs(u).max(), 1e-12)
-        for _ in range(50):
-            r = d - c @ self.law.forces(d, speed) - u
-            if np.abs(r).max() <= 1e-12 * scale:
-                return d
-            d = d - np.linalg.solve(np.eye(5) + c @ self.law.stiffness_matrix(d, speed), r)
-        raise SolverError("series bearing/housing deformation did not converge", cause="series")
+        solved = self._compiled(u, float(speed))
+        if solved is None:
+            d = reference_deformation(self.law, self.compliance, u, speed)
+            forces, k = self.law.forces(d, speed), self.law.stiffness_matrix(d, speed)
+            tangent = _series_tangent(self.compliance, k)
+        else:
+            forces, tangent, d = solved
+        return (forces, tangent, d) if deformation else (forces, tangent)
+
+    def _compiled(self, u: np.ndarray, speed: float) -> tuple | None:
+        """(F(d), series tangent, d) of the compiled series solve, None without a kernel."""
+        call = getattr(self.law, "compiled_law", None)
+        call = call(speed) if call is not None else None
+        if call is None:
+            return None
+        from . import series_jit  # local: imports numba, only at the first compiled call
+        kernel, arguments, cold = call
+        c, last = self.compliance, self._last.get(speed)
+        result = None
+        if last is not None:  # (u, d, K, element results, key) of the previous call
+            d0 = series_jit.warm_start(u, c, last[0], last[1], last[2])
+            result = series_jit.solve(kernel, arguments, u, c, d0, last[3], last[4])
+        if result is None or result[-1] != 0:  # no previous call, or the warm start failed
+            d0, status = series_jit.cold_start(kernel, arguments, u, c, *cold)
+            result = (series_jit.solve(kernel, arguments, u, c, d0, *cold) if status == 0
+                      else (None,) * 7 + (status,))
+        forces, k, tangent, d, warm, key, _, status = result
+        if status != 0:
+            raise SolverError("series bearing/housing deformation did not converge"
+                              + ("" if status < 0 else f" (element {status - 1} of the law)"),
+                              cause="series")
+        self._last.clear()
+        self._last[speed] = (u.copy(), d, k, warm, key)
+        return forces, tangent, d
 
     def forces(self, displacement: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Reaction on the inner ring for a journal displacement.
@@ -118,7 +169,7 @@ class SeriesStiffness(BearingStiffness):
         numpy.ndarray, shape (5,)
             (F_x, F_y, F_z, M_x, M_y) (N, N m).
         """
-        return self.law.forces(self.deformation(displacement, speed), speed)
+        return self.forces_and_stiffness(displacement, speed)[0]
 
     def stiffness_matrix(self, displacement: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Series tangent K (I + C K)^-1 at a journal displacement.
@@ -135,13 +186,7 @@ class SeriesStiffness(BearingStiffness):
         numpy.ndarray, shape (5, 5)
             Stiffness (N/m, N/rad, N m/m, N m/rad).
         """
-        k = self.law.stiffness_matrix(self.deformation(displacement, speed), speed)
-        out = k @ np.linalg.inv(np.eye(5) + self.compliance @ k)
-        out = 0.5 * (out + out.T)
-        free = ~np.any(k, axis=1)            # directions the bearing does not carry stay free
-        out[free, :] = 0.0
-        out[:, free] = 0.0
-        return out
+        return self.forces_and_stiffness(displacement, speed)[1]
 
     def displacement_for_load(self, load: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Journal displacement carrying an external load: the bearing's plus the housing's.
@@ -192,3 +237,49 @@ class SeriesStiffness(BearingStiffness):
         return CompactStiffness(matrix=tuple(tuple(float(v) for v in row) for row in k),
                                 offset=tuple(float(v) for v in self.forces(u0, speed)),
                                 origin=tuple(float(v) for v in u0), speed=float(speed))
+
+
+def reference_deformation(law: BearingStiffness, compliance: np.ndarray, displacement: ArrayLike,
+                          speed: float = 0.0) -> np.ndarray:
+    """Bearing deformation d with d - C F(d) = u by Newton's method in Python (the reference).
+
+    Starts from d_0 = (I + C K(u))^-1 u and iterates with the law's own
+    `forces` and `stiffness_matrix` until the residual is below 1e-12 of the
+    largest entry of u; the compiled solve (`series_jit`) is held to it.
+
+    Parameters
+    ----------
+    law : BearingStiffness
+        Bearing law.
+    compliance : numpy.ndarray, shape (5, 5)
+        Support compliance C (m/N, m/(N m), rad/N, rad/(N m)).
+    displacement : array_like, shape (5,)
+        Journal displacement u (m, rad).
+    speed : float, optional
+        Shaft speed (rad/s).
+
+    Returns
+    -------
+    numpy.ndarray, shape (5,)
+        d (m, rad).
+    """
+    u = np.asarray(displacement, dtype=float)
+    c = compliance
+    d = np.linalg.solve(np.eye(5) + c @ law.stiffness_matrix(u, speed), u)
+    scale = max(np.abs(u).max(), 1e-12)
+    for _ in range(50):
+        r = d - c @ law.forces(d, speed) - u
+        if np.abs(r).max() <= 1e-12 * scale:
+            return d
+        d = d - np.linalg.solve(np.eye(5) + c @ law.stiffness_matrix(d, speed), r)
+    raise SolverError("series bearing/housing deformation did not converge", cause="series")
+
+
+def _series_tangent(compliance: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """K (I + C K)^-1, symmetrized, the bearing's free directions kept free."""
+    out = k @ np.linalg.inv(np.eye(5) + compliance @ k)
+    out = 0.5 * (out + out.T)
+    free = ~np.any(k, axis=1)            # directions the bearing does not carry stay free
+    out[free, :] = 0.0
+    out[:, free] = 0.0
+    return out
