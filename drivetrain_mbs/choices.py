@@ -28,9 +28,10 @@ MeshFunction = Literal["symbolic", "python"]
 """How the nonlinear mesh law is evaluated: Exudyn symbolic (native) or Python callback."""
 DofSet = Literal["all", "torsion"]
 """Coordinates kept in linear analyses: all six per station, or the torsion only."""
-BearingLawMode = Literal["auto", "compact", "exact", "tangent"]
+BearingLawMode = Literal["auto", "compact", "exact", "tangent", "stepwise"]
 """Bearing laws in time integration: the better native form per bearing, the compact
-closed form, the full law in a Python user function, or the tangent at the static state."""
+closed form, the full law in a Python user function, the tangent at the static state, or the
+full law re-linearized at the start of every time step (native within the step)."""
 MeshDampingModel = Literal["constant", "proportional", "time_varying"]
 """Mesh damping models: a constant coefficient, or one from a damping ratio
 (proportional to the mean or to the time-varying mesh stiffness)."""

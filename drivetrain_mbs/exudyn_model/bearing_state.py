@@ -22,7 +22,7 @@ import numpy as np
 from ..components.bearings.bearing import BearingStiffness, is_constant
 from ..components.bearings.series_stiffness import SeriesStiffness
 from ..errors import SolverError
-from .bearing_transient import transient_functions
+from .bearing_transient import stepwise_update, transient_functions
 from .laws import BEARING_TO_MODEL
 from .phase import Phase
 from .settings import solver_settings
@@ -113,6 +113,7 @@ def set_bearing_laws(model: BuiltModel, phase: Phase) -> None:
     phase : {"static", "dynamic", "transient"}
         Analysis phase.
     """
+    stepwise = {}  # bearing -> static displacement, for bearing_laws="stepwise"
     for name, part in model.registry.bearings.items():
         law = model.box.bearings[name].stiffness
         if is_native(law):
@@ -127,7 +128,11 @@ def set_bearing_laws(model: BuiltModel, phase: Phase) -> None:
             if phase == "transient":
                 function = transient_functions(model, name, part, law, u5)
         model.mbs.SetObjectParameter(part.item, "stiffness", k)
+        model.mbs.SetObjectParameter(part.item, "offset", np.zeros(6))  # "stepwise" sets it
         model.mbs.SetObjectParameter(part.item, "springForceTorqueUserFunction", function)
+        if phase == "transient" and static is not None and model.options.bearing_laws == "stepwise":
+            stepwise[name] = u5
+    model.set_step_function("bearing_laws", stepwise_update(model, stepwise) if stepwise else None)
 
 
 def solve_nonlinear_static(model: BuiltModel, held: list[int], loads: np.ndarray,

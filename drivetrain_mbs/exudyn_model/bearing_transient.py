@@ -22,7 +22,16 @@ connectors can carry
   for the EV axle's eight bearings against 0.1 ms with native forms,
   ``benchmarks/bearing_speed.py``);
 - ``"tangent"``: the law linearized at the static displacement, f = f_s + K_t (u - u_s)
-  (a linear spring that keeps the static preload), natively.
+  (a linear spring that keeps the static preload), natively;
+- ``"stepwise"``: the full law re-linearized at the start of every time step,
+  f = f(u_n) + K_t(u_n) (u - u_n) with u_n the bearing displacement the step starts
+  from, as the native connector's stiffness and offset (`stepwise_update`): one law
+  evaluation per bearing and step and no Python in the Newton iterations. The force
+  is exact at u_n and off by the law's curvature times the square of the motion
+  within one step; `tests/test_series_jit.py` holds a run to the ``"exact"`` one.
+  With the compiled series solve (`series_jit`) this is the real-time comprehensive
+  stiffness of the per-bore series coupling (``benchmarks/housing_transient.py``
+  prints its cost against ``"tangent"``).
 
 Constant laws stay native spring-dampers in every mode.
 """
@@ -31,6 +40,7 @@ from __future__ import annotations
 
 import inspect
 import warnings
+from collections.abc import Callable
 
 import exudyn as exu
 import numpy as np
@@ -69,6 +79,8 @@ def transient_functions(model: BuiltModel, name: str, part: Part, law: BearingSt
     damping = np.asarray(model.mbs.GetObjectParameter(part.item, "damping"), dtype=float)
     if mode == "exact":
         return bearing_user_function(law, speed, damping)
+    if mode == "stepwise":  # a native linear connector, updated by `stepwise_update`
+        return 0
 
     def create():
         if mode == "auto":
@@ -78,6 +90,62 @@ def transient_functions(model: BuiltModel, name: str, part: Part, law: BearingSt
             native = _native_law(law, mode, speed, displacement5)
         return _symbolic(model, part, native, damping)
     return model.cached_user_function(("bearing", name, damping.tobytes(), mode), create)
+
+
+def stepwise_update(model: BuiltModel, start: dict[str, np.ndarray]) -> Callable[[float], None]:
+    """The per-step update of ``bearing_laws="stepwise"``: each bearing's law linearized
+    at its current displacement, set as its connector's stiffness and offset.
+
+    The connector then carries K_t (u - offset) = K_t (u - u_n) - f(u_n) natively, the
+    law's reaction f(u_n) + (-K_t) (u - u_n) in the connector's sign; the offset is
+    u_n + K_t^+ f(u_n) on the directions the law carries.
+
+    Parameters
+    ----------
+    model : BuiltModel
+        The model (transient phase set up).
+    start : dict of str to numpy.ndarray
+        Bearings updated and the displacement (law frame, m, rad) each connector is
+        linearized at before the first step (the static one; the run's initial
+        accelerations are computed with it).
+
+    Returns
+    -------
+    callable
+        ``update(t)``.
+    """
+    from ..components.bearings.series_jit import carried_solve  # local: imports numba
+    mbs, idx = model.mbs, list(BEARING_TO_MODEL)
+    entries = [(model.registry.bearings[n].item, _law_evaluation(model.box.bearings[n].stiffness,
+                                                                 model.registry.bearings[n]))
+               for n in start]
+    displacement, rotation = exu.OutputVariableType.DisplacementLocal, exu.OutputVariableType.Rotation
+    k6, offset6, block = np.zeros((6, 6)), np.zeros(6), np.ix_(idx, idx)
+
+    def linearize(item, evaluate, u5: np.ndarray) -> None:
+        force, k = evaluate(u5)
+        k6[block] = k
+        offset6[idx] = u5 + carried_solve(k, force)
+        mbs.SetObjectParameter(item, "stiffness", k6)
+        mbs.SetObjectParameter(item, "offset", offset6)
+
+    def update(t: float) -> None:
+        for item, evaluate in entries:
+            u, r = mbs.GetObjectOutput(item, displacement), mbs.GetObjectOutput(item, rotation)
+            linearize(item, evaluate, np.array((u[1], u[2], u[0], r[1], r[2])))
+
+    for (item, evaluate), u5 in zip(entries, start.values()):
+        linearize(item, evaluate, np.asarray(u5, dtype=float))
+    return update
+
+
+def _law_evaluation(law: BearingStiffness, part: Part) -> Callable:
+    """u5 -> (forces, tangent) of a law at its bearing's speed, in one evaluation if it can."""
+    speed = part.extra["speed"]
+    both = getattr(law, "forces_and_stiffness", None)
+    if both is not None:
+        return lambda u5: both(u5, speed)
+    return lambda u5: (law.forces(u5, speed), law.stiffness_matrix(u5, speed))
 
 
 WARN_ERROR = 0.5

@@ -93,8 +93,9 @@ class BuiltModel(ModelMatrices):
     the static solution (`static_solution`), the phase last set up (`phase`) and
     the transient set-up it was set up with (`transient_setup`), the native
     bearing forms chosen by ``bearing_laws="auto"`` (`bearing_law_choice`), the
-    engine-order load function of the current run, and caches of Exudyn user
-    functions (`cached_user_function`) and shaft stiffness matrices.
+    engine-order load function of the current run, the updates a run calls every
+    step (`step_functions`), and caches of Exudyn user functions
+    (`cached_user_function`) and shaft stiffness matrices.
     """
 
     def __init__(self, system_container: exu.SystemContainer, mbs: exu.MainSystem,
@@ -115,6 +116,7 @@ class BuiltModel(ModelMatrices):
         self._excitation_function: object | None = None  # engine-order load of a run
         self._user_functions: dict[Hashable, object] = {}  # Exudyn user functions by key
         self._shaft_stiffness: dict[str, np.ndarray] = {}  # `shaft_stiffness` by group
+        self._step_functions: dict[str, Callable[[float], object]] = {}  # run updates per step
 
     # --- declared state ---------------------------------------------------------------
     @property
@@ -150,6 +152,26 @@ class BuiltModel(ModelMatrices):
             ``{"law": ..., "compact": error, "tangent": error}``.
         """
         self._bearing_law_choice[name] = dict(choice)
+
+    @property
+    def step_functions(self) -> tuple[Callable[[float], object], ...]:
+        """Updates a run calls at the start of every time step, as f(t) (`set_step_function`)."""
+        return tuple(self._step_functions.values())
+
+    def set_step_function(self, key: str, function: Callable[[float], object] | None) -> None:
+        """Register (or with None remove) an update called at the start of every time step.
+
+        Parameters
+        ----------
+        key : str
+            What the update belongs to (e.g. ``"bearing_laws"``).
+        function : callable or None
+            Called as function(t) (s) before each step of a run.
+        """
+        if function is None:
+            self._step_functions.pop(key, None)
+        else:
+            self._step_functions[key] = function
 
     def cached_user_function(self, key: Hashable, create: Callable[[], object]) -> object:
         """An Exudyn user function of this model, created once per key.

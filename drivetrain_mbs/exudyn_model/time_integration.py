@@ -130,12 +130,15 @@ def _solve(model, settings) -> tuple[bool, str]:
 
 
 def _set_progress(model, progress, duration: float) -> None:
-    if progress is None:
+    updates = model.step_functions  # e.g. bearing laws re-linearized every step
+    if progress is None and not updates:
         model.mbs.SetPreStepUserFunction(0)
         return
-    state = {"next": 0.0}
+    state = {"next": 0.0 if progress is not None else np.inf}
 
     def pre_step(mbs, t):
+        for update in updates:
+            update(t)
         if t >= state["next"]:
             progress(t)
             state["next"] = t + duration / 100.0

@@ -23,6 +23,7 @@ from typing import Any, ClassVar
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ... import _jit
 from drivetrain_base.validation import check_instance
 from ...errors import ModelError, SolverError
 from .bearing import BearingStiffness, is_constant
@@ -130,29 +131,33 @@ class SeriesStiffness(BearingStiffness):
 
     def _compiled(self, u: np.ndarray, speed: float) -> tuple | None:
         """(F(d), series tangent, d) of the compiled series solve, None without a kernel."""
+        last = self._last.get(speed)  # (solve, arguments, cold, previous solution or None)
+        if last is None or not _jit.enabled():
+            last = self._compiled_law(speed)
+            if last is None:
+                return None
+        solve, arguments, cold, previous = last
+        state = previous if previous is not None else (u, u, np.eye(5), *cold)
+        forces, k, tangent, d, warm, key, status = solve(
+            u, self.compliance, previous is not None, *state, *cold, *arguments)
+        if status != 0:
+            raise SolverError("series bearing/housing deformation did not converge"
+                              + ("" if status < 0 else f" (element {status - 1} of the law)"),
+                              cause="series")
+        self._last.clear()
+        self._last[speed] = (solve, arguments, cold, (u.copy(), d, k, warm, key))
+        return forces, tangent, d
+
+    def _compiled_law(self, speed: float) -> tuple | None:
+        """(series solve, kernel arguments, cold warm start, None) of the law, or None."""
         call = getattr(self.law, "compiled_law", None)
         call = call(speed) if call is not None else None
         if call is None:
             return None
         from . import series_jit  # local: imports numba, only at the first compiled call
         kernel, arguments, cold = call
-        c, last = self.compliance, self._last.get(speed)
-        result = None
-        if last is not None:  # (u, d, K, element results, key) of the previous call
-            d0 = series_jit.warm_start(u, c, last[0], last[1], last[2])
-            result = series_jit.solve(kernel, arguments, u, c, d0, last[3], last[4])
-        if result is None or result[-1] != 0:  # no previous call, or the warm start failed
-            d0, status = series_jit.cold_start(kernel, arguments, u, c, *cold)
-            result = (series_jit.solve(kernel, arguments, u, c, d0, *cold) if status == 0
-                      else (None,) * 7 + (status,))
-        forces, k, tangent, d, warm, key, _, status = result
-        if status != 0:
-            raise SolverError("series bearing/housing deformation did not converge"
-                              + ("" if status < 0 else f" (element {status - 1} of the law)"),
-                              cause="series")
-        self._last.clear()
-        self._last[speed] = (u.copy(), d, k, warm, key)
-        return forces, tangent, d
+        solve = series_jit.SERIES.get(kernel)
+        return None if solve is None else (solve, arguments, cold, None)
 
     def forces(self, displacement: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Reaction on the inner ring for a journal displacement.
