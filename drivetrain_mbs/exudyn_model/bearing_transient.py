@@ -48,6 +48,7 @@ from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
 from ..components.bearings.bearing import BearingStiffness
 from ..components.bearings.compact_bearing import CompactStiffness
+from ..components.bearings.series_stiffness import carried_solve
 from .laws import BEARING_TO_MODEL, bearing_user_function
 from .registry import Part
 
@@ -114,20 +115,20 @@ def stepwise_update(model: BuiltModel, start: dict[str, np.ndarray]) -> Callable
     callable
         ``update(t)``.
     """
-    from ..components.bearings.series_jit import carried_solve  # local: imports numba
     mbs, idx = model.mbs, list(BEARING_TO_MODEL)
     entries = [(model.registry.bearings[n].item, _law_evaluation(model.box.bearings[n].stiffness,
                                                                  model.registry.bearings[n]))
                for n in start]
     displacement, rotation = exu.OutputVariableType.DisplacementLocal, exu.OutputVariableType.Rotation
-    k6, offset6, block = np.zeros((6, 6)), np.zeros(6), np.ix_(idx, idx)
+    k6, offset6 = np.zeros((6, 6)), np.zeros(6)
+    block = np.ravel_multi_index(np.ix_(idx, idx), (6, 6)).ravel()  # k6.flat positions of K
 
     def linearize(item, evaluate, u5: np.ndarray) -> None:
-        force, k = evaluate(u5)
-        k6[block] = k
-        offset6[idx] = u5 + carried_solve(k, force)
-        mbs.SetObjectParameter(item, "stiffness", k6)
-        mbs.SetObjectParameter(item, "offset", offset6)
+        _, k, offset = evaluate(u5)
+        k6.flat[block] = k.ravel()
+        offset6[idx] = offset
+        mbs.SetObjectParameter(item, "stiffness", k6.tolist())  # lists convert fastest
+        mbs.SetObjectParameter(item, "offset", offset6.tolist())
 
     def update(t: float) -> None:
         for item, evaluate in entries:
@@ -140,12 +141,17 @@ def stepwise_update(model: BuiltModel, start: dict[str, np.ndarray]) -> Callable
 
 
 def _law_evaluation(law: BearingStiffness, part: Part) -> Callable:
-    """u5 -> (forces, tangent) of a law at its bearing's speed, in one evaluation if it can."""
+    """u5 -> (forces, tangent, offset) of a law's linearization at its bearing's speed
+    (`SeriesStiffness.linearization`; the same from forces and tangent for other laws)."""
     speed = part.extra["speed"]
-    both = getattr(law, "forces_and_stiffness", None)
-    if both is not None:
-        return lambda u5: both(u5, speed)
-    return lambda u5: (law.forces(u5, speed), law.stiffness_matrix(u5, speed))
+    linearization = getattr(law, "linearization", None)
+    if linearization is not None:
+        return lambda u5: linearization(u5, speed)
+
+    def evaluate(u5):
+        force, k = law.forces(u5, speed), law.stiffness_matrix(u5, speed)
+        return force, k, u5 + carried_solve(k, force)
+    return evaluate
 
 
 WARN_ERROR = 0.5

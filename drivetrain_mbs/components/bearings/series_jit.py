@@ -26,7 +26,13 @@ TOLERANCE = 1e-12
 FINAL_STEP = 1e-9
 """Residual (relative, as `TOLERANCE`) below which one more Newton step ends the solve without
 a new law evaluation: the residual left is of the order of its square, the force is moved
-along the tangent and the tangent is that of the step's start (off by ~1e-9 relative)."""
+along the tangent and the tangent is that of the step's start (off by about this much,
+relative). The per-step linearization (`SeriesStiffness.linearization`) takes
+`LINEARIZATION_STEP`."""
+LINEARIZATION_STEP = 1e-6
+"""`FINAL_STEP` of a per-step linearization: its tangent only multiplies the motion within
+one time step, so 1e-6 of it is far below the force's own accuracy; most steps then cost one
+law evaluation."""
 
 
 @njit
@@ -88,74 +94,70 @@ def series_tangent(c: np.ndarray, k: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit
-def _newton(kernel, arguments, u, c, d, warm, warm_key):
-    """Newton's method on d - C F(d) = u from d with the compiled law ``kernel``; returns
-    forces F(d), law tangent K(d), series tangent, d, the element warm start and a status
-    (0 converged, -1 no convergence, else the kernel's element status)."""
-    scale = max(np.abs(u).max(), 1e-12)
-    d = d.copy()
-    for _ in range(MAX_ITERATIONS):
-        forces, k, out, _, key, status = kernel(d, *arguments, warm, warm_key)
-        if status != 0:
-            return forces, k, k, d, warm, warm_key, status
-        warm, warm_key = out, key
-        r = d - c @ forces - u
-        size = np.abs(r).max()
-        if size <= TOLERANCE * scale:
-            return forces, k, series_tangent(c, k), d, warm, warm_key, 0
-        step = solve5(_newton_matrix(c, k), r)
-        d = d - step
-        if size <= FINAL_STEP * scale:  # residual after this step O(size^2): below TOLERANCE
-            forces = forces + k @ step     # F(d - step) = F(d) + K step to O(step^2)
-            return forces, k, series_tangent(c, k), d, warm, warm_key, 0
-    return forces, k, k, d, warm, warm_key, -1
+def _solver(kernel):
+    """The compiled series solve around one element kernel (a closure: numba calls the
+    kernel directly, where a kernel passed as an argument costs a conversion per call)."""
+
+    @njit
+    def newton(arguments, u, c, d, warm, warm_key, final_step):
+        """Newton's method on d - C F(d) = u from d: forces F(d), law tangent K(d), series
+        tangent, d, the element warm start and a status (0 converged, -1 no convergence,
+        else the kernel's element status)."""
+        scale = max(np.abs(u).max(), 1e-12)
+        d = d.copy()
+        for _ in range(MAX_ITERATIONS):
+            forces, k, out, _, key, status = kernel(d, *arguments, warm, warm_key)
+            if status != 0:
+                return forces, k, k, d, warm, warm_key, status
+            warm, warm_key = out, key
+            r = d - c @ forces - u
+            size = np.abs(r).max()
+            if size <= TOLERANCE * scale:
+                return forces, k, series_tangent(c, k), d, warm, warm_key, 0
+            step = solve5(_newton_matrix(c, k), r)
+            d = d - step
+            if size <= final_step * scale:  # residual after this step O(size^2): converged
+                forces = forces + k @ step     # F(d - step) = F(d) + K step to O(step^2)
+                return forces, k, series_tangent(c, k), d, warm, warm_key, 0
+        return forces, k, k, d, warm, warm_key, -1
+
+    @njit
+    def series(u, c, previous, u_prev, d_prev, k_prev, warm, warm_key, cold, cold_key,
+               final_step, *arguments):
+        """The series solve at u; returns as `newton` plus the linearization's offset.
+
+        From the previous solution moved along its tangent,
+        d_0 = d_prev + (I + C K_prev)^-1 (u - u_prev), and if that fails (or there is no
+        previous solution, ``previous`` false) from the reference's
+        d_0 = (I + C K(u))^-1 u with cold elements.
+        """
+        if previous:
+            d0 = d_prev + solve5(_newton_matrix(c, k_prev), u - u_prev)
+            result = newton(arguments, u, c, d0, warm, warm_key, final_step)
+            if result[-1] == 0:
+                return _with_offset(u, result)
+        _, k, _, _, _, status = kernel(u, *arguments, cold, cold_key)
+        d0 = solve5(_newton_matrix(c, k), u) if status == 0 else u
+        return _with_offset(u, newton(arguments, u, c, d0, cold, cold_key, final_step))
+
+    return series
 
 
 @njit
-def _series(kernel, arguments, u, c, previous, u_prev, d_prev, k_prev, warm, warm_key,
-            cold, cold_key):
-    """The series solve from the previous solution moved along its tangent,
-    d_0 = d_prev + (I + C K_prev)^-1 (u - u_prev), and if that fails (or there is no
-    previous solution) from the reference's d_0 = (I + C K(u))^-1 u with cold elements."""
-    if previous:
-        d0 = d_prev + solve5(_newton_matrix(c, k_prev), u - u_prev)
-        result = _newton(kernel, arguments, u, c, d0, warm, warm_key)
-        if result[-1] == 0:
-            return result
-    _, k, _, _, _, status = kernel(u, *arguments, cold, cold_key)
-    if status != 0:
-        return _newton(kernel, arguments, u, c, u, cold, cold_key)
-    return _newton(kernel, arguments, u, c, solve5(_newton_matrix(c, k), u), cold, cold_key)
+def _with_offset(u, result):
+    """The solve's result and the offset o = u + K_s^+ F of its linearization
+    K_s (u' - o) = K_s (u' - u) - F about u (K_s the series tangent)."""
+    forces, k, tangent, d, warm, warm_key, status = result
+    return forces, k, tangent, d, warm, warm_key, status, u + carried_solve(tangent, forces)
 
 
-@njit
-def series_ball(u, c, previous, u_prev, d_prev, k_prev, warm, warm_key, cold, cold_key,
-                rows, start, kin, speed):
-    """`_series` of a ball bearing (`ball_jit.evaluate` and its arguments after u).
-
-    Returns
-    -------
-    tuple
-        forces F(d) (5,), law tangent K(d) (5, 5), series tangent (5, 5), d (5,), element
-        results and key (the next warm start) and a status (0 converged, -1 no
-        convergence, else the kernel's element status).
-    """
-    return _series(ball_jit.evaluate, (rows, start, kin, speed), u, c, previous, u_prev,
-                   d_prev, k_prev, warm, warm_key, cold, cold_key)
-
-
-@njit
-def series_roller(u, c, previous, u_prev, d_prev, k_prev, warm, warm_key, cold, cold_key,
-                  b_w, b_p, xi, gap, constant, fc, speed):
-    """`_series` of a roller bearing (`roller_jit.evaluate` and its arguments after u);
-    returns as `series_ball`."""
-    return _series(roller_jit.evaluate, (b_w, b_p, xi, gap, constant, fc, speed), u, c,
-                   previous, u_prev, d_prev, k_prev, warm, warm_key, cold, cold_key)
-
-
-SERIES = {ball_jit.evaluate: series_ball, roller_jit.evaluate: series_roller}
-"""The series solve of each compiled element kernel."""
+SERIES = {ball_jit.evaluate: _solver(ball_jit.evaluate),
+          roller_jit.evaluate: _solver(roller_jit.evaluate)}
+"""The series solve of each compiled element kernel: ``series(u, c, previous, u_prev,
+d_prev, k_prev, warm, warm_key, cold, cold_key, final_step, *arguments)`` returns forces F(d), law
+tangent K(d), series tangent, d, element results and key (the next warm start), a status
+(0 converged, -1 no convergence, else the kernel's element status) and the offset o = u +
+K_s^+ F of the linearization K_s (u' - o)."""
 
 
 @njit

@@ -120,36 +120,64 @@ class SeriesStiffness(BearingStiffness):
             with ``deformation``.
         """
         u = np.asarray(displacement, dtype=float)
-        solved = self._compiled(u, float(speed))
+        solved = self._compiled(u, float(speed), linearization=False)
         if solved is None:
             d = reference_deformation(self.law, self.compliance, u, speed)
             forces, k = self.law.forces(d, speed), self.law.stiffness_matrix(d, speed)
             tangent = _series_tangent(self.compliance, k)
         else:
-            forces, tangent, d = solved
+            forces, tangent, d, _ = solved
         return (forces, tangent, d) if deformation else (forces, tangent)
 
-    def _compiled(self, u: np.ndarray, speed: float) -> tuple | None:
-        """(F(d), series tangent, d) of the compiled series solve, None without a kernel."""
+    def linearization(self, displacement: ArrayLike, speed: float = 0.0) -> tuple:
+        """The law linearized about a displacement, as a linear spring K_s (u' - o).
+
+        K_s (u' - o) = K_s (u' - u) - F(u) is minus the linearized reaction (the
+        connector's sign), so o = u + K_s^+ F(u) on the directions the law carries.
+
+        Parameters
+        ----------
+        displacement : array_like, shape (5,)
+            Journal displacement u (m, rad).
+        speed : float, optional
+            Shaft speed (rad/s).
+
+        Returns
+        -------
+        tuple
+            Forces F(u) (5,) (N, N m), series tangent K_s (5, 5) and offset o (5,) (m, rad).
+        """
+        u = np.asarray(displacement, dtype=float)
+        solved = self._compiled(u, float(speed), linearization=True)
+        if solved is None:
+            forces, tangent = self.forces_and_stiffness(u, speed)
+            return forces, tangent, u + carried_solve(tangent, forces)
+        return solved[0], solved[1], solved[3]
+
+    def _compiled(self, u: np.ndarray, speed: float, linearization: bool) -> tuple | None:
+        """(F(d), series tangent, d, offset) of the compiled series solve, None without a
+        kernel; a ``linearization`` ends on `series_jit.LINEARIZATION_STEP`."""
         last = self._last.get(speed)  # (solve, arguments, cold, previous solution or None)
         if last is None or not _jit.enabled():
             last = self._compiled_law(speed)
             if last is None:
                 return None
-        solve, arguments, cold, previous = last
+        solve, arguments, cold, previous, final = last
         state = previous if previous is not None else (u, u, np.eye(5), *cold)
-        forces, k, tangent, d, warm, key, status = solve(
-            u, self.compliance, previous is not None, *state, *cold, *arguments)
+        forces, k, tangent, d, warm, key, status, offset = solve(
+            u, self.compliance, previous is not None, *state, *cold, final[linearization],
+            *arguments)
         if status != 0:
             raise SolverError("series bearing/housing deformation did not converge"
                               + ("" if status < 0 else f" (element {status - 1} of the law)"),
                               cause="series")
         self._last.clear()
-        self._last[speed] = (solve, arguments, cold, (u.copy(), d, k, warm, key))
-        return forces, tangent, d
+        self._last[speed] = (solve, arguments, cold, (u.copy(), d, k, warm, key), final)
+        return forces, tangent, d, offset
 
     def _compiled_law(self, speed: float) -> tuple | None:
-        """(series solve, kernel arguments, cold warm start, None) of the law, or None."""
+        """(series solve, kernel arguments, cold warm start, None, final steps) of the law,
+        or None."""
         call = getattr(self.law, "compiled_law", None)
         call = call(speed) if call is not None else None
         if call is None:
@@ -157,7 +185,8 @@ class SeriesStiffness(BearingStiffness):
         from . import series_jit  # local: imports numba, only at the first compiled call
         kernel, arguments, cold = call
         solve = series_jit.SERIES.get(kernel)
-        return None if solve is None else (solve, arguments, cold, None)
+        final = (series_jit.FINAL_STEP, series_jit.LINEARIZATION_STEP)
+        return None if solve is None else (solve, arguments, cold, None, final)
 
     def forces(self, displacement: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Reaction on the inner ring for a journal displacement.
@@ -278,6 +307,27 @@ def reference_deformation(law: BearingStiffness, compliance: np.ndarray, displac
             return d
         d = d - np.linalg.solve(np.eye(5) + c @ law.stiffness_matrix(d, speed), r)
     raise SolverError("series bearing/housing deformation did not converge", cause="series")
+
+
+def carried_solve(k: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """x with K x = f on the directions K carries (rows not all zero), zero on the others.
+
+    Parameters
+    ----------
+    k : numpy.ndarray, shape (5, 5)
+        Stiffness (N/m, ...).
+    force : numpy.ndarray, shape (5,)
+        Load (N, N m).
+
+    Returns
+    -------
+    numpy.ndarray, shape (5,)
+        x (m, rad).
+    """
+    carried = np.any(k, axis=1)
+    out = np.zeros(len(force))
+    out[carried] = np.linalg.solve(k[np.ix_(carried, carried)], force[carried])
+    return out
 
 
 def _series_tangent(compliance: np.ndarray, k: np.ndarray) -> np.ndarray:
