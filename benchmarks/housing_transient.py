@@ -7,7 +7,9 @@ run: a naive build, the housing as Exudyn's FFRF body with 120-node super-elemen
 markers and the mesh law as a Python user function. Also printed: the cost per step
 split into housing, mesh laws, bearings and the rest (drivetrain_mbs.exudyn_model.cost),
 the other couplings, and the housing on elastic mounts (constant-matrix element and FFRF
-body with full inertia terms) against the grounded one.
+body with full inertia terms) against the grounded one. Last, the per-bore series coupling
+with load- and speed-dependent rolling laws (the EV axle): the exact law re-linearized every
+step against the static tangent, and the exact law at every Newton iteration.
 """
 
 import argparse
@@ -77,6 +79,25 @@ def main() -> None:
                            ("flexible, all 48 modes", dataclasses.replace(base, housing="flexible"))):
         t = seconds_per_step(build(box, options=options), args.duration, STEP)
         print(f"  {label}: {t * 1e6:.0f} us per step ({t / STEP:.1f} s per simulated second)")
+    rolling_per_bore(args.duration)
+
+
+def rolling_per_bore(duration: float) -> None:
+    """Per-bore series with load- and speed-dependent rolling laws (the EV axle with its
+    housing): the exact law per step against the tangent at the static state, same run."""
+    box = dm.examples.ev_two_stage_rolling()
+    base = default_options(box.operating)
+    cost = {}
+    for mode, span in (("tangent", duration), ("stepwise", duration), ("exact", duration / 10)):
+        options = dataclasses.replace(base, housing="series", housing_series="per_bore",
+                                      bearing_laws=mode)
+        cost[mode] = seconds_per_step(build(box, options=options), span, STEP)
+    tangent, stepwise, exact = (cost[m] for m in ("tangent", "stepwise", "exact"))
+    print(f"ev_two_stage_rolling, per-bore series, rolling laws: tangent {tangent * 1e6:.0f} us "
+          f"per step; exact law re-linearized every step (bearing_laws='stepwise', compiled "
+          f"series solve) {stepwise * 1e6:.0f} us = {stepwise / tangent:.2f}x [target <= 2x]; "
+          f"exact law in every Newton iteration (Python user function) {exact * 1e6:.0f} us = "
+          f"{exact / tangent:.1f}x")
 
 
 if __name__ == "__main__":

@@ -130,7 +130,8 @@ def set_bearing_laws(model: BuiltModel, phase: Phase) -> None:
         model.mbs.SetObjectParameter(part.item, "stiffness", k)
         model.mbs.SetObjectParameter(part.item, "offset", np.zeros(6))  # "stepwise" sets it
         model.mbs.SetObjectParameter(part.item, "springForceTorqueUserFunction", function)
-        if phase == "transient" and static is not None and model.options.bearing_laws == "stepwise":
+        if function == 0 and phase == "transient" and static is not None \
+                and model.options.bearing_laws == "stepwise":
             stepwise[name] = u5
     model.set_step_function("bearing_laws", stepwise_update(model, stepwise) if stepwise else None)
 

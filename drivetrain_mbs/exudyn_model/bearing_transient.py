@@ -119,7 +119,8 @@ def stepwise_update(model: BuiltModel, start: dict[str, np.ndarray]) -> Callable
     entries = [(model.registry.bearings[n].item, _law_evaluation(model.box.bearings[n].stiffness,
                                                                  model.registry.bearings[n]))
                for n in start]
-    displacement, rotation = exu.OutputVariableType.DisplacementLocal, exu.OutputVariableType.Rotation
+    displacement = exu.OutputVariableType.DisplacementLocal
+    rotation = exu.OutputVariableType.Rotation
     k6, offset6 = np.zeros((6, 6)), np.zeros(6)
     block = np.ravel_multi_index(np.ix_(idx, idx), (6, 6)).ravel()  # k6.flat positions of K
 

@@ -92,11 +92,12 @@ class BuildOptions:
         runs); ``"nonlinear"``: an auxiliary mesh coordinate with the `MeshLaw`
         (time-varying stiffness, transmission error, damping, backlash) evaluated
         natively in time integration (the statics use k_0).
-    bearing_laws : {"auto", "compact", "exact", "tangent"}, optional
+    bearing_laws : {"auto", "compact", "exact", "tangent", "stepwise"}, optional
         Non-constant bearing laws in time integration: per bearing the better of
         the two native forms near the static load (default), their compact closed
         form evaluated natively, the full law in a Python user function (the
-        reference, slow), or the tangent at the static state (see
+        reference, slow), the tangent at the static state, or the full law
+        re-linearized at the start of every step (native within the step; see
         `drivetrain_mbs.exudyn_model.bearing_transient`).
     mesh_laws : mapping of str to MeshLaw, optional
         Mesh laws by mesh name replacing the default ones (`mesh_law_for`: the
