@@ -143,14 +143,19 @@ def stepwise_update(model: BuiltModel, start: dict[str, np.ndarray]) -> Callable
 
 def _law_evaluation(law: BearingStiffness, part: Part) -> Callable:
     """u5 -> (forces, tangent, offset) of a law's linearization at its bearing's speed
-    (`SeriesStiffness.linearization`; the same from forces and tangent for other laws)."""
+    (`SeriesStiffness.linearization`; the same from forces and tangent for other laws, in one
+    evaluation where the law has `forces_and_stiffness`)."""
     speed = part.extra["speed"]
     linearization = getattr(law, "linearization", None)
     if linearization is not None:
         return lambda u5: linearization(u5, speed)
+    both = getattr(law, "forces_and_stiffness", None)
+    if both is None:
+        def both(u5, speed):
+            return law.forces(u5, speed), law.stiffness_matrix(u5, speed)
 
     def evaluate(u5):
-        force, k = law.forces(u5, speed), law.stiffness_matrix(u5, speed)
+        force, k = both(u5, speed)
         return force, k, u5 + carried_solve(k, force)
     return evaluate
 
