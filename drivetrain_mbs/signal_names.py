@@ -11,6 +11,11 @@ gear      gear name            ``speed_fluctuation``            none
 mesh      mesh name            ``force`` (normal force)         none
 bearing   bearing name         ``force``                        ``x``, ``y``, ``z``,
                                                                 ``axial``, ``radial``
+bearing   bearing name         ``stiffness`` (bearing law),     ``radial``, ``axial``,
+                               ``comprehensive_stiffness``      ``tilt``, ``x``, ``y``,
+                               (law in series with the bore)    ``z``
+bearing   bearing name         ``bore_deformation``             ``x``, ``y``, ``z``,
+                                                                ``radial``
 probe     ``probe:<shaft>@<mm>``  ``u`` (displacement)          ``x``, ``y``, ``z``
 housing   ``housing:<point>``  ``acceleration``                 none (normal) or x/y/z
 mount     ``mount:<foot>``     ``force``                        ``x``, ``y``, ``z``
@@ -33,11 +38,14 @@ SignalKind = Literal["gear", "mesh", "bearing", "probe", "housing", "mount"]
 """What a signal belongs to."""
 
 _XYZ = ("x", "y", "z")
+_STIFFNESS = ("radial", "axial", "tilt") + _XYZ
 _GRAMMAR: dict[str, dict[str, tuple[str | None, ...]]] = {
     "gear": {"acceleration": _XYZ, "bending_acceleration": (None,),
              "speed_fluctuation": (None,)},
     "mesh": {"force": (None,)},
-    "bearing": {"force": _XYZ + ("axial", "radial")},
+    "bearing": {"force": _XYZ + ("axial", "radial"),
+                "stiffness": _STIFFNESS, "comprehensive_stiffness": _STIFFNESS,
+                "bore_deformation": _XYZ + ("radial",)},
     "probe": {"u": _XYZ},
     "housing": {"acceleration": (None,) + _XYZ},
     "mount": {"force": _XYZ},

@@ -8,6 +8,7 @@ import numpy as np
 from ..exudyn_model.housing import surface_normal
 
 from ..signal_names import SignalName
+from .stiffness_signals import stiffness_signals
 
 if TYPE_CHECKING:
     from ..exudyn_model.model import BuiltModel
@@ -15,7 +16,8 @@ if TYPE_CHECKING:
 
 
 def named_signals(model: BuiltModel, raw: TransientSolution) -> tuple[dict, dict]:
-    """Gear, mesh, bearing, probe, housing-point and mount signals with their units.
+    """Gear, mesh, bearing (loads, stiffness, bore deformation), probe, housing-point and
+    mount signals with their units.
 
     Parameters
     ----------
@@ -39,6 +41,7 @@ def named_signals(model: BuiltModel, raw: TransientSolution) -> tuple[dict, dict
     for mesh, force in raw.mesh_forces.items():
         put(SignalName("mesh", mesh, "force"), force, "N")
     _bearings(model, raw, put)
+    stiffness_signals(model, raw, put)
     for (shaft, position), hist in raw.stations.items():
         u = model.frame.to_housing(hist[:, :3])
         for k, axis in enumerate("xyz"):

@@ -146,7 +146,7 @@ def _headline(name: SignalName | None) -> bool:
     if name is None:
         return False
     return (name.kind == "gear" and name.axis is None) or name.kind == "mesh" or (
-        name.kind == "bearing" and name.axis == "radial") or (
+        name.kind == "bearing" and name.quantity == "force" and name.axis == "radial") or (
         name.kind == "housing" and name.axis is None)
 
 

@@ -67,8 +67,8 @@ def transient_functions(model: BuiltModel, name: str, part: Part, law: BearingSt
     mode = model.options.bearing_laws
     speed = part.extra["speed"]
     damping = np.asarray(model.mbs.GetObjectParameter(part.item, "damping"), dtype=float)
-    if mode == "exact":
-        return bearing_user_function(law, speed, damping)
+    if mode == "exact":   # follows the shaft speed of a run-up
+        return bearing_user_function(law, speed, damping, shaft_acceleration(model, name))
 
     def create():
         if mode == "auto":
@@ -78,6 +78,47 @@ def transient_functions(model: BuiltModel, name: str, part: Part, law: BearingSt
             native = _native_law(law, mode, speed, displacement5)
         return _symbolic(model, part, native, damping)
     return model.cached_user_function(("bearing", name, damping.tobytes(), mode), create)
+
+
+def shaft_acceleration(model: BuiltModel, name: str) -> float:
+    """Angular acceleration of a bearing's shaft in the model's current run-up (rad/s^2).
+
+    Parameters
+    ----------
+    model : BuiltModel
+        The model (its `TransientSetup` ramp: the input speed's rate).
+    name : str
+        Bearing name.
+
+    Returns
+    -------
+    float
+        Speed ratio of the shaft times the input's angular acceleration; the
+        bearing's speed at time t is ``part.extra["speed"] + this * t``.
+    """
+    shaft = model.box.bearings[name].shaft
+    return float(model.transient_setup.ramp * model.box.topology.speed_ratio[shaft])
+
+
+def bearing_speeds(model: BuiltModel, name: str, time: np.ndarray) -> np.ndarray:
+    """A bearing's shaft speed at the times of a run, as its exact law sees it (rad/s).
+
+    Parameters
+    ----------
+    model : BuiltModel
+        The model that ran.
+    name : str
+        Bearing name.
+    time : numpy.ndarray
+        Times of the run (s).
+
+    Returns
+    -------
+    numpy.ndarray
+        Speed at each time (rad/s).
+    """
+    speed = model.registry.bearings[name].extra["speed"]
+    return speed + shaft_acceleration(model, name) * np.asarray(time, dtype=float)
 
 
 WARN_ERROR = 0.5

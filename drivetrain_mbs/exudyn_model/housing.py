@@ -106,15 +106,37 @@ def series_gearbox(box: Gearbox, housing: ReducedHousing, frame: ModelFrame) -> 
     Gearbox
         Same gearbox, bearings with `SeriesStiffness` laws.
     """
-    bearings = []
-    for b in box.bearings.values():
-        bore = housing.bores[b.bore_name]
-        point = box.shafts[b.shaft].point(b.position)
-        t = offset_transform(frame.rotation, np.subtract(point, bore.position))
-        c_model = t @ housing.bore_compliance(b.bore_name) @ t.T
-        c5 = c_model[np.ix_(BEARING_TO_MODEL, BEARING_TO_MODEL)]
-        bearings.append(dataclasses.replace(b, stiffness=SeriesStiffness(b.stiffness, c5)))
+    bearings = [dataclasses.replace(b, stiffness=SeriesStiffness(
+        b.stiffness, bearing_compliance(box, housing, frame, b.name))) for b in box.bearings.values()]
     return dataclasses.replace(box, bearings=bearings)
+
+
+def bearing_compliance(box: Gearbox, housing: ReducedHousing, frame: ModelFrame,
+                       name: str) -> np.ndarray:
+    """Static compliance of a bearing's own bore at the bearing centre, in its law frame.
+
+    Parameters
+    ----------
+    box : Gearbox
+        The gearbox.
+    housing : ReducedHousing
+        Its reduced housing.
+    frame : ModelFrame
+        The model frame.
+    name : str
+        Bearing name.
+
+    Returns
+    -------
+    numpy.ndarray, shape (5, 5)
+        Compliance on (x, y radial, z axial, tilt x, tilt y) (m/N, m/(N m), rad/N,
+        rad/(N m)); the other bores unloaded.
+    """
+    b = box.bearings[name]
+    point = box.shafts[b.shaft].point(b.position)
+    t = offset_transform(frame.rotation, np.subtract(point, housing.bores[b.bore_name].position))
+    c_model = t @ housing.bore_compliance(b.bore_name) @ t.T
+    return c_model[np.ix_(BEARING_TO_MODEL, BEARING_TO_MODEL)]
 
 
 def add_flexible_housing(mbs: exu.MainSystem, ground: Ground, box: Gearbox,

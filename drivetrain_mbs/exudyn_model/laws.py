@@ -62,7 +62,8 @@ def bearing_damping_6x6(damping: BearingDamping) -> np.ndarray:
 
 
 def bearing_user_function(law: BearingStiffness, speed: float,
-                          damping: ArrayLike | None = None) -> Callable:
+                          damping: ArrayLike | None = None,
+                          acceleration: float = 0.0) -> Callable:
     """Exudyn spring-force user function evaluating a bearing law exactly.
 
     Parameters
@@ -70,10 +71,13 @@ def bearing_user_function(law: BearingStiffness, speed: float,
     law : BearingStiffness
         The law.
     speed : float
-        Shaft speed (rad/s).
+        Shaft speed at t = 0 (rad/s).
     damping : array_like, shape (6, 6), optional
         The connector's damping matrix (N s/m, N m s/rad); read from the
         call's argument when omitted (a conversion per call).
+    acceleration : float, optional
+        Angular acceleration of the shaft in a run-up (rad/s^2): the law is
+        evaluated at the instantaneous speed ``speed + acceleration * t``.
 
     Returns
     -------
@@ -86,16 +90,17 @@ def bearing_user_function(law: BearingStiffness, speed: float,
     # a rolling law's own evaluation without the per-call argument checks of `law.forces`
     # (which also takes the speed's magnitude)
     model = getattr(law, "_model", None)
-    evaluate = ((lambda u: model.evaluate(u, abs(speed))[0]) if hasattr(model, "evaluate")
-                else (lambda u: law.forces(u, speed)))
+    evaluate = ((lambda u, w: model.evaluate(u, abs(w))[0]) if hasattr(model, "evaluate")
+                else law.forces)
     fixed = None if damping is None else np.array(damping, dtype=float)
+    w0, alpha = float(speed), float(acceleration)
 
     def force(mbs, t, item, displacement, rotation, velocity, angular_velocity, stiffness,
               damping, rot0, rot1, offset):
         u6 = np.array((*displacement, *rotation))
         v6 = np.array((*velocity, *angular_velocity))
         out = (np.asarray(damping) if fixed is None else fixed) @ v6
-        out[idx] -= evaluate(u6[idx])
+        out[idx] -= evaluate(u6[idx], w0 + alpha * t)
         return out.tolist()
 
     return force

@@ -54,6 +54,10 @@ class TransientSolution:
     mount_loads : dict
         Foot of a housing on mounts -> (n, 6) load the housing puts on the mount,
         model coordinates (N, N m); empty otherwise.
+    bearing_motion : dict
+        Bearing name -> (n, 12): the connector's relative displacement and rotation
+        (journal relative to the bore node or ground, what the bearing law sees) and
+        the journal station's coordinates, model frame (m, rad).
     """
 
     time: np.ndarray
@@ -65,6 +69,7 @@ class TransientSolution:
     housing_points: dict = field(default_factory=dict)
     housing_velocity: np.ndarray | None = None
     mount_loads: dict = field(default_factory=dict)
+    bearing_motion: dict = field(default_factory=dict)
 
 
 def integrate(model: BuiltModel, setup: TransientSetup, step: float,
@@ -215,6 +220,10 @@ def _add_sensors(model, stations) -> dict:
     sensors = {"bearings": {n: (add(objectNumber=p.item, outputVariableType=out.ForceLocal),
                                 add(objectNumber=p.item, outputVariableType=out.TorqueLocal))
                             for n, p in model.registry.bearings.items()},
+               "motion": {n: (add(objectNumber=p.item, outputVariableType=out.DisplacementLocal),
+                              add(objectNumber=p.item, outputVariableType=out.Rotation),
+                              node(p.station.node, out.Coordinates))
+                          for n, p in model.registry.bearings.items()},
                "meshes": {}, "stations": {},
                "gears": {g: (node(p.station.node, out.Acceleration),
                              node(p.station.node, out.AngularVelocity))
@@ -269,11 +278,13 @@ def _collect(model, sensors: dict, per_step: float) -> TransientSolution:
         arrays += list(housing.values()) + [velocity]
     mounts = {n: np.hstack([data(f)[:, 1:], data(m)[:, 1:]])
               for n, (f, m) in sensors.get("mounts", {}).items()}
-    arrays += list(mounts.values())
+    motion = {n: np.hstack([data(s)[:, 1:] for s in group])
+              for n, group in sensors["motion"].items()}
+    arrays += list(mounts.values()) + list(motion.values())
     if not all(np.all(np.isfinite(v)) for v in arrays):
         raise SolverError("time integration produced non-finite values", cause="nan")
     return TransientSolution(t, meshes, bearings, gears, stations, per_step, housing, velocity,
-                             mounts)
+                             mounts, motion)
 
 
 def time_per_step(model: BuiltModel, n_steps: int = 500, step: float = 2e-5) -> float:

@@ -136,12 +136,7 @@ class SeriesStiffness(BearingStiffness):
             Stiffness (N/m, N/rad, N m/m, N m/rad).
         """
         k = self.law.stiffness_matrix(self.deformation(displacement, speed), speed)
-        out = k @ np.linalg.inv(np.eye(5) + self.compliance @ k)
-        out = 0.5 * (out + out.T)
-        free = ~np.any(k, axis=1)            # directions the bearing does not carry stay free
-        out[free, :] = 0.0
-        out[:, free] = 0.0
-        return out
+        return series_tangent(k, self.compliance)
 
     def displacement_for_load(self, load: ArrayLike, speed: float = 0.0) -> np.ndarray:
         """Journal displacement carrying an external load: the bearing's plus the housing's.
@@ -192,3 +187,27 @@ class SeriesStiffness(BearingStiffness):
         return CompactStiffness(matrix=tuple(tuple(float(v) for v in row) for row in k),
                                 offset=tuple(float(v) for v in self.forces(u0, speed)),
                                 origin=tuple(float(v) for v in u0), speed=float(speed))
+
+
+def series_tangent(stiffness: ArrayLike, compliance: ArrayLike) -> np.ndarray:
+    """Tangent of a bearing in series with a compliance, K (I + C K)^-1 (symmetrized).
+
+    Parameters
+    ----------
+    stiffness : array_like, shape (5, 5)
+        The bearing law's tangent K at its deformation (N/m, N/rad, N m/m, N m/rad).
+    compliance : array_like, shape (5, 5)
+        Compliance C of the support at the bearing (m/N, m/(N m), rad/N, rad/(N m)).
+
+    Returns
+    -------
+    numpy.ndarray, shape (5, 5)
+        The comprehensive stiffness; directions the bearing does not carry stay free.
+    """
+    k = np.asarray(stiffness, dtype=float)
+    out = k @ np.linalg.inv(np.eye(5) + np.asarray(compliance, dtype=float) @ k)
+    out = 0.5 * (out + out.T)
+    free = ~np.any(k, axis=1)            # directions the bearing does not carry stay free
+    out[free, :] = 0.0
+    out[:, free] = 0.0
+    return out
