@@ -14,8 +14,8 @@ import numpy as np
 from drivetrain_base.atomic_files import atomic_write
 from drivetrain_base.text_table import table
 from ..errors import ModelError
-from ..plotting.time_plots import plot_signals
-from ..signal_names import of_kind, parse_signal
+from ..plotting.time_plots import plot_comprehensive_stiffness, plot_signals
+from ..signal_names import SignalName, of_kind, parse_signal
 from ..results import Arrays, Tabulated
 from .erp_history import erp_history
 from .signals import Spectrum, Waterfall, amplitude_spectrum, order_spectrum, waterfall
@@ -304,6 +304,36 @@ class TimeResponse(Tabulated):
         """
         names = names or of_kind(self.signals, "mesh")
         return plot_signals({"": self}, names, spectrum, axes)
+
+    def plot_stiffness(self, bearings: Sequence[str] | None = None, axis: str = "radial",
+                       axes: Sequence[Axes] | None = None) -> Figure:
+        """Bearing and comprehensive stiffness and bore deformation over time (the
+        housing-coupling paper's Fig. 12; `drivetrain_mbs.analyses.stiffness_signals`).
+
+        Parameters
+        ----------
+        bearings : sequence of str, optional
+            Bearings drawn; default every bearing of the run.
+        axis : {"radial", "axial", "tilt", "x", "y", "z"}, optional
+            Stiffness axis drawn.
+        axes : sequence of two matplotlib Axes, optional
+            Where to draw (stiffness, bore deformation); new figure when omitted.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+        names = of_kind(self.signals, "bearing", "stiffness", axis)
+        if not names:
+            raise ModelError(f"the run has no bearing stiffness signals along {axis!r}", "axis")
+        owners = [SignalName.parse(n).component for n in names]
+        chosen = owners if bearings is None else list(bearings)
+        for b in chosen:
+            if b not in owners:
+                raise ModelError(f"no bearing {b!r} in the run (one of {', '.join(owners)})",
+                                 "bearings")
+        return plot_comprehensive_stiffness(self, chosen, axis, axes)
 
     def save(self, path: str | Path) -> None:
         """Write the run as ``<path>.npz`` (arrays) and ``<path>.json`` (names, units, info).

@@ -171,3 +171,51 @@ def plot_step_convergence(convergence: StepConvergence,
     ax.legend(fontsize=8)
     ax.figure.tight_layout()
     return ax.figure
+
+
+def plot_comprehensive_stiffness(run: object, bearings: Sequence[str], axis: str = "radial",
+                                 axes: Sequence[Axes] | None = None) -> Figure:
+    """Time-varying bearing and comprehensive stiffness and bore deformation of a run (the
+    housing-coupling paper's Fig. 12).
+
+    Parameters
+    ----------
+    run : TimeResponse
+        A run with ``<B>.stiffness.<axis>`` signals (and, with a housing,
+        ``<B>.comprehensive_stiffness.<axis>`` and ``<B>.bore_deformation.radial``).
+    bearings : sequence of str
+        Bearings drawn, one line pair each.
+    axis : {"radial", "axial", "tilt", "x", "y", "z"}, optional
+        Stiffness axis drawn (`drivetrain_mbs.signal_names`).
+    axes : sequence of two matplotlib Axes, optional
+        Where to draw (stiffness, bore deformation); a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    bearings = list(bearings)
+    axes = given_or_grid(axes, 2, 1, (8, 6))
+    scale, unit = (1e-3, "N m/mrad") if axis == "tilt" else (1e-6, "N/um")
+    for n, bearing in enumerate(bearings):
+        colour = f"C{n % 10}"
+        axes[0].plot(run.time, run.signals[f"{bearing}.stiffness.{axis}"] * scale, lw=0.8,
+                     color=colour, ls="--", label=f"{bearing} bearing")
+        series = run.signals.get(f"{bearing}.comprehensive_stiffness.{axis}")
+        if series is not None:
+            axes[0].plot(run.time, series * scale, lw=0.8, color=colour,
+                         label=f"{bearing} comprehensive")
+        bore = run.signals.get(f"{bearing}.bore_deformation.radial")
+        if bore is not None:
+            axes[1].plot(run.time, bore * 1e6, lw=0.8, color=colour, label=bearing)
+    axes[0].set(xlabel="time (s)", ylabel=f"{axis} stiffness ({unit})",
+                title="bearing and comprehensive stiffness")
+    axes[1].set(xlabel="time (s)", ylabel="radial bore deformation (um)",
+                title="bore deformation at the bearing")
+    for ax in axes[:2]:
+        ax.grid(True, alpha=0.3)
+        if ax.lines:
+            ax.legend(fontsize=8, ncol=2)
+    axes[0].figure.tight_layout()
+    return axes[0].figure
