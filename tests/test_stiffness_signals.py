@@ -25,6 +25,7 @@ from drivetrain_mbs.analyses.stiffness_signals import directional
 from drivetrain_mbs.errors import ResolutionWarning
 from drivetrain_mbs.exudyn_model import BuildOptions, build
 from drivetrain_mbs.exudyn_model.bearing_state import bearing_displacement
+from drivetrain_mbs.exudyn_model.housing import bearing_compliance
 from drivetrain_mbs.exudyn_model.laws import BEARING_TO_MODEL
 from drivetrain_mbs.signal_names import SignalName
 
@@ -206,3 +207,28 @@ def test_stiffness_figure_has_named_axes_with_units(vehicle):
         run.plot_stiffness(["B99"])
     with pytest.raises(dm.ModelError, match="axis"):
         run.plot_stiffness(axis="spin")
+
+
+@pytest.mark.parametrize("coupling", ["series", "flexible"])
+def test_bore_deformation_is_the_bore_node_motion(vehicle, coupling):
+    """Coupled series and flexible housings: the bore deformation signal (journal motion less
+    the connector's) is the bore node's displacement (the run starts from the statics, whose
+    bore node coordinates are the reference), and the comprehensive stiffness is the bearing
+    in series with its own bore, K (I + C K)^-1 (the paper's definition)."""
+    options = BuildOptions(housing=coupling, **TRANSIENT)
+    run = _run(vehicle, duration=0.002, step=5e-5, options=options)
+    model = build(vehicle, options=options)
+    q = model.solve_static().coordinates
+    scale = 0.0
+    for name, node in model.registry.housing.bearing_nodes.items():
+        i = model.mbs.GetNodeODE2Index(node)
+        expected = model.frame.to_housing(q[i:i + 3])
+        got = np.array([run.signals[f"{name}.bore_deformation.{a}"][0] for a in "xyz"])
+        scale = max(scale, np.abs(expected).max())
+        assert np.abs(got - expected).max() < 1e-6 * np.abs(expected).max(), name
+        k_b = model.box.bearings[name].stiffness.stiffness_matrix(np.zeros(5))
+        c = bearing_compliance(model.box, model.registry.housing.housing, model.frame, name)
+        k_s = np.linalg.inv(np.linalg.inv(k_b[:3, :3]) + c[:3, :3])
+        assert run.signals[f"{name}.comprehensive_stiffness.axial"][0] == pytest.approx(
+            k_s[2, 2], rel=1e-9)
+    assert scale > 1e-6          # the bores move by micrometres

@@ -85,8 +85,10 @@ def bearing_history(model: BuiltModel, name: str, motion: np.ndarray,
         The model that ran.
     name : str
         Bearing name.
-    motion : numpy.ndarray, shape (n, 12)
-        Connector displacement and rotation, journal coordinates (model frame; m, rad).
+    motion : numpy.ndarray, shape (n, 15)
+        Connector displacement and rotation (its local frame), its displacement and the
+        journal's coordinates in the model frame (`TransientSolution.bearing_motion`;
+        m, rad).
     speeds : numpy.ndarray, shape (n,)
         Shaft speed at each sample (rad/s).
 
@@ -107,11 +109,10 @@ def bearing_history(model: BuiltModel, name: str, motion: np.ndarray,
         return k_b, k_s, _to_model(u5 - d)
     k_b = _tangents(law, u5, speeds)
     compliance = _compliance(model, name)
+    bore = None if model.registry.housing is None else motion[:, 9:12] - motion[:, 6:9]
     if compliance is None:
-        return k_b, None, None if model.registry.housing is None else (
-            motion[:, 6:9] - motion[:, :3])
-    k_s = np.array([series_tangent(k, compliance) for k in k_b])
-    return k_b, k_s, motion[:, 6:9] - motion[:, :3]
+        return k_b, None, bore
+    return k_b, np.array([series_tangent(k, compliance) for k in k_b]), bore
 
 
 def _compliance(model, name: str) -> np.ndarray | None:

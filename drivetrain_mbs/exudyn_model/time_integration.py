@@ -55,9 +55,10 @@ class TransientSolution:
         Foot of a housing on mounts -> (n, 6) load the housing puts on the mount,
         model coordinates (N, N m); empty otherwise.
     bearing_motion : dict
-        Bearing name -> (n, 12): the connector's relative displacement and rotation
-        (journal relative to the bore node or ground, what the bearing law sees) and
-        the journal station's coordinates, model frame (m, rad).
+        Bearing name -> (n, 15): the connector's relative displacement and rotation in
+        its local frame (journal relative to the bore node or ground: what the bearing
+        law sees), its relative displacement in the model frame and the journal
+        station's coordinates (m, rad).
     """
 
     time: np.ndarray
@@ -222,6 +223,7 @@ def _add_sensors(model, stations) -> dict:
                             for n, p in model.registry.bearings.items()},
                "motion": {n: (add(objectNumber=p.item, outputVariableType=out.DisplacementLocal),
                               add(objectNumber=p.item, outputVariableType=out.Rotation),
+                              add(objectNumber=p.item, outputVariableType=out.Displacement),
                               node(p.station.node, out.Coordinates))
                           for n, p in model.registry.bearings.items()},
                "meshes": {}, "stations": {},
