@@ -21,7 +21,7 @@ import pytest
 import drivetrain_mbs as dm
 from drivetrain_mbs.analyses.damping_spec import DampingSpec
 from drivetrain_mbs.analyses.run_signals import named_signals
-from drivetrain_mbs.analyses.stiffness_signals import directional
+from drivetrain_mbs.analyses.stiffness_signals import bearing_history, directional
 from drivetrain_mbs.errors import ResolutionWarning
 from drivetrain_mbs.exudyn_model import BuildOptions, build
 from drivetrain_mbs.exudyn_model.bearing_state import bearing_displacement
@@ -63,32 +63,29 @@ def test_signal_names_of_the_stiffness_outputs():
 
 def test_constant_bearings_in_series_with_their_bores(vehicle):
     """Per-bore series with constant laws: the comprehensive stiffness is the closed form
-    K (I + C K)^-1 at every instant, the bearing's own stiffness its constant, and the bore
-    moves by its compliance times the load the bearing puts on it (no damping: the bearing's
-    damper acts in parallel to the series springs, its force does not load the bore)."""
+    K (I + C K)^-1 at every instant (no signal: it is constant), and the bore moves by its
+    compliance times the load the bearing puts on it (no damping: the bearing's damper acts
+    in parallel to the series springs, its force does not load the bore)."""
     options = BuildOptions(housing="series", housing_series="per_bore", **TRANSIENT)
-    run = _run(vehicle, duration=0.006, step=5e-5, options=options, damping="none")
     model = build(vehicle, options=options)
-    assert run.units["B3.comprehensive_stiffness.y"] == "N/m"
-    assert run.units["B3.stiffness.tilt"] == "N m/rad"
-    assert run.units["B3.bore_deformation.radial"] == "m"
+    model.solve_static()
+    raw = model.integrate(0.006, 5e-5, damping=DampingSpec.none())
+    signals, units = named_signals(model, raw)
+    assert units["B3.bore_deformation.radial"] == "m"
+    assert not [n for n in signals if "stiffness" in n]
     for name, bearing in model.box.bearings.items():
         law = bearing.stiffness                       # SeriesStiffness(ConstantStiffness, C)
         k_b = law.law.stiffness_matrix(np.zeros(5))
-        k_s = np.linalg.inv(np.linalg.inv(k_b[:3, :3]) + law.compliance[:3, :3]) \
-            if not k_b[3:].any() else None
-        k_h = _housing_frame(model, k_s)
-        for i, axis in enumerate("xyz"):
-            assert run.signals[f"{name}.stiffness.{axis}"] == pytest.approx(
-                _housing_frame(model, k_b[:3, :3])[i, i], rel=1e-9)
-            assert run.signals[f"{name}.comprehensive_stiffness.{axis}"] == pytest.approx(
-                k_h[i, i], rel=1e-9)
-        load = np.column_stack([run.signals[f"{name}.force.{a}"] for a in "xyz"])
-        bore = np.column_stack([run.signals[f"{name}.bore_deformation.{a}"] for a in "xyz"])
-        c_h = _housing_frame(model, law.compliance[:3, :3])
-        expected = load @ c_h.T                        # the load on the bearing is on the bore
-        scale = np.abs(expected).max()
-        assert np.abs(bore - expected).max() < 1e-6 * scale, name
+        assert not k_b[3:].any()                      # no tilting stiffness: 3x3 closed form
+        k_s = np.linalg.inv(np.linalg.inv(k_b[:3, :3]) + law.compliance[:3, :3])
+        speeds = np.full(len(raw.time), 100.0)
+        got_b, got_s, _ = bearing_history(model, name, raw.bearing_motion[name], speeds)
+        assert np.abs(got_s[:, :3, :3] - k_s).max() < 1e-9 * np.abs(k_s).max(), name
+        assert np.array_equal(got_b[-1], k_b)
+        load = model.frame.to_housing(raw.bearing_loads[name][:, :3])
+        bore = np.column_stack([signals[f"{name}.bore_deformation.{a}"] for a in "xyz"])
+        expected = load @ _housing_frame(model, law.compliance[:3, :3]).T
+        assert np.abs(bore - expected).max() < 1e-6 * np.abs(expected).max(), name
 
 
 def _housing_frame(model, k_law3):
@@ -198,8 +195,9 @@ def test_stiffness_figure_has_named_axes_with_units(vehicle):
     import matplotlib
     matplotlib.use("Agg")
     from figure_labels import figure_problems
-    options = BuildOptions(housing="series", housing_series="per_bore", **TRANSIENT)
-    run = _run(vehicle, duration=0.004, step=5e-5, options=options)
+    options = BuildOptions(housing="series", housing_series="per_bore", bearing_laws="exact",
+                           **TRANSIENT)
+    run = _run(_ball_bearings(vehicle), duration=0.002, step=5e-5, options=options)
     fig = run.plot_stiffness(["B3", "B7"])
     assert not figure_problems(fig, "stiffness")
     assert len(fig.axes[0].lines) == 4 and len(fig.axes[1].lines) == 2
@@ -229,6 +227,6 @@ def test_bore_deformation_is_the_bore_node_motion(vehicle, coupling):
         k_b = model.box.bearings[name].stiffness.stiffness_matrix(np.zeros(5))
         c = bearing_compliance(model.box, model.registry.housing.housing, model.frame, name)
         k_s = np.linalg.inv(np.linalg.inv(k_b[:3, :3]) + c[:3, :3])
-        assert run.signals[f"{name}.comprehensive_stiffness.axial"][0] == pytest.approx(
-            k_s[2, 2], rel=1e-9)
+        _, got, _ = bearing_history(model, name, np.zeros((1, 15)), np.zeros(1))
+        assert np.abs(got[0, :3, :3] - k_s).max() < 1e-9 * np.abs(k_s).max(), name
     assert scale > 1e-6          # the bores move by micrometres

@@ -638,10 +638,11 @@ def stored_values(box: Gearbox, stations: Stations = (), housing_coordinates: in
     Returns
     -------
     int
-        Time plus 6 per bearing, 6 per gear, 6 per mesh, 6 per station and the
-        housing coordinates (-).
+        Time plus 21 per bearing (loads and the connector's motion,
+        `TransientSolution.bearing_motion`), 6 per gear, 6 per mesh, 6 per station and
+        the housing coordinates (-).
     """
-    return 1 + 6 * (len(box.bearings) + len(box.gears) + len(box.meshes) + len(stations)) + (
+    return 1 + 21 * len(box.bearings) + 6 * (len(box.gears) + len(box.meshes) + len(stations)) + (
         housing_coordinates)
 
 

@@ -7,7 +7,8 @@ evaluates the bearing's own law there, at the instantaneous shaft speed
 (`bearing_transient.bearing_speeds`, a run-up included):
 
 - ``<B>.stiffness.<axis>``: the tangent K of the bearing law at its current
-  deformation d;
+  deformation d (load- or speed-dependent laws only: a constant law's K, and its
+  K (I + C K)^-1, do not vary);
 - ``<B>.comprehensive_stiffness.<axis>``: K (I + C K)^-1 with C the static compliance
   of the bearing's own bore (`housing.bearing_compliance`; the paper's definition,
   other bores unloaded), in every housing coupling but the rigid one and a housing
@@ -32,6 +33,7 @@ import numpy as np
 
 from ..components.bearings.bearing import is_constant
 from ..components.bearings.series_stiffness import SeriesStiffness, series_tangent
+from ..exudyn_model.bearing_state import is_native
 from ..exudyn_model.bearing_transient import bearing_speeds
 from ..exudyn_model.housing import bearing_compliance
 from ..exudyn_model.laws import BEARING_TO_MODEL
@@ -66,8 +68,9 @@ def stiffness_signals(model: BuiltModel, raw: TransientSolution,
         speeds = bearing_speeds(model, name, raw.time)
         k_b, k_s, bore = bearing_history(model, name, motion, speeds)
         loads = raw.bearing_loads[name]
+        varying = not is_native(model.box.bearings[name].stiffness)
         for quantity, k in (("stiffness", k_b), ("comprehensive_stiffness", k_s)):
-            if k is None:
+            if k is None or not varying:   # a constant law: its constant K, no signal
                 continue
             for axis, values in directional(model, k, loads).items():
                 put(SignalName("bearing", name, quantity, axis), values, _UNITS[axis])
@@ -176,15 +179,19 @@ def directional(model: BuiltModel, k5: np.ndarray, loads: np.ndarray) -> dict:
 
 
 def _along(k2: np.ndarray, load2: np.ndarray) -> np.ndarray:
-    """n^T K n along each load's direction; the mean diagonal where there is no load."""
+    """n^T K n along each load's direction; the mean diagonal where there is no load.
+
+    Written as the mean diagonal plus the anisotropic part, so an isotropic K gives its
+    value exactly (no round-off in n)."""
     norm = np.linalg.norm(load2, axis=1)
     scale = max(float(norm.max(initial=0.0)), 1e-300)
     loaded = norm > 1e-9 * scale
     n = np.zeros_like(load2)
     n[loaded] = load2[loaded] / norm[loaded, None]
-    out = np.einsum("ni,nij,nj->n", n, k2, n)
-    out[~loaded] = 0.5 * (k2[~loaded, 0, 0] + k2[~loaded, 1, 1])
-    return out
+    mean = 0.5 * (k2[:, 0, 0] + k2[:, 1, 1])
+    half = 0.5 * (k2[:, 0, 0] - k2[:, 1, 1])
+    coupling = 0.5 * (k2[:, 0, 1] + k2[:, 1, 0])
+    return mean + half * (n[:, 0] ** 2 - n[:, 1] ** 2) + 2.0 * coupling * n[:, 0] * n[:, 1]
 
 
 def _put_bore(model, name: str, bore_model: np.ndarray, put) -> None:
