@@ -106,8 +106,7 @@ def bearing_history(model: BuiltModel, name: str, motion: np.ndarray,
     law = model.box.bearings[name].stiffness
     u5 = motion[:, :6][:, _IDX]
     if isinstance(law, SeriesStiffness):   # per-bore series: the connector is journal motion
-        d = _deformations(law, u5, speeds)
-        k_b = _tangents(law.law, d, speeds)
+        d, k_b = _deformations(law, u5, speeds)
         k_s = np.array([series_tangent(k, law.compliance) for k in k_b])
         return k_b, k_s, _to_model(u5 - d)
     k_b = _tangents(law, u5, speeds)
@@ -133,12 +132,38 @@ def _tangents(law, u5: np.ndarray, speeds: np.ndarray) -> np.ndarray:
     return np.array([law.stiffness_matrix(u, w) for u, w in zip(u5, speeds)])
 
 
-def _deformations(law: SeriesStiffness, u5: np.ndarray, speeds: np.ndarray) -> np.ndarray:
-    """(n, 5) bearing deformations d of a series law (d - C F(d) = u) at each sample."""
+def _deformations(law: SeriesStiffness, u5: np.ndarray, speeds: np.ndarray) -> tuple:
+    """(n, 5) bearing deformations d of a series law (d - C F(d) = u) and (n, 5, 5) law
+    tangents there, each sample's Newton iteration started from the previous sample's d."""
     if is_constant(law.law):
         k = law.law.stiffness_matrix(u5[0], speeds[0])
-        return np.linalg.solve(np.eye(5) + law.compliance @ k, u5.T).T
-    return np.array([law.deformation(u, w) for u, w in zip(u5, speeds)])
+        d = np.linalg.solve(np.eye(5) + law.compliance @ k, u5.T).T
+        return d, np.broadcast_to(k, (len(u5), 5, 5))
+    both = getattr(law.law, "forces_and_stiffness", None) or (
+        lambda u, w: (law.law.forces(u, w), law.law.stiffness_matrix(u, w)))
+    d = np.empty_like(u5)
+    k = np.empty((len(u5), 5, 5))
+    guess = law.deformation(u5[0], speeds[0])
+    for i, (u, w) in enumerate(zip(u5, speeds)):
+        d[i], k[i] = _series_point(law, both, u, w, guess)
+        guess = d[i]
+    return d, k
+
+
+def _series_point(law: SeriesStiffness, both, u: np.ndarray, speed: float,
+                  guess: np.ndarray) -> tuple:
+    """d and K(d) of one sample by Newton's method from a guess; the law's own solve
+    (`SeriesStiffness.deformation`, which raises `SolverError`) when that fails."""
+    tol = 1e-12 * max(np.abs(u).max(), 1e-12)   # as SeriesStiffness.deformation
+    d = guess
+    for _ in range(20):
+        f, k = both(d, speed)
+        r = d - law.compliance @ f - u
+        if np.abs(r).max() <= tol:
+            return d, k
+        d = d - np.linalg.solve(np.eye(5) + law.compliance @ k, r)
+    d = law.deformation(u, speed)
+    return d, law.law.stiffness_matrix(d, speed)
 
 
 def _to_model(v5: np.ndarray) -> np.ndarray:
