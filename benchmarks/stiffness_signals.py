@@ -12,7 +12,6 @@ their ratio, measured in the same run.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import os
 import time
 import warnings
@@ -26,20 +25,12 @@ from drivetrain_mbs.exudyn_model import BuildOptions, build  # noqa: E402
 STEP = 5e-5
 
 
-def ball_bearing_vehicle() -> dm.Gearbox:
-    """The vehicle gearbox with load- and speed-dependent ball bearing laws."""
-    box = dm.examples.vehicle_3axis()
-    return dataclasses.replace(box, bearings=[
-        dataclasses.replace(b, stiffness=dm.DeepGrooveBallBearing.from_catalog(b.catalog))
-        for b in box.bearings.values()])
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=0.005, help="simulated s")
     args = parser.parse_args()
     warnings.simplefilter("ignore", DeprecationWarning)
-    box = ball_bearing_vehicle()
+    box = dm.examples.vehicle_3axis(rolling=True)
     for mode in ("exact", "tangent"):
         model = build(box, options=BuildOptions(
             housing="series", housing_series="per_bore", bearing_laws=mode,

@@ -10,7 +10,6 @@ and their radial bore deformation (about 2 minutes).
 
 from __future__ import annotations
 
-import dataclasses
 import warnings
 from pathlib import Path
 
@@ -25,22 +24,14 @@ from drivetrain_mbs.exudyn_model import BuildOptions  # noqa: E402
 HERE = Path(__file__).parent
 
 
-def ball_bearing_vehicle() -> dm.Gearbox:
-    """The vehicle gearbox with load- and speed-dependent ball bearing laws."""
-    box = dm.examples.vehicle_3axis()
-    return dataclasses.replace(box, bearings=[
-        dataclasses.replace(b, stiffness=dm.DeepGrooveBallBearing.from_catalog(b.catalog))
-        for b in box.bearings.values()])
-
-
 def comprehensive_stiffness() -> None:
     options = BuildOptions(housing="series", housing_series="per_bore", bearing_laws="exact",
                            mesh_model="nonlinear", input_boundary="torque",
                            output_boundary="speed")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ResolutionWarning)
-        run = dm.simulate(ball_bearing_vehicle(), duration=0.06, step=5e-5, discard=0.01,
-                          options=options, progress=False)
+        run = dm.simulate(dm.examples.vehicle_3axis(rolling=True), duration=0.06, step=5e-5,
+                          discard=0.01, options=options, progress=False)
     fig = run.plot_stiffness(["B3", "B7"])
     fig.savefig(HERE / "housing_coupling" / "comprehensive_stiffness.png", dpi=100)
 

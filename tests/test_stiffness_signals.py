@@ -12,7 +12,6 @@ mean equals the tangent at the static state within 1 % (the vibration about it i
 small, so the mean of a smooth function is its value at the mean to second order).
 """
 
-import dataclasses
 import warnings
 
 import numpy as np
@@ -36,13 +35,6 @@ IDX = list(BEARING_TO_MODEL)
 @pytest.fixture(scope="module")
 def vehicle():
     return dm.examples.vehicle_3axis()
-
-
-def _ball_bearings(box):
-    """The gearbox with each bearing's catalog entry as a deep-groove ball bearing law."""
-    return dataclasses.replace(box, bearings=[
-        dataclasses.replace(b, stiffness=dm.DeepGrooveBallBearing.from_catalog(b.catalog))
-        for b in box.bearings.values()])
 
 
 def _run(box, **kw):
@@ -99,7 +91,7 @@ def _housing_frame(model, k_law3):
 
 @pytest.fixture(scope="module")
 def ball_vehicle(vehicle):
-    return _ball_bearings(vehicle)
+    return dm.examples.vehicle_3axis(rolling=True)
 
 
 def test_exact_comprehensive_stiffness_mean_is_the_static_tangent(ball_vehicle):
@@ -197,7 +189,8 @@ def test_stiffness_figure_has_named_axes_with_units(vehicle):
     from figure_labels import figure_problems
     options = BuildOptions(housing="series", housing_series="per_bore", bearing_laws="exact",
                            **TRANSIENT)
-    run = _run(_ball_bearings(vehicle), duration=0.002, step=5e-5, options=options)
+    run = _run(dm.examples.vehicle_3axis(rolling=True), duration=0.002, step=5e-5,
+               options=options)
     fig = run.plot_stiffness(["B3", "B7"])
     assert not figure_problems(fig, "stiffness")
     assert len(fig.axes[0].lines) == 4 and len(fig.axes[1].lines) == 2

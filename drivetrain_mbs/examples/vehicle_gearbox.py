@@ -58,9 +58,11 @@ values not in the text). Here: the 6th order of the input speed, 200 Hz at
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 from ..components.bearings.bearing import Bearing, BearingCatalog, ConstantStiffness
+from ..components.bearings.ball_bearing import DeepGrooveBallBearing
 from ..components.excitation import EngineExcitation, OperatingPoint
 from ..components.gearing.gear import Gear
 from ..components.gearing.gear_pair import GearPair
@@ -135,12 +137,19 @@ def _bearings() -> list[Bearing]:
     return out
 
 
-def vehicle_3axis() -> Gearbox:
+def vehicle_3axis(rolling: bool = False) -> Gearbox:
     """The housing-coupling paper's two-stage, three-axis vehicle gearbox in 4th gear.
 
     Shafts ``input``, ``countershaft`` and ``output``; gears A, B, C, E;
     bearings B1-B9. Every parameter the paper does not publish is assumed:
     see this module's documentation.
+
+    Parameters
+    ----------
+    rolling : bool, optional
+        Give each bearing the load- and speed-dependent law of its catalog entry
+        (`DeepGrooveBallBearing.from_catalog`, zero clearance) instead of the
+        assumed constant stiffness.
 
     Returns
     -------
@@ -161,8 +170,12 @@ def vehicle_3axis() -> Gearbox:
     meshes = [GearPair(g["A"], g["B"], center_distance=CENTER_DISTANCE, stiffness=model),
               GearPair(g["C"], g["E"], center_distance=CENTER_DISTANCE, stiffness=model)]
     engine = EngineExcitation(orders=(6.0,), amplitudes=(0.25 * NOMINAL_TORQUE,))
+    bearings = _bearings()
+    if rolling:
+        bearings = [dataclasses.replace(b, stiffness=DeepGrooveBallBearing.from_catalog(b.catalog))
+                    for b in bearings]
     return Gearbox(
-        shafts=_shafts(), gears=gears, meshes=meshes, bearings=_bearings(),
+        shafts=_shafts(), gears=gears, meshes=meshes, bearings=bearings,
         disks=[Disk("clutch", "input", _mm(25), mass=8.0, polar_inertia=0.09,
                     diametral_inertia=0.05)],
         input_shaft="input", output_shaft="output", name="vehicle_3axis",
