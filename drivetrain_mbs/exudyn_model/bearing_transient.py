@@ -21,7 +21,9 @@ connectors can carry
   call runs the element-load solve in the compiled kernels: about 0.9 ms per step
   for the EV axle's eight bearings against 0.1 ms with native forms,
   ``benchmarks/bearing_speed.py``); in a run-up at the shaft's instantaneous speed
-  (`bearing_speeds`), where the native forms below keep the start speed;
+  (`bearing_speeds`), where the native forms below keep the start speed (in a
+  run-up their linearization error dominates the speed effect:
+  docs/exudyn_model.md);
 - ``"tangent"``: the law linearized at the static displacement, f = f_s + K_t (u - u_s)
   (a linear spring that keeps the static preload), natively.
 
