@@ -107,7 +107,8 @@ def series_gearbox(box: Gearbox, housing: ReducedHousing, frame: ModelFrame) -> 
         Same gearbox, bearings with `SeriesStiffness` laws.
     """
     bearings = [dataclasses.replace(b, stiffness=SeriesStiffness(
-        b.stiffness, bearing_compliance(box, housing, frame, b.name))) for b in box.bearings.values()]
+        b.stiffness, bearing_compliance(box, housing, frame, b.name)))
+        for b in box.bearings.values()]
     return dataclasses.replace(box, bearings=bearings)
 
 
