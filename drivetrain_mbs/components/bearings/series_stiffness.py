@@ -124,7 +124,7 @@ class SeriesStiffness(BearingStiffness):
         if solved is None:
             d = reference_deformation(self.law, self.compliance, u, speed)
             forces, k = self.law.forces(d, speed), self.law.stiffness_matrix(d, speed)
-            tangent = _series_tangent(self.compliance, k)
+            tangent = series_tangent(k, self.compliance)
         else:
             forces, tangent, d, _ = solved
         return (forces, tangent, d) if deformation else (forces, tangent)
@@ -330,9 +330,23 @@ def carried_solve(k: np.ndarray, force: np.ndarray) -> np.ndarray:
     return out
 
 
-def _series_tangent(compliance: np.ndarray, k: np.ndarray) -> np.ndarray:
-    """K (I + C K)^-1, symmetrized, the bearing's free directions kept free."""
-    out = k @ np.linalg.inv(np.eye(5) + compliance @ k)
+def series_tangent(stiffness: ArrayLike, compliance: ArrayLike) -> np.ndarray:
+    """Tangent of a bearing in series with a compliance, K (I + C K)^-1 (symmetrized).
+
+    Parameters
+    ----------
+    stiffness : array_like, shape (5, 5)
+        The bearing law's tangent K at its deformation (N/m, N/rad, N m/m, N m/rad).
+    compliance : array_like, shape (5, 5)
+        Compliance C of the support at the bearing (m/N, m/(N m), rad/N, rad/(N m)).
+
+    Returns
+    -------
+    numpy.ndarray, shape (5, 5)
+        The comprehensive stiffness; directions the bearing does not carry stay free.
+    """
+    k = np.asarray(stiffness, dtype=float)
+    out = k @ np.linalg.inv(np.eye(5) + np.asarray(compliance, dtype=float) @ k)
     out = 0.5 * (out + out.T)
     free = ~np.any(k, axis=1)            # directions the bearing does not carry stay free
     out[free, :] = 0.0
