@@ -192,8 +192,8 @@ def test_flexible_run_keeps_the_static_loads_on_average(vehicle, flexible_run):
 def test_series_and_flexible_agree_at_low_frequency(vehicle, flexible_run):
     """At the engine order (200 Hz, the housing's first mode at 1,033 Hz) the static
     housing and the modal housing give the same response within 1 % (measured 0.15 %);
-    per-bore series coupling misses the coupling between bores (RMS 0.9-23 % and maxima
-    up to 32 % off the flexible run, both largest on B9; see
+    per-bore series coupling misses the coupling between bores (RMS 0.7-23 % and maxima
+    up to 31 % off the flexible run, both largest on B9; see
     docs/housing_coupling/per_bore_series_vs_flexible/comparison.md)."""
     series = dm.simulate(vehicle, duration=0.1, step=2e-5, discard=0.04, housing="series",
                          progress=False)
