@@ -19,6 +19,8 @@ from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
 from drivetrain_base.validation import check_real
 from ..errors import ModelError, SolverError
+from ..components.bearings.series_stiffness import SeriesStiffness
+from .bearing_state import is_native
 from .housing import point_accelerations
 from .kinematics import mesh_coefficients, shaft_transform
 from .phase import TransientSetup
@@ -263,6 +265,16 @@ def set_dalembert(model: BuiltModel, ramp: float) -> None:
         model.mbs.SetObjectParameter(entry.lumped, "forceVector", force.tolist())
 
 
+def _needs_motion(model, name: str) -> bool:
+    """Whether a bearing's motion is recorded: it gives stiffness or bore-deformation signals
+    (`analyses.stiffness_signals`: a housing, a series law or a load/speed-dependent law).
+    Sensors cost time every step (about a sixth of a flexible-vehicle step's CPU,
+    docs/housing_coupling.md "Speed"), so constant bearings in a rigid housing get none."""
+    law = model.box.bearings[name].stiffness
+    return (model.registry.housing is not None or isinstance(law, SeriesStiffness)
+            or not is_native(law))
+
+
 def _add_sensors(model, stations) -> dict:
     """Sensors (stored in memory) for bearing loads, mesh forces, gears and chosen stations."""
     out = exu.OutputVariableType
@@ -276,7 +288,8 @@ def _add_sensors(model, stations) -> dict:
                               add(objectNumber=p.item, outputVariableType=out.Rotation),
                               add(objectNumber=p.item, outputVariableType=out.Displacement),
                               node(p.station.node, out.Coordinates))
-                          for n, p in model.registry.bearings.items()},
+                          for n, p in model.registry.bearings.items()
+                          if _needs_motion(model, n)},
                "meshes": {}, "stations": {},
                "gears": {g: (node(p.station.node, out.Acceleration),
                              node(p.station.node, out.AngularVelocity))
