@@ -116,6 +116,10 @@ def rigid_body_modes(nodes: ArrayLike, center: ArrayLike | None = None) -> np.nd
 def assemble(mesh: HousingMesh, material: Material, chunk: int = CHUNK) -> FEModel:
     """Assemble the consistent mass and the stiffness matrix of a mesh.
 
+    The sparsity pattern (node pairs sharing an element) is built once; element
+    matrices, symmetrised, are summed into its 3 x 3 node blocks in element order, so
+    both matrices come out exactly symmetric with sorted indices.
+
     Parameters
     ----------
     mesh : HousingMesh
@@ -133,70 +137,77 @@ def assemble(mesh: HousingMesh, material: Material, chunk: int = CHUNK) -> FEMod
     check_instance(mesh, "mesh", HousingMesh, "a HousingMesh")
     check_instance(material, "material", Material, "a Material")
     chunk = check_int(chunk, "chunk", minimum=1)
-    n = 3 * mesh.n_nodes
     E, nu, rho = material.youngs_modulus, material.poissons_ratio, material.density
     lam = E * nu / ((1 + nu) * (1 - 2 * nu))
     mu = E / (2 * (1 + nu))
-    K = sp.csr_matrix((n, n))
-    M = sp.csr_matrix((n, n))
-    for kind, conn in mesh.blocks:
+    indptr, indices, slots = _node_pattern(mesh)
+    kblocks = np.zeros((len(indices), 3, 3))
+    mnode = np.zeros(len(indices))
+    for (kind, conn), slot in zip(mesh.blocks, slots):
         elem = ELEMENTS[kind]
         for start in range(0, len(conn), chunk):
-            c = conn[start:start + chunk]
-            x = mesh.nodes[c]
-            K = K + _scatter(c, _stiffness(elem, x, lam, mu), n)
-            M = M + _scatter_scalar(c, _mass(elem, x, rho), n)
-    K = ((K + K.T) * 0.5).tocsr()
-    M = ((M + M.T) * 0.5).tocsr()
+            x = mesh.nodes[conn[start:start + chunk]]
+            s = slot[start:start + chunk].ravel()
+            np.add.at(kblocks, s, _node_blocks(_stiffness(elem, x, lam, mu)))
+            np.add.at(mnode, s, _symmetric(_mass(elem, x, rho)).ravel())
+    n = 3 * mesh.n_nodes
+    K = sp.bsr_matrix((kblocks, indices, indptr), shape=(n, n)).tocsr()
+    scalar = sp.csr_matrix((mnode, indices, indptr), shape=(mesh.n_nodes, mesh.n_nodes))
+    M = sp.kron(scalar, sp.eye(3), format="csr")
     K.sort_indices()
     M.sort_indices()
     return FEModel(mesh, material, M, K)
 
 
-def _gradients(elem, x: np.ndarray, order: int):
-    """Shape values (q, k), physical gradients (e, q, k, 3) and weights*detJ (e, q)."""
+def _node_pattern(mesh: HousingMesh) -> tuple[np.ndarray, np.ndarray, list[np.ndarray]]:
+    """CSR pattern of the node graph and, per block, the slot (e, k, k) of each node pair."""
+    n = np.int64(mesh.n_nodes)
+    keys = [(conn[:, :, None] * n + conn[:, None, :]).astype(np.int64) for _, conn in mesh.blocks]
+    unique, inverse = np.unique(np.concatenate([k.ravel() for k in keys]), return_inverse=True)
+    rows, indices = np.divmod(unique, n)
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(rows, minlength=mesh.n_nodes))])
+    bounds = np.cumsum([0] + [k.size for k in keys])
+    slots = [inverse[a:b].reshape(k.shape) for a, b, k in zip(bounds[:-1], bounds[1:], keys)]
+    return indptr, indices.astype(np.int32 if n < 2 ** 31 else np.int64), slots
+
+
+def _symmetric(A: np.ndarray) -> np.ndarray:
+    return 0.5 * (A + A.transpose(0, 2, 1))
+
+
+def _node_blocks(Ke: np.ndarray) -> np.ndarray:
+    """Symmetrised (e, 3k, 3k) element matrices as node-pair blocks (e k k, 3, 3)."""
+    e, m = Ke.shape[0], Ke.shape[1] // 3
+    blocks = _symmetric(Ke).reshape(e, m, 3, m, 3).transpose(0, 1, 3, 2, 4)
+    return blocks.reshape(e * m * m, 3, 3)
+
+
+def _jacobians(elem, x: np.ndarray, order: int):
+    """Shape values (q, k), derivatives (q, k, 3), Jacobians (e, q, 3, 3), weights*detJ (e, q)."""
     pts, w = elem.rule(order)
     N, dN = elem.shape(pts)
-    jac = np.einsum("ekd,qkf->eqdf", x, dN)                # dx_d / dxi_f
-    det = np.linalg.det(jac)
-    inv = np.linalg.inv(jac)                               # dxi_f / dx_d
-    grad = np.einsum("qkf,eqfd->eqkd", dN, inv)
-    return N, grad, det * w[None]
+    jac = np.matmul(x.transpose(0, 2, 1)[:, None], dN[None])   # dx_d / dxi_f
+    return N, dN, jac, np.linalg.det(jac) * w[None]
 
 
 def _stiffness(elem, x: np.ndarray, lam: float, mu: float) -> np.ndarray:
     """Element stiffness matrices (e, 3k, 3k) of isotropic elasticity."""
-    _, G, wd = _gradients(elem, x, elem.stiffness_order)
-    k = elem.n_nodes
+    _, dN, jac, wd = _jacobians(elem, x, elem.stiffness_order)
+    e, q, k = len(x), dN.shape[0], elem.n_nodes
+    G = np.matmul(dN[None], np.linalg.inv(jac))             # (e, q, k, 3) physical gradients
     Gw = G * wd[:, :, None, None]
-    # K[a i, b j] = lam G_ai G_bj + mu G_aj G_bi + mu delta_ij G_a . G_b
-    Ke = lam * np.einsum("eqai,eqbj->eaibj", Gw, G)
-    Ke += mu * np.einsum("eqaj,eqbi->eaibj", Gw, G)
-    dot = np.einsum("eqak,eqbk->eab", Gw, G)
+    # K[a i, b j] = lam G_ai G_bj + mu G_aj G_bi + mu delta_ij G_a . G_b (summed over q)
+    A = np.matmul(Gw.reshape(e, q, 3 * k).transpose(0, 2, 1), G.reshape(e, q, 3 * k))
+    A = A.reshape(e, k, 3, k, 3)
+    dot = np.matmul(Gw.transpose(0, 2, 1, 3).reshape(e, k, 3 * q),
+                    G.transpose(0, 1, 3, 2).reshape(e, 3 * q, k))
+    Ke = lam * A + mu * A.transpose(0, 1, 4, 3, 2)
     Ke += mu * dot[:, :, None, :, None] * np.eye(3)[None, None, :, None, :]
-    return Ke.reshape(len(x), 3 * k, 3 * k)
+    return Ke.reshape(e, 3 * k, 3 * k)
 
 
 def _mass(elem, x: np.ndarray, rho: float) -> np.ndarray:
     """Scalar element mass matrices (e, k, k): rho * integral N_a N_b."""
-    N, _, wd = _gradients(elem, x, elem.mass_order)
-    return rho * np.einsum("eq,qa,qb->eab", wd, N, N)
-
-
-def _scatter(conn: np.ndarray, Ke: np.ndarray, n: int) -> sp.csr_matrix:
-    dofs = (3 * conn[:, :, None] + np.arange(3)[None, None]).reshape(len(conn), -1)
-    m = dofs.shape[1]
-    rows = np.repeat(dofs, m, axis=1).ravel()
-    cols = np.tile(dofs, (1, m)).ravel()
-    return sp.coo_matrix((Ke.ravel(), (rows, cols)), shape=(n, n)).tocsr()
-
-
-def _scatter_scalar(conn: np.ndarray, Me: np.ndarray, n: int) -> sp.csr_matrix:
-    k = conn.shape[1]
-    rows = np.repeat(conn, k, axis=1).ravel()
-    cols = np.tile(conn, (1, k)).ravel()
-    out = None
-    for d in range(3):
-        part = sp.coo_matrix((Me.ravel(), (3 * rows + d, 3 * cols + d)), shape=(n, n))
-        out = part if out is None else out + part
-    return out.tocsr()
+    N, _, _, wd = _jacobians(elem, x, elem.mass_order)
+    k = elem.n_nodes
+    return rho * (wd @ (N[:, :, None] * N[:, None, :]).reshape(len(N), k * k)).reshape(-1, k, k)
