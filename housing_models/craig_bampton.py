@@ -21,15 +21,17 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.sparse as sp
 
-from drivetrain_base.validation import check_int
+from drivetrain_base.validation import check_choice, check_int
 from drivetrain_base.errors import ModelError
 
-from .solvers import factorize, lowest_modes
+from .solvers import SPARSE_SOLVERS, factorize, lowest_modes
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
     from numpy.typing import ArrayLike
     from scipy.sparse import spmatrix
+
+    from .solvers import SparseSolver
 
 
 @dataclass(frozen=True, eq=False)
@@ -81,7 +83,7 @@ def _as_matrix(A, path: str, n: int | None = None):
 
 
 def craig_bampton(M: ArrayLike | spmatrix, K: ArrayLike | spmatrix, boundary_dofs: Sequence[int],
-                  n_modes: int) -> CraigBamptonResult:
+                  n_modes: int, *, solver: SparseSolver = "auto") -> CraigBamptonResult:
     """Craig-Bampton reduction: boundary DOFs kept, interior by constraint + fixed-interface modes.
 
     Parameters
@@ -94,6 +96,8 @@ def craig_bampton(M: ArrayLike | spmatrix, K: ArrayLike | spmatrix, boundary_dof
         DOF indices kept as physical coordinates (unique).
     n_modes : int
         Number of fixed-interface modes (0 gives the Guyan reduction).
+    solver : {"auto", "pardiso", "cholmod", "superlu"}, optional
+        Sparse factorisation of K_ii (`housing_models.solvers.factorize`).
 
     Returns
     -------
@@ -125,7 +129,8 @@ def craig_bampton(M: ArrayLike | spmatrix, K: ArrayLike | spmatrix, boundary_dof
         raise ModelError("indices must be unique", "boundary_dofs")
     interior = np.setdiff1d(np.arange(n), b)
     n_modes = check_int(n_modes, "n_modes", minimum=0, maximum=len(interior))
-    T, w2 = _basis(M, K, b, interior, n_modes)
+    check_choice(solver, "solver", SPARSE_SOLVERS)
+    T, w2 = _basis(M, K, b, interior, n_modes, solver)
     Mr = T.T @ (M @ T)
     Kr = T.T @ (K @ T)
     return CraigBamptonResult(np.asarray((Mr + Mr.T) / 2), np.asarray((Kr + Kr.T) / 2), T, b,
@@ -136,13 +141,13 @@ def _block(A, rows, cols):
     return A[rows][:, cols] if sp.issparse(A) else A[np.ix_(rows, cols)]
 
 
-def _basis(M, K, b: np.ndarray, interior: np.ndarray, n_modes: int):
+def _basis(M, K, b: np.ndarray, interior: np.ndarray, n_modes: int, solver: str):
     """T (n, len(b) + n_modes) and the fixed-interface omega^2."""
     n = K.shape[0]
     Kii = _block(K, interior, interior)
     Mii = _block(M, interior, interior)
     Kib = _block(K, interior, b)
-    solve = factorize(Kii) if len(interior) else None
+    solve = factorize(Kii, solver) if len(interior) else None
     T = np.zeros((n, len(b) + n_modes))
     T[b, np.arange(len(b))] = 1.0
     if len(interior) == 0:

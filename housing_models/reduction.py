@@ -39,12 +39,15 @@ if TYPE_CHECKING:
     from exudyn.FEM import FEMinterface
     from numpy.typing import ArrayLike
 
+    from .solvers import SparseSolver
+
 METHODS = ("native", "exudyn")
 """Available reduction implementations."""
 
 
 def housing_basis(fe: FEModel, bores: Sequence[Bore], feet: Sequence[Foot], n_modes: int,
-                  method: str = "native") -> tuple[np.ndarray, dict]:
+                  method: str = "native", *, solver: SparseSolver = "auto"
+                  ) -> tuple[np.ndarray, dict]:
     """Craig-Bampton basis of a grounded housing, in normalised interface coordinates.
 
     Parameters
@@ -59,6 +62,8 @@ def housing_basis(fe: FEModel, bores: Sequence[Bore], feet: Sequence[Foot], n_mo
         Fixed-interface modes.
     method : {"native", "exudyn"}, optional
         Implementation.
+    solver : {"auto", "pardiso", "cholmod", "superlu"}, optional
+        Sparse factorisation of the native method (`housing_models.solvers.factorize`).
 
     Returns
     -------
@@ -77,7 +82,7 @@ def housing_basis(fe: FEModel, bores: Sequence[Bore], feet: Sequence[Foot], n_mo
     limit = fe.n_dofs - 3 * sum(len(s) for s in sets.values())
     n_modes = check_int(n_modes, "n_modes", minimum=0, maximum=limit)
     if method == "native":
-        phi = _native_basis(fe, sets, bores, feet, n_modes)
+        phi = _native_basis(fe, sets, bores, feet, n_modes, solver)
     else:
         phi = _exudyn_basis(fe, sets, bores, feet, n_modes)
     return _normalise(phi, fe.mesh.nodes, sets, bores), sets
@@ -123,11 +128,11 @@ def ring_constraints(nodes: np.ndarray, sets: dict, bores: Sequence[Bore],
     return T, np.arange(n_free, size)
 
 
-def _native_basis(fe: FEModel, sets, bores, feet, n_modes: int) -> np.ndarray:
+def _native_basis(fe: FEModel, sets, bores, feet, n_modes: int, solver: str) -> np.ndarray:
     T, boundary = ring_constraints(fe.mesh.nodes, sets, bores, feet)
     Kc = (T.T @ fe.stiffness @ T).tocsr()
     Mc = (T.T @ fe.mass @ T).tocsr()
-    cb = craig_bampton(Mc, Kc, boundary, n_modes)
+    cb = craig_bampton(Mc, Kc, boundary, n_modes, solver=solver)
     return np.asarray(T @ cb.transformation)
 
 

@@ -23,6 +23,7 @@ from .surface import exterior_flags, patch_layout, surface_triangles
 if TYPE_CHECKING:
     from collections.abc import Sequence
     from .interfaces import Bore, Foot
+    from .solvers import SparseSolver
 
 SNAP_TOLERANCE = 0.01
 """Largest accepted distance from a requested measuring point to the surface node used (m)."""
@@ -33,7 +34,8 @@ def reduce_housing(fe: FEModel, bores: Sequence[Bore], feet: Sequence[Foot], n_m
                    measuring_points: Mapping | None = None, patch_size: float = 0.04,
                    interior_patches: bool = False, n_shapes: int = 20,
                    damping: HousingDamping | None = None,
-                   metadata: Mapping | None = None) -> ReducedHousing:
+                   metadata: Mapping | None = None,
+                   solver: SparseSolver = "auto") -> ReducedHousing:
     """Reduce a housing FE model: rigid-ring bores, fixed feet, Craig-Bampton interior.
 
     Parameters
@@ -64,6 +66,9 @@ def reduce_housing(fe: FEModel, bores: Sequence[Bore], feet: Sequence[Foot], n_m
         Damping model; default 2 % modal damping.
     metadata : mapping, optional
         Extra JSON-ready provenance merged into the metadata.
+    solver : {"auto", "pardiso", "cholmod", "superlu"}, optional
+        Sparse factorisation of the native reduction (`housing_models.solvers.factorize`;
+        ``"auto"``: PARDISO with the ``pardiso`` extra installed, else CHOLMOD).
 
     Returns
     -------
@@ -75,7 +80,7 @@ def reduce_housing(fe: FEModel, bores: Sequence[Bore], feet: Sequence[Foot], n_m
                             strict_minimum=True, plausible=(1e-3, 1.0))
     n_shapes = check_int(n_shapes, "n_shapes", minimum=0)
     bores, feet = list(bores), list(feet)
-    phi, sets = housing_basis(fe, bores, feet, n_modes, method)
+    phi, sets = housing_basis(fe, bores, feet, n_modes, method, solver=solver)
     M = phi.T @ (fe.mass @ phi)
     K = phi.T @ (fe.stiffness @ phi)
     M, K = (M + M.T) / 2, (K + K.T) / 2

@@ -1,15 +1,29 @@
 """Sparse symmetric positive-definite solves and lowest eigenpairs.
 
 One factorisation serves both Craig-Bampton steps: the static constraint
-modes and the shift-invert Lanczos iteration (ARPACK through scipy) for the
-fixed-interface modes. The factorisation is CHOLMOD's sparse Cholesky with
-a METIS ordering (through the `cholespy` package); without it, SuperLU with
-the minimum-degree ordering of A^T + A (several times slower on 3-D meshes).
+modes and the shift-invert eigen-solve for the fixed-interface modes.
+
+Factorisation (`factorize`, ``solver="auto"`` takes the first available):
+
+- ``"pardiso"``: Intel MKL PARDISO's supernodal Cholesky (``mtype=2``, METIS
+  ordering, no iterative refinement) through `pypardiso` (the optional
+  ``pardiso`` extra); multi-threaded, on optimised BLAS;
+- ``"cholmod"``: CHOLMOD's sparse Cholesky with a METIS ordering through the
+  `cholespy` package (a dependency; its wheel bundles the reference BLAS, so
+  it is several times slower on large 3-D meshes);
+- ``"superlu"``: SuperLU with the minimum-degree ordering of A^T + A (scipy).
+
+Eigen-solve (`lowest_modes`): scipy's ARPACK shift-invert Lanczos
+(``tol=1e-10``), one solve per Lanczos vector. (A block Lanczos variant, solving
+16 right-hand sides at once, was measured on the 124k-DOF vehicle housing: 3 times
+cheaper per right-hand side with PARDISO but 4.8 times as many of them for 48
+modes, so ARPACK stays.)
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Callable
+import weakref
+from typing import TYPE_CHECKING, Callable, Literal
 
 import numpy as np
 import scipy.linalg as la
@@ -17,28 +31,39 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from drivetrain_base.errors import SolverError
+from drivetrain_base.validation import check_choice
 
 if TYPE_CHECKING:
     from typing import Any
     from scipy.sparse import spmatrix
 
+SparseSolver = Literal["auto", "pardiso", "cholmod", "superlu"]
+"""Sparse factorisation choice of `factorize`."""
+SPARSE_SOLVERS = ("auto", "pardiso", "cholmod", "superlu")
+"""Values of `SparseSolver`."""
 DENSE_LIMIT = 600
 """Matrices up to this size are solved densely (LAPACK)."""
 
 
-def factorize(A: spmatrix | np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+def factorize(A: spmatrix | np.ndarray, solver: SparseSolver = "auto"
+              ) -> Callable[[np.ndarray], np.ndarray]:
     """Factorise a symmetric positive-definite matrix.
 
     Parameters
     ----------
     A : scipy.sparse matrix or numpy.ndarray, shape (n, n)
         The matrix (both triangles stored).
+    solver : {"auto", "pardiso", "cholmod", "superlu"}, optional
+        Sparse factorisation (see the module docstring); ``"auto"`` takes PARDISO if
+        `pypardiso` is installed, else CHOLMOD. Matrices up to `DENSE_LIMIT` and
+        dense input are factorised by LAPACK whatever the choice.
 
     Returns
     -------
     callable
         ``solve(b)`` for b of shape (n,) or (n, k).
     """
+    check_choice(solver, "solver", SPARSE_SOLVERS)
     n = A.shape[0]
     if n <= DENSE_LIMIT or not sp.issparse(A):
         dense = A.toarray() if sp.issparse(A) else np.asarray(A, dtype=float)
@@ -48,11 +73,70 @@ def factorize(A: spmatrix | np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
             raise SolverError("the matrix is not positive definite: the structure is not "
                               "held (missing or insufficient constraints?)") from None
         return lambda b: la.cho_solve(factor, b)
+    if solver == "auto":
+        solver = sparse_solver()
+    if solver == "pardiso":
+        return _pardiso(A)
+    if solver == "cholmod":
+        return _cholmod(A)
+    lu = sla.splu(sp.csc_matrix(A), permc_spec="MMD_AT_PLUS_A")
+    return lu.solve
+
+
+def sparse_solver() -> Literal["pardiso", "cholmod", "superlu"]:
+    """The sparse factorisation ``solver="auto"`` uses here.
+
+    Returns
+    -------
+    str
+        ``"pardiso"`` if `pypardiso` and its MKL load, else ``"cholmod"`` if `cholespy`
+        imports, else ``"superlu"``.
+    """
     try:
-        import cholespy
+        import pypardiso
+        pypardiso.PyPardisoSolver()
+        return "pardiso"
+    except (ImportError, OSError):
+        pass
+    try:
+        import cholespy  # noqa: F401
+        return "cholmod"
     except ImportError:  # pragma: no cover - cholespy is a declared dependency
-        lu = sla.splu(sp.csc_matrix(A), permc_spec="MMD_AT_PLUS_A")
-        return lu.solve
+        return "superlu"
+
+
+_PARDISO_SETTINGS = {1: 1, 2: 2, 8: 0, 10: 8, 21: 1, 25: 2}
+"""iparm (1-based) of the PARDISO Cholesky: own settings, METIS, no iterative refinement
+(an SPD Cholesky needs none), default pivot perturbation, parallel triangular solves."""
+
+
+def _pardiso(A) -> Callable[[np.ndarray], np.ndarray]:
+    import pypardiso
+
+    upper = sp.triu(A, format="csr").astype(np.float64)
+    upper.sort_indices()
+    pardiso = pypardiso.PyPardisoSolver(mtype=2)
+    for key, value in _PARDISO_SETTINGS.items():
+        pardiso.set_iparm(key, value)
+    try:
+        pardiso.factorize(upper)
+    except pypardiso.pardiso_wrapper.PyPardisoError as exc:
+        pardiso.free_memory(everything=True)
+        raise SolverError(f"the PARDISO Cholesky factorisation failed ({exc}): the matrix is "
+                          "not positive definite (missing constraints?)") from None
+
+    def solve(b: np.ndarray) -> np.ndarray:
+        out = pardiso.solve(upper, np.asarray(b, dtype=np.float64))
+        return _finite(out)
+
+    weakref.finalize(solve, pardiso.free_memory, True)
+    return solve
+
+
+def _cholmod(A) -> Callable[[np.ndarray], np.ndarray]:
+    import cholespy
+
+    n = A.shape[0]
     coo = sp.coo_matrix(A)
     try:
         chol = cholespy.CholeskySolverD(n, coo.row.astype(np.int32), coo.col.astype(np.int32),
@@ -60,17 +144,22 @@ def factorize(A: spmatrix | np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
     except (ValueError, RuntimeError) as exc:
         raise SolverError(f"the sparse Cholesky factorisation failed ({exc}): the matrix is "
                           "not positive definite (missing constraints?)") from None
+    del coo
 
     def solve(b: np.ndarray) -> np.ndarray:
         rhs = np.ascontiguousarray(b, dtype=np.float64)
         out = np.zeros_like(rhs)
         chol.solve(rhs, out)
-        if not np.isfinite(out).all():
-            raise SolverError("the sparse Cholesky solve returned non-finite values: the "
-                              "matrix is singular (missing constraints?)")
-        return out
+        return _finite(out)
 
     return solve
+
+
+def _finite(out: np.ndarray) -> np.ndarray:
+    if not np.isfinite(out).all():
+        raise SolverError("the sparse Cholesky solve returned non-finite values: the "
+                          "matrix is singular (missing constraints?)")
+    return out
 
 
 def lowest_modes(K: spmatrix | np.ndarray, M: spmatrix | np.ndarray, count: int,
