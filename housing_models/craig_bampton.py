@@ -24,7 +24,7 @@ import scipy.sparse as sp
 from drivetrain_base.validation import check_choice, check_int
 from drivetrain_base.errors import ModelError
 
-from .solvers import SPARSE_SOLVERS, factorize, lowest_modes
+from .solvers import SPARSE_SOLVERS, factorize, lowest_modes, single_openblas
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -130,7 +130,8 @@ def craig_bampton(M: ArrayLike | spmatrix, K: ArrayLike | spmatrix, boundary_dof
     interior = np.setdiff1d(np.arange(n), b)
     n_modes = check_int(n_modes, "n_modes", minimum=0, maximum=len(interior))
     check_choice(solver, "solver", SPARSE_SOLVERS)
-    T, w2 = _basis(M, K, b, interior, n_modes, solver)
+    with single_openblas():
+        T, w2 = _basis(M, K, b, interior, n_modes, solver)
     Mr = T.T @ (M @ T)
     Kr = T.T @ (K @ T)
     return CraigBamptonResult(np.asarray((Mr + Mr.T) / 2), np.asarray((Kr + Kr.T) / 2), T, b,

@@ -18,6 +18,7 @@ from .floating import floating_terms
 from .parts import HousingDamping, InterfacePoint, MeasuringPoint, SurfacePatches
 from .reduced import ReducedHousing, SurfaceShapes
 from .reduction import fit_rows, housing_basis
+from .solvers import single_openblas
 from .surface import exterior_flags, patch_layout, surface_triangles
 
 if TYPE_CHECKING:
@@ -80,26 +81,26 @@ def reduce_housing(fe: FEModel, bores: Sequence[Bore], feet: Sequence[Foot], n_m
                             strict_minimum=True, plausible=(1e-3, 1.0))
     n_shapes = check_int(n_shapes, "n_shapes", minimum=0)
     bores, feet = list(bores), list(feet)
-    phi, sets = housing_basis(fe, bores, feet, n_modes, method, solver=solver)
-    M = phi.T @ (fe.mass @ phi)
-    K = phi.T @ (fe.stiffness @ phi)
-    M, K = (M + M.T) / 2, (K + K.T) / 2
-    nodes = fe.mesh.nodes
-    interfaces = [InterfacePoint(b.name, "bore", b.center, fit_rows(phi, nodes, sets[b.name],
-                                                                    b.center),
-                                 axis=b.axis, radius=b.radius, width=b.width,
-                                 n_nodes=len(sets[b.name])) for b in bores]
-    interfaces += [InterfacePoint(f.name, "foot", f.center, fit_rows(phi, nodes, sets[f.name],
-                                                                    f.center),
-                                  n_nodes=len(sets[f.name])) for f in feet]
-    tied = np.concatenate(list(sets.values()))
-    patches = _patches(fe, phi, bores, tied, patch_size, bool(interior_patches))
-    points = _measuring_points(fe, phi, measuring_points or {})
-    surface = _surface_shapes(fe, phi, M, K, n_shapes)
-    meta = _metadata(fe, bores, feet, n_modes, method, M.shape[0])
-    meta.update(dict(metadata or {}))
-    return ReducedHousing(name, M, K, interfaces, patches, points, surface,
-                          damping or HousingDamping(), meta, floating_terms(fe, phi))
+    with single_openblas():
+        phi, sets = housing_basis(fe, bores, feet, n_modes, method, solver=solver)
+        M, K = phi.T @ (fe.mass @ phi), phi.T @ (fe.stiffness @ phi)
+        M, K = (M + M.T) / 2, (K + K.T) / 2
+        nodes = fe.mesh.nodes
+        interfaces = [InterfacePoint(b.name, "bore", b.center, fit_rows(phi, nodes, sets[b.name],
+                                                                        b.center),
+                                     axis=b.axis, radius=b.radius, width=b.width,
+                                     n_nodes=len(sets[b.name])) for b in bores]
+        interfaces += [InterfacePoint(f.name, "foot", f.center, fit_rows(phi, nodes, sets[f.name],
+                                                                        f.center),
+                                      n_nodes=len(sets[f.name])) for f in feet]
+        tied = np.concatenate(list(sets.values()))
+        patches = _patches(fe, phi, bores, tied, patch_size, bool(interior_patches))
+        points = _measuring_points(fe, phi, measuring_points or {})
+        surface = _surface_shapes(fe, phi, M, K, n_shapes)
+        meta = _metadata(fe, bores, feet, n_modes, method, M.shape[0])
+        meta.update(dict(metadata or {}))
+        return ReducedHousing(name, M, K, interfaces, patches, points, surface,
+                              damping or HousingDamping(), meta, floating_terms(fe, phi))
 
 
 def _patches(fe: FEModel, phi: np.ndarray, bores, tied: np.ndarray, size: float,

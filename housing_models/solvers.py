@@ -23,6 +23,7 @@ modes, so ARPACK stays.)
 from __future__ import annotations
 
 import weakref
+from contextlib import contextmanager
 from typing import TYPE_CHECKING, Callable, Literal
 
 import numpy as np
@@ -32,8 +33,10 @@ import scipy.sparse.linalg as sla
 
 from drivetrain_base.errors import SolverError
 from drivetrain_base.validation import check_choice
+from threadpoolctl import ThreadpoolController
 
 if TYPE_CHECKING:
+    from collections.abc import Iterator
     from typing import Any
     from scipy.sparse import spmatrix
 
@@ -43,6 +46,24 @@ SPARSE_SOLVERS = ("auto", "pardiso", "cholmod", "superlu")
 """Values of `SparseSolver`."""
 DENSE_LIMIT = 600
 """Matrices up to this size are solved densely (LAPACK)."""
+
+
+@contextmanager
+def single_openblas() -> Iterator[None]:
+    """Run the enclosed code with numpy's and scipy's OpenBLAS on one thread.
+
+    The reductions' dense products and ARPACK's vector work are small next to the
+    sparse factorisation, and OpenBLAS threads waiting beside the PARDISO (OpenMP)
+    threads compete for the same cores: a 63k-DOF reduction took 49-64 s with both
+    thread pools against 6-12 s with OpenBLAS on one thread (a busy 2-core machine,
+    noisy). The sparse solver keeps its own threads.
+
+    Yields
+    ------
+    None
+    """
+    with ThreadpoolController().select(internal_api="openblas").limit(limits=1):
+        yield
 
 
 def factorize(A: spmatrix | np.ndarray, solver: SparseSolver = "auto"
