@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import weakref
 from contextlib import contextmanager
+from functools import lru_cache
 from typing import TYPE_CHECKING, Callable, Literal
 
 import numpy as np
@@ -54,9 +55,10 @@ def single_openblas() -> Iterator[None]:
 
     The reductions' dense products and ARPACK's vector work are small next to the
     sparse factorisation, and OpenBLAS threads waiting beside the PARDISO (OpenMP)
-    threads compete for the same cores: a 63k-DOF reduction took 49-64 s with both
-    thread pools against 6-12 s with OpenBLAS on one thread (a busy 2-core machine,
-    noisy). The sparse solver keeps its own threads.
+    threads compete for the same cores: on the busy 2-core machine a 63k-DOF reduction
+    took 49-64 s with both thread pools and 6-12 s with ``OPENBLAS_NUM_THREADS=1``
+    (15-21 s with this run-time limit, in later and busier runs: noisy figures).
+    The sparse solver keeps its own threads.
 
     Yields
     ------
@@ -104,6 +106,7 @@ def factorize(A: spmatrix | np.ndarray, solver: SparseSolver = "auto"
     return lu.solve
 
 
+@lru_cache(maxsize=1)
 def sparse_solver() -> Literal["pardiso", "cholmod", "superlu"]:
     """The sparse factorisation ``solver="auto"`` uses here.
 
