@@ -51,7 +51,6 @@ from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
 from ..components.bearings.bearing import BearingStiffness
 from ..components.bearings.compact_bearing import CompactStiffness
-from ..components.bearings.series_stiffness import carried_solve
 from .laws import BEARING_TO_MODEL, bearing_user_function
 from .registry import Part
 
@@ -137,13 +136,23 @@ def bearing_speeds(model: BuiltModel, name: str, time: np.ndarray) -> np.ndarray
     return speed + shaft_acceleration(model, name) * np.asarray(time, dtype=float)
 
 
-def stepwise_update(model: BuiltModel, start: dict[str, np.ndarray]) -> Callable[[float], None]:
-    """The per-step update of ``bearing_laws="stepwise"``: each bearing's law linearized
-    at its current displacement, set as its connector's stiffness and offset.
+STIFFNESS_UPDATE = 1e-3
+"""Change of a bearing's law tangent since it was last set as its connector's stiffness above
+which `stepwise_update` sets it again: the largest |K_ij - Kc_ij| / sqrt(Kc_ii Kc_jj) (each
+entry against its directions' own stiffness). Below it only the offset is updated, which keeps
+the force exact at the step start for any stiffness set; the stale tangent only acts on the
+motion within the step (its effect on the EV axle's loads: docs/housing_coupling.md)."""
 
-    The connector then carries K_t (u - offset) = K_t (u - u_n) - f(u_n) natively, the
-    law's reaction f(u_n) + (-K_t) (u - u_n) in the connector's sign; the offset is
-    u_n + K_t^+ f(u_n) on the directions the law carries.
+
+def stepwise_update(model: BuiltModel, start: dict[str, np.ndarray]) -> Callable[[float], None]:
+    """The per-step update of ``bearing_laws="stepwise"``: each bearing's law evaluated at its
+    current displacement u_n and carried by its connector's stiffness and offset.
+
+    With Kc the connector's stiffness, the offset o = u_n + Kc^+ f(u_n) on the directions Kc
+    carries makes the connector carry Kc (u - o) = Kc (u - u_n) - f(u_n), the law's reaction
+    f(u_n) in the connector's sign at u_n for any Kc. Kc is the law's tangent K_t(u_n) when
+    it was last set; it is set again where K_t has changed by more than `STIFFNESS_UPDATE`
+    or carries other directions.
 
     Parameters
     ----------
@@ -157,51 +166,48 @@ def stepwise_update(model: BuiltModel, start: dict[str, np.ndarray]) -> Callable
     Returns
     -------
     callable
-        ``update(t)``.
+        ``update(t)``; its ``stiffness_updates()`` counts the stiffnesses set so far.
     """
-    mbs, idx = model.mbs, list(BEARING_TO_MODEL)
+    from ..components.bearings import series_jit  # local: imports numba, for "stepwise" only
+    mbs, index = model.mbs, np.array(BEARING_TO_MODEL, dtype=np.int64)
     entries = [(model.registry.bearings[n].item, _law_evaluation(model.box.bearings[n].stiffness,
-                                                                 model.registry.bearings[n]))
-               for n in start]
+                                                                 model.registry.bearings[n]),
+                np.zeros((5, 5)), np.zeros((6, 6)), np.zeros(6)) for n in start]
     displacement = exu.OutputVariableType.DisplacementLocal
     rotation = exu.OutputVariableType.Rotation
-    k6, offset6 = np.zeros((6, 6)), np.zeros(6)
-    block = np.ravel_multi_index(np.ix_(idx, idx), (6, 6)).ravel()  # k6.flat positions of K
+    get, put, connector = mbs.GetObjectOutput, mbs.SetObjectParameter, series_jit.stepwise_connector
+    count = [0]
 
-    def linearize(item, evaluate, u5: np.ndarray) -> None:
-        _, k, offset = evaluate(u5)
-        k6.flat[block] = k.ravel()
-        offset6[idx] = offset
-        mbs.SetObjectParameter(item, "stiffness", k6.tolist())  # lists convert fastest
-        mbs.SetObjectParameter(item, "offset", offset6.tolist())
+    def linearize(entry, u5: np.ndarray) -> None:
+        item, evaluate, k_set, k6, offset6 = entry
+        force, k = evaluate(u5)
+        if connector(u5, force, k, k_set, index, k6, offset6, STIFFNESS_UPDATE):
+            put(item, "stiffness", k6.tolist())  # lists convert fastest
+            count[0] += 1
+        put(item, "offset", offset6.tolist())
 
     def update(t: float) -> None:
-        for item, evaluate in entries:
-            u, r = mbs.GetObjectOutput(item, displacement), mbs.GetObjectOutput(item, rotation)
-            linearize(item, evaluate, np.array((u[1], u[2], u[0], r[1], r[2])))
+        for entry in entries:
+            u, r = get(entry[0], displacement), get(entry[0], rotation)
+            linearize(entry, np.array((u[1], u[2], u[0], r[1], r[2])))
 
-    for (item, evaluate), u5 in zip(entries, start.values()):
-        linearize(item, evaluate, np.asarray(u5, dtype=float))
+    for entry, u5 in zip(entries, start.values()):  # k_set zero: every stiffness is set
+        linearize(entry, np.asarray(u5, dtype=float))
+    update.stiffness_updates = lambda: count[0]
     return update
 
 
 def _law_evaluation(law: BearingStiffness, part: Part) -> Callable:
-    """u5 -> (forces, tangent, offset) of a law's linearization at its bearing's speed
-    (`SeriesStiffness.linearization`; the same from forces and tangent for other laws, in one
-    evaluation where the law has `forces_and_stiffness`)."""
+    """u5 -> (forces, tangent) of a law at its bearing's speed (`SeriesStiffness.linearization`,
+    whose solve ends earlier; `forces_and_stiffness` in one evaluation where the law has it)."""
     speed = part.extra["speed"]
     linearization = getattr(law, "linearization", None)
     if linearization is not None:
-        return lambda u5: linearization(u5, speed)
+        return lambda u5: linearization(u5, speed)[:2]
     both = getattr(law, "forces_and_stiffness", None)
-    if both is None:
-        def both(u5, speed):
-            return law.forces(u5, speed), law.stiffness_matrix(u5, speed)
-
-    def evaluate(u5):
-        force, k = both(u5, speed)
-        return force, k, u5 + carried_solve(k, force)
-    return evaluate
+    if both is not None:
+        return lambda u5: both(u5, speed)
+    return lambda u5: (law.forces(u5, speed), law.stiffness_matrix(u5, speed))
 
 
 WARN_ERROR = 0.5

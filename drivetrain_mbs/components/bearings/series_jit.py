@@ -183,3 +183,31 @@ def carried_solve(k: np.ndarray, f: np.ndarray) -> np.ndarray:
         for p in range(m):
             out[index[p]] = x[p]
     return out
+
+
+@njit
+def stepwise_connector(u: np.ndarray, f: np.ndarray, k: np.ndarray, k_set: np.ndarray,
+                       index: np.ndarray, k6: np.ndarray, offset6: np.ndarray,
+                       threshold: float) -> bool:
+    """One bearing's connector under ``bearing_laws="stepwise"`` for the law's force f and
+    tangent k at u: whether k differs from the stiffness set, k_set, by more than threshold
+    (largest |k_ij - k_set_ij| / sqrt(|k_set_ii k_set_jj|), or other directions carried;
+    then k is copied into k_set and k6), and the offset u + k_set^+ f written into offset6
+    (`index`: the 6-axis positions of the law's 5 directions)."""
+    n = f.shape[0]
+    changed = False
+    for i in range(n):
+        for j in range(n):
+            scale = np.sqrt(abs(k_set[i, i] * k_set[j, j]))
+            if (k[i, j] != 0.0) != (k_set[i, j] != 0.0) \
+                    or abs(k[i, j] - k_set[i, j]) > threshold * scale:
+                changed = True
+    if changed:
+        for i in range(n):
+            for j in range(n):
+                k_set[i, j] = k[i, j]
+                k6[index[i], index[j]] = k[i, j]
+    x = carried_solve(k_set, f)
+    for i in range(n):
+        offset6[index[i]] = u[i] + x[i]
+    return changed
