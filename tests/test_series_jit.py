@@ -16,7 +16,10 @@ import drivetrain_mbs as dm
 from drivetrain_mbs.analyses.simulate import default_options
 from drivetrain_mbs.components.bearings.series_stiffness import (SeriesStiffness,
                                                                  reference_deformation)
+from drivetrain_mbs.components.bearings.series_jit import stepwise_connector
 from drivetrain_mbs.exudyn_model import build
+from drivetrain_mbs.exudyn_model.bearing_transient import STIFFNESS_UPDATE
+from drivetrain_mbs.exudyn_model.laws import BEARING_TO_MODEL
 
 COMPLIANCE = np.array([[2e-9, 3e-10, 0, 0, 0], [3e-10, 2e-9, 0, 0, 0], [0, 0, 5e-9, 0, 0],
                        [0, 0, 0, 1e-6, 0], [0, 0, 0, 0, 1e-6]])
@@ -108,8 +111,9 @@ def per_bore_runs():
 
 def test_stepwise_run_equals_the_exact_run(per_bore_runs):
     """EV axle with rolling laws in series with their bores: the stepwise run's bearing loads
-    equal the exact run's within 1e-3 of each load's range over the run (measured <= 3.3e-4,
-    the within-step linearization), where the static tangent is 0.1-2 % off."""
+    equal the exact run's within 1e-3 of each load's range over the run (measured 5.1e-4 with
+    `STIFFNESS_UPDATE` 1e-3 and 635 of 1608 stiffnesses set, 4.2e-4 setting every step's
+    tangent: the within-step linearization), where the static tangent is 0.1-2 % off."""
     exact = per_bore_runs["exact"].bearing_loads
     for mode, bound in (("stepwise", 1e-3), ("tangent", None)):
         errors = []
@@ -122,3 +126,26 @@ def test_stepwise_run_equals_the_exact_run(per_bore_runs):
             assert max(errors) <= bound, mode
         else:  # the test can tell the forms apart
             assert max(errors) > 10 * 1e-3, mode
+
+
+def test_stepwise_connector_is_exact_at_the_step_start_with_a_stale_stiffness(laws):
+    """With the stiffness set at a nearby displacement (tangent changed by less than
+    `STIFFNESS_UPDATE`) only the offset moves, and Kc (u - o) = -F(u) still holds; a load
+    change of 20 % sets the new tangent."""
+    law, speed = laws["B3"], 300.0
+    index = np.array(BEARING_TO_MODEL, dtype=np.int64)
+    u0 = law.displacement_for_load(np.array(LOADS["B3"][0]), speed)
+    k_set, k6, offset6 = np.zeros((5, 5)), np.zeros((6, 6)), np.zeros(6)
+    forces, tangent, _ = law.linearization(u0, speed)
+    assert stepwise_connector(u0, forces, tangent, k_set, index, k6, offset6, STIFFNESS_UPDATE)
+    for scale, changes in ((1.00001, False), (1.2, True)):
+        u = u0 * scale
+        forces, tangent, _ = law.linearization(u, speed)
+        before = k_set.copy()
+        changed = stepwise_connector(u, forces, tangent, k_set, index, k6, offset6,
+                                     STIFFNESS_UPDATE)
+        assert changed == changes
+        assert np.array_equal(k_set, tangent if changes else before)
+        assert np.array_equal(k6[np.ix_(index, index)], k_set)
+        carried = k_set @ (u - offset6[index])
+        assert carried == pytest.approx(-forces, rel=1e-9, abs=1e-9 * np.abs(forces).max())

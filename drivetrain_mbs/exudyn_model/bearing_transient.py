@@ -29,9 +29,12 @@ connectors can carry
 - ``"stepwise"``: the full law re-linearized at the start of every time step,
   f = f(u_n) + K_t(u_n) (u - u_n) with u_n the bearing displacement the step starts
   from, as the native connector's stiffness and offset (`stepwise_update`): one law
-  evaluation per bearing and step and no Python in the Newton iterations. The force
-  is exact at u_n and off by the law's curvature times the square of the motion
-  within one step; `tests/test_series_jit.py` holds a run to the ``"exact"`` one.
+  evaluation per bearing and step and no Python in the Newton iterations. The offset
+  makes the force exact at u_n for the stiffness the connector has; the stiffness is
+  set again only where the tangent has changed by more than `STIFFNESS_UPDATE`. The
+  force is off by the law's curvature (and the tangent's change since it was set)
+  times the motion within one step; `tests/test_series_jit.py` holds a run to the
+  ``"exact"`` one.
   With the compiled series solve (`series_jit`) this is the real-time comprehensive
   stiffness of the per-bore series coupling (``benchmarks/housing_transient.py``
   prints its cost against ``"tangent"``).
@@ -175,7 +178,8 @@ def stepwise_update(model: BuiltModel, start: dict[str, np.ndarray]) -> Callable
                 np.zeros((5, 5)), np.zeros((6, 6)), np.zeros(6)) for n in start]
     displacement = exu.OutputVariableType.DisplacementLocal
     rotation = exu.OutputVariableType.Rotation
-    get, put, connector = mbs.GetObjectOutput, mbs.SetObjectParameter, series_jit.stepwise_connector
+    get, put = mbs.GetObjectOutput, mbs.SetObjectParameter
+    connector = series_jit.stepwise_connector
     count = [0]
 
     def linearize(entry, u5: np.ndarray) -> None:
