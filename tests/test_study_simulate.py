@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import drivetrain_mbs as dm
+from drivetrain_mbs.exudyn_model.time_integration import NEWTON_RELATIVE_TOLERANCE
 
 
 def test_simulate_study_over_couplings_equals_direct_runs(tmp_path):
@@ -21,8 +22,10 @@ def test_simulate_study_over_couplings_equals_direct_runs(tmp_path):
         direct = dm.simulate(box, housing=housing, progress=False, **args)
         case = data.sel(housing=housing)
         for name in ("A-B.force", "B5.force.radial", "E.speed_fluctuation"):
-            assert float(case["rms"].sel(signal=name)) == pytest.approx(direct.rms(name),
-                                                                         rel=1e-9)
+            # the same computation; its histories agree to the Newton tolerance (BLAS
+            # summation order may differ between the study's worker and this process)
+            assert float(case["rms"].sel(signal=name)) == pytest.approx(
+                direct.rms(name), rel=NEWTON_RELATIVE_TOLERANCE)
         assert np.asarray(case["history"].sel(signal="A-B.force")) == pytest.approx(
             direct.signals["A-B.force"])
     assert float(data["erp"].sel(housing="flexible")) > 0
